@@ -1,0 +1,33 @@
+# Build options and the project's warning/sanitizer flags.
+option(WBC_HOST_TOOLS "Build host-only tools (wbc-codegen, wbc-sim, oracles)" ON)
+option(WBC_BUILD_TESTS "Build the test suite" ON)
+option(WBC_BUILD_BENCHMARKS "Build Google Benchmark targets" ON)
+option(WBC_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(WBC_USE_FLOAT "Firmware scalar is float instead of double" OFF)
+set(WBC_CODEGEN_EXECUTABLE "" CACHE FILEPATH
+    "Host-built wbc-codegen to use instead of building one (cross builds)")
+
+if(CMAKE_CROSSCOMPILING)
+  set(WBC_HOST_TOOLS OFF CACHE BOOL "" FORCE)
+endif()
+
+if(WBC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Warnings as errors for the project's own targets (not for third-party code).
+function(wbc_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow
+                                           -Wnon-virtual-dtor -Wold-style-cast
+                                           -Wcast-align -Wnull-dereference -Werror)
+endfunction()
+
+# Firmware and HAL libraries: no exceptions, no RTTI (the tick throws nothing).
+function(wbc_embedded target)
+  wbc_warnings(${target})
+  target_compile_options(${target} PRIVATE -fno-exceptions -fno-rtti)
+  if(WBC_USE_FLOAT)
+    target_compile_definitions(${target} PUBLIC WBC_USE_FLOAT=1)
+  endif()
+endfunction()
