@@ -8,7 +8,7 @@ if(WBC_USE_FLOAT)
 endif()
 
 # Each sub-room adds its own library; optional while the project grows.
-foreach(room qp stand estimation gait wbc safety controller app)
+foreach(room qp stand estimation gait wbc controller app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt)
     add_subdirectory(${room})
   endif()

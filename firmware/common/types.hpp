@@ -27,10 +27,10 @@ using Scalar = float;
 using Scalar = double;
 #endif
 
-inline constexpr int kNumLegs = 4;        ///< LF, RF, LH, RH
-inline constexpr int kJointsPerLeg = 3;   ///< HAA, HFE, KFE
+inline constexpr int kNumLegs = 4;                    ///< LF, RF, LH, RH
+inline constexpr int kJointsPerLeg = 3;               ///< HAA, HFE, KFE
 inline constexpr int kNj = kNumLegs * kJointsPerLeg;  ///< actuated joints (12)
-inline constexpr int kNv = 6 + kNj;       ///< generalized velocities (18)
+inline constexpr int kNv = 6 + kNj;                   ///< generalized velocities (18)
 inline constexpr int kNFeet = kNumLegs;
 
 enum class Leg : std::uint8_t { LF = 0, RF = 1, LH = 2, RH = 3 };

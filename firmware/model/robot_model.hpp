@@ -26,12 +26,12 @@ struct ModelInput {
 
 /// Kinematics only (cheap): what estimation, CLIK and contact detection need.
 struct ModelKinematics {
-  Mat3 W_R_B = Mat3::Identity();          ///< base orientation as a rotation matrix
-  std::array<Vec3, kNFeet> B_p_foot{};    ///< foot positions in B, from the base origin [m]
-  std::array<Vec3, kNFeet> W_p_foot{};    ///< foot positions in W (= W_R_B * B_p_foot) [m]
-  std::array<Vec3, kNFeet> B_p_hip{};     ///< HAA joint origins in B [m]
-  std::array<Vec3, kNFeet> W_p_hip{};     ///< HAA joint origins in W [m]
-  std::array<Mat3, kNFeet> B_J_leg{};     ///< d(B_p_foot)/d(q_leg), 3x3 leg Jacobian in B [m/rad]
+  Mat3 W_R_B = Mat3::Identity();        ///< base orientation as a rotation matrix
+  std::array<Vec3, kNFeet> B_p_foot{};  ///< foot positions in B, from the base origin [m]
+  std::array<Vec3, kNFeet> W_p_foot{};  ///< foot positions in W (= W_R_B * B_p_foot) [m]
+  std::array<Vec3, kNFeet> B_p_hip{};   ///< HAA joint origins in B [m]
+  std::array<Vec3, kNFeet> W_p_hip{};   ///< HAA joint origins in W [m]
+  std::array<Mat3, kNFeet> B_J_leg{};   ///< d(B_p_foot)/d(q_leg), 3x3 leg Jacobian in B [m/rad]
 };
 
 /// Full model: kinematics + Jacobians + dynamics at (q, v).
@@ -46,16 +46,16 @@ struct ModelDynamics {
 
 /// Compile-time facts about one robot (emitted as constexpr data).
 struct RobotConstants {
-  const char* name;                                ///< robot name (e.g. "hyq")
-  std::array<const char*, kNj> joint_names;        ///< URDF joint names, LF..RH, HAA..KFE
-  std::array<const char*, kNFeet> foot_names;      ///< URDF foot link names
-  std::array<Scalar, kNj> q_min;                   ///< joint lower limits [rad]
-  std::array<Scalar, kNj> q_max;                   ///< joint upper limits [rad]
-  std::array<Scalar, kNj> qd_max;                  ///< joint velocity limits [rad/s]
-  std::array<Scalar, kNj> tau_max;                 ///< joint effort limits [N m]
-  Scalar total_mass;                               ///< whole robot [kg]
-  Scalar base_mass;                                ///< base body incl. fixed children [kg]
-  Scalar gravity;                                  ///< magnitude of gravity used [m/s^2], along -z of W
+  const char* name;                            ///< robot name (e.g. "hyq")
+  std::array<const char*, kNj> joint_names;    ///< URDF joint names, LF..RH, HAA..KFE
+  std::array<const char*, kNFeet> foot_names;  ///< URDF foot link names
+  std::array<Scalar, kNj> q_min;               ///< joint lower limits [rad]
+  std::array<Scalar, kNj> q_max;               ///< joint upper limits [rad]
+  std::array<Scalar, kNj> qd_max;              ///< joint velocity limits [rad/s]
+  std::array<Scalar, kNj> tau_max;             ///< joint effort limits [N m]
+  Scalar total_mass;                           ///< whole robot [kg]
+  Scalar base_mass;                            ///< base body incl. fixed children [kg]
+  Scalar gravity;                              ///< magnitude of gravity used [m/s^2], along -z of W
 };
 
 /// One generated robot: constants + function pointers (no virtual dispatch, no heap).

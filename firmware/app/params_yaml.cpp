@@ -1,0 +1,221 @@
+#include "app/params_yaml.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace wbc::app {
+
+namespace {
+
+/// Thrown inside this file only (start-up code); converted to a result at the API.
+struct ParamError {
+  std::string key, what;
+};
+
+class Reader {
+ public:
+  explicit Reader(const YAML::Node& root) : root_(root) {}
+
+  YAML::Node node(const std::string& key) const {
+    // Walk with reset(): Node::operator= would assign into the tree (yaml-cpp semantics),
+    // and a non-const operator[] would insert the missing key.
+    YAML::Node n;
+    n.reset(root_);
+    std::stringstream ss(key);
+    std::string part;
+    while (std::getline(ss, part, '.')) {
+      const YAML::Node& cn = n;
+      if (!cn.IsMap()) throw ParamError{key, "missing key"};
+      const YAML::Node next = cn[part];
+      if (!next) throw ParamError{key, "missing key"};
+      n.reset(next);
+    }
+    return n;
+  }
+
+  Scalar number(const std::string& key, Scalar lo, Scalar hi) const {
+    const YAML::Node n = node(key);
+    if (!n.IsScalar()) throw ParamError{key, "expected a number"};
+    double v = 0;
+    const std::string s = n.Scalar();
+    if (s == ".nan" || s == ".NaN" || s == ".NAN" || s == "nan" || s == "NaN")
+      throw ParamError{key, "is NaN"};
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      throw ParamError{key, "expected a number, got '" + s + "'"};
+    }
+    if (!std::isfinite(v)) throw ParamError{key, "is not finite"};
+    if (v < lo || v > hi) {
+      std::ostringstream m;
+      m << "value " << v << " outside [" << lo << ", " << hi << "]";
+      throw ParamError{key, m.str()};
+    }
+    return Scalar(v);
+  }
+
+  template <int N>
+  Eigen::Matrix<Scalar, N, 1> vec(const std::string& key, Scalar lo, Scalar hi) const {
+    const YAML::Node n = node(key);
+    if (!n.IsSequence() || static_cast<int>(n.size()) != N) {
+      throw ParamError{key, "expected a list of " + std::to_string(N) + " numbers"};
+    }
+    Eigen::Matrix<Scalar, N, 1> v;
+    for (int i = 0; i < N; ++i) {
+      const std::string k = key + "[" + std::to_string(i) + "]";
+      const YAML::Node e = n[static_cast<std::size_t>(i)];
+      if (!e.IsScalar()) throw ParamError{k, "expected a number"};
+      double x = 0;
+      try {
+        x = e.as<double>();
+      } catch (const YAML::Exception&) {
+        throw ParamError{k, "expected a number, got '" + e.Scalar() + "'"};
+      }
+      if (!std::isfinite(x)) throw ParamError{k, "is not finite"};
+      if (x < lo || x > hi) {
+        std::ostringstream m;
+        m << "value " << x << " outside [" << lo << ", " << hi << "]";
+        throw ParamError{k, m.str()};
+      }
+      v[i] = Scalar(x);
+    }
+    return v;
+  }
+
+  bool boolean(const std::string& key) const {
+    const YAML::Node n = node(key);
+    try {
+      return n.as<bool>();
+    } catch (const YAML::Exception&) {
+      throw ParamError{key, "expected true or false"};
+    }
+  }
+
+  std::string text(const std::string& key) const {
+    const YAML::Node n = node(key);
+    if (!n.IsScalar()) throw ParamError{key, "expected a string"};
+    return n.Scalar();
+  }
+
+ private:
+  YAML::Node root_;
+};
+
+constexpr Scalar kBig = 1e12;
+
+GaitParams readGait(const Reader& r, const std::string& k) {
+  GaitParams g;
+  g.swing_frequency = r.number(k + ".swing_frequency", 0.1, 20);
+  g.duty_factor = r.number(k + ".duty_factor", 0.05, 0.95);
+  const Vec4 ph = r.vec<4>(k + ".liftoff_phase", 0, 0.999999);
+  for (int i = 0; i < 4; ++i) g.liftoff_phase[i] = ph[i];
+  g.step_height = r.number(k + ".step_height", 0, 0.5);
+  return g;
+}
+
+ControllerParams read(const Reader& r) {
+  ControllerParams p;
+  p.q_nominal = r.vec<kNj>("posture.q_nominal", -7, 7);
+  p.nominal_height = r.number("posture.nominal_height", 0.05, 3);
+
+  const std::string stack = r.text("wbc.stack");
+  if (stack != "S1" && stack != "S3")
+    throw ParamError{"wbc.stack", "expected S1 or S3, got '" + stack + "'"};
+  p.use_s3 = stack == "S3";
+  p.w_contact = r.number("wbc.w_contact", 0, kBig);
+  p.w_orientation = r.number("wbc.w_orientation", 0, kBig);
+  p.w_posture = r.number("wbc.w_posture", 0, kBig);
+  p.regularization = r.number("wbc.regularization", 1e-12, 1);
+  p.kp_orientation = r.vec<3>("wbc.kp_orientation", 0, kBig);
+  p.kd_orientation = r.vec<3>("wbc.kd_orientation", 0, kBig);
+  p.swing_gains.kp = r.vec<3>("wbc.posture_swing.kp", 0, kBig);
+  p.swing_gains.kd = r.vec<3>("wbc.posture_swing.kd", 0, kBig);
+  p.stance_gains.kp = r.vec<3>("wbc.posture_stance.kp", 0, kBig);
+  p.stance_gains.kd = r.vec<3>("wbc.posture_stance.kd", 0, kBig);
+  p.posture_inertia_scaling = r.boolean("wbc.posture_inertia_scaling");
+  p.friction_mu = r.number("wbc.friction_mu", 0.01, 5);
+  p.f_max_xy = r.number("wbc.f_max_xy", 0, kBig);
+  p.f_min_z = r.number("wbc.f_min_z", 0, kBig);
+  p.f_max_z = r.number("wbc.f_max_z", 0, kBig);
+  if (p.f_min_z > p.f_max_z) throw ParamError{"wbc.f_min_z", "larger than wbc.f_max_z"};
+  p.qdd_max = r.number("wbc.qdd_max", 1e-3, kBig);
+  p.base_acc_max = r.number("wbc.base_acc_max", 1e-3, kBig);
+  p.load_ramp_time = r.number("wbc.load_ramp_time", 0, 1);
+
+  p.trot = readGait(r, "gait.trot");
+  p.crawl = readGait(r, "gait.crawl");
+  p.clik_gain = r.number("gait.clik_gain", 0, 1000);
+  p.contact_threshold = r.number("gait.contact_threshold", 0, kBig);
+  p.max_reach_depth = r.number("gait.max_reach_depth", 0, 1);
+  p.max_step_length = r.number("gait.max_step_length", 0, 2);
+
+  p.vx_max = r.number("limits.vx_max", 0, 10);
+  p.vy_max = r.number("limits.vy_max", 0, 10);
+  p.wz_max = r.number("limits.wz_max", 0, 10);
+  p.lin_acc_max = r.number("limits.lin_acc_max", 1e-3, 100);
+  p.yaw_acc_max = r.number("limits.yaw_acc_max", 1e-3, 100);
+  p.roll_max = r.number("limits.roll_max", 0, 1);
+  p.pitch_max = r.number("limits.pitch_max", 0, 1);
+  p.yaw_offset_max = r.number("limits.yaw_offset_max", 0, 3.2);
+  p.angle_rate_max = r.number("limits.angle_rate_max", 1e-3, 10);
+  p.height_min = r.number("limits.height_min", 0.01, 3);
+  p.height_max = r.number("limits.height_max", 0.01, 3);
+  if (p.height_min > p.height_max)
+    throw ParamError{"limits.height_min", "larger than limits.height_max"};
+  p.height_rate_max = r.number("limits.height_rate_max", 1e-3, 10);
+
+  p.stand_up_time = r.number("safety.stand_up_time", 0.01, 60);
+  p.stand_down_time = r.number("safety.stand_down_time", 0.01, 60);
+  p.stand_kp = r.vec<3>("safety.stand_kp", 0, kBig);
+  p.stand_kd = r.vec<3>("safety.stand_kd", 0, kBig);
+  p.damping_kd = r.number("safety.damping_kd", 0, kBig);
+  p.tilt_limit = r.number("safety.tilt_limit", 0.01, 3.14);
+  p.command_timeout = r.number("safety.command_timeout", 1e-3, 60);
+  p.sensor_timeout = r.number("safety.sensor_timeout", 1e-4, 1);
+  p.max_qp_failures = static_cast<int>(r.number("safety.max_qp_failures", 1, 1000));
+  p.joint_limit_margin = r.number("safety.joint_limit_margin", 0, 1);
+  return p;
+}
+
+}  // namespace
+
+ParamsLoadResult loadParamsFromString(const std::string& yaml, const std::string& name,
+                                      ControllerParams& out) {
+  ParamsLoadResult res;
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    res.error = name + ": malformed YAML: " + e.what();
+    return res;
+  }
+  if (!root.IsMap()) {
+    res.error = name + ": expected a YAML mapping at the top level";
+    return res;
+  }
+  try {
+    const ControllerParams p = read(Reader(root));
+    out = p;
+    res.ok = true;
+  } catch (const ParamError& e) {
+    res.error = name + ": " + e.key + ": " + e.what;
+  }
+  return res;
+}
+
+ParamsLoadResult loadParams(const std::string& path, ControllerParams& out) {
+  std::ifstream f(path);
+  if (!f) {
+    ParamsLoadResult r;
+    r.error = path + ": cannot open file";
+    return r;
+  }
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return loadParamsFromString(ss.str(), path, out);
+}
+
+}  // namespace wbc::app

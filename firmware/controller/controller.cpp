@@ -1,0 +1,351 @@
+#include "controller/controller.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "common/rotation.hpp"
+
+namespace wbc {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+std::int64_t nsSince(Clock::time_point t0) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+}
+
+bool allFinite(const VecJ& v) { return v.allFinite(); }
+
+Scalar smoothstep(Scalar x) {
+  x = std::fmin(Scalar(1), std::fmax(Scalar(0), x));
+  return x * x * (3 - 2 * x);
+}
+
+}  // namespace
+
+const char* toString(Mode m) {
+  switch (m) {
+    case Mode::kIdle:
+      return "idle";
+    case Mode::kStandUp:
+      return "stand_up";
+    case Mode::kActive:
+      return "active";
+    case Mode::kStandDown:
+      return "stand_down";
+    case Mode::kDamping:
+      return "damping";
+  }
+  return "unknown";
+}
+
+bool Controller::configure(const RobotModel& model, const ControllerParams& params,
+                           Scalar control_period) {
+  configured_ = false;
+  if (model.constants == nullptr || model.kinematics == nullptr || model.dynamics == nullptr)
+    return false;
+  if (!(control_period > 0) || !(control_period < Scalar(0.1))) return false;
+  model_ = &model;
+  params_ = params;
+  dt_ = control_period;
+  shaper_.configure(params_);
+  wpg_.configure(model, params_);
+  configured_ = true;
+  reset();
+  return true;
+}
+
+void Controller::reset() {
+  tel_ = ControllerTelemetry{};
+  tel_.mode = Mode::kIdle;
+  stack_.reset();
+  qp_failures_ = 0;
+  ramp_t_ = 0;
+  x_.setZero();
+  last_command_stamp_ = -1;
+  silent_since_ = -1;
+}
+
+void Controller::setStack(bool use_s3) {
+  if (params_.use_s3 != use_s3) {
+    params_.use_s3 = use_s3;
+    stack_.reset();
+  }
+}
+
+std::uint32_t Controller::checkSensors(const hal::SensorData& s) const {
+  std::uint32_t f = 0;
+  if (!allFinite(s.q) || !allFinite(s.qd) || !allFinite(s.tau) ||
+      !s.imu.W_q_B.coeffs().allFinite() || !s.imu.B_omega.allFinite() ||
+      std::abs(s.imu.W_q_B.norm() - 1) > Scalar(0.1))
+    f |= fault::kSensorNotFinite;
+  bool stale = (s.imu.status &
+                (hal::status::kStale | hal::status::kCommError | hal::status::kDriverFault)) != 0 &&
+               (s.stamp - s.imu.stamp) > params_.sensor_timeout;
+  for (int j = 0; j < kNj; ++j) {
+    const bool bad =
+        (s.joint_status[j] & (hal::status::kDriverFault | hal::status::kOutOfRange)) != 0;
+    const bool old = (s.stamp - s.joint_stamp[j]) > params_.sensor_timeout;
+    stale = stale || bad || old;
+  }
+  if (stale) f |= fault::kSensorStale;
+  return f;
+}
+
+std::uint32_t Controller::checkState(const hal::SensorData& s) const {
+  std::uint32_t f = 0;
+  const RobotConstants& rc = *model_->constants;
+  for (int j = 0; j < kNj; ++j) {
+    if (s.q[j] < rc.q_min[j] - params_.joint_limit_margin ||
+        s.q[j] > rc.q_max[j] + params_.joint_limit_margin)
+      f |= fault::kJointLimit;
+  }
+  // tilt = angle between the base z axis and the vertical
+  const Scalar cos_tilt = base_.W_R_B(2, 2);
+  if (cos_tilt < std::cos(params_.tilt_limit)) f |= fault::kTilt;
+  return f;
+}
+
+void Controller::damping(hal::ActuatorCommand& out) const { out.setAll(hal::JointMode::kDamping); }
+
+void Controller::standPd(const hal::SensorData& s, const VecJ& q_ref, hal::ActuatorCommand& out) {
+  // Weight support: the joint torques that carry m*g shared by the four feet,
+  // tau_ff = g_a - sum_i J_i,a^T F_i (actuated rows of eq. 3 at rest).
+  const RobotConstants& rc = *model_->constants;
+  const Vec3 F(0, 0, rc.total_mass * rc.gravity / Scalar(kNFeet));
+  VecJ tau_ff = dyn_.g.template segment<kNj>(6);
+  for (int i = 0; i < kNFeet; ++i)
+    tau_ff -= dyn_.W_J_foot[i].template block<3, kNj>(0, 6).transpose() * F;
+  const Scalar support = smoothstep(ramp_t_ / params_.stand_up_time);
+  out.setAll(hal::JointMode::kTorque);
+  for (int i = 0; i < kNFeet; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const int j = 3 * i + k;
+      Scalar tau = params_.stand_kp[k] * (q_ref[j] - s.q[j]) - params_.stand_kd[k] * s.qd[j] +
+                   support * tau_ff[j];
+      tau = std::fmin(rc.tau_max[j], std::fmax(-rc.tau_max[j], tau));
+      out.tau_ff[j] = tau;
+      tel_.tau[j] = tau;
+    }
+  }
+}
+
+void Controller::tick(const hal::SensorData& s, const OperatorCommand& cmd,
+                      hal::ActuatorCommand& out) {
+  const auto t_start = Clock::now();
+  out.stamp = s.stamp;
+  if (!configured_) {
+    tel_.faults |= fault::kNotConfigured;
+    damping(out);
+    return;
+  }
+
+  // ---- estimation + model (every mode: the safety checks need them) ----
+  auto t0 = Clock::now();
+  const std::uint32_t sensor_faults = checkSensors(s);
+  if (sensor_faults != 0) {
+    tel_.faults |= sensor_faults;
+    tel_.mode = Mode::kDamping;
+    damping(out);
+    tel_.times.total = nsSince(t_start);
+    return;
+  }
+  model_in_.W_q_B = s.imu.W_q_B.normalized();
+  model_in_.q = s.q;
+  model_in_.W_omega_B = model_in_.W_q_B * s.imu.B_omega;
+  model_in_.qd = s.qd;
+  const auto t_model = Clock::now();
+  model_->dynamics(model_in_, kin_, dyn_);
+  tel_.times.model = nsSince(t_model);
+  std::array<bool, kNFeet> stance_for_height{true, true, true, true};
+  if (tel_.mode == Mode::kActive) stance_for_height = wpg_out_.stance;
+  updateBaseState(s.imu.W_q_B, s.imu.B_omega, kin_, stance_for_height, base_);
+  estimateContacts(dyn_, s.tau, Vec3::UnitZ(), params_.contact_threshold, contacts_);
+  tel_.times.estimation = nsSince(t0) - tel_.times.model;
+
+  // ---- operator mode requests and the command watchdog ----
+  if (cmd.stamp != last_command_stamp_) {
+    last_command_stamp_ = cmd.stamp;
+  }
+  const double age = s.stamp - cmd.stamp;
+  const bool cmd_timeout = age > params_.command_timeout;
+  if (cmd.mode == ModeRequest::kDamp) tel_.mode = Mode::kDamping;
+  if (cmd.mode == ModeRequest::kStandUp &&
+      (tel_.mode == Mode::kIdle || tel_.mode == Mode::kDamping) && !cmd_timeout) {
+    tel_.faults = 0;  // explicit recovery
+    qp_failures_ = 0;
+    q_ramp_start_ = s.q;
+    ramp_t_ = 0;
+    tel_.mode = Mode::kStandUp;
+  }
+  if ((cmd.mode == ModeRequest::kStandDown ||
+       (cmd_timeout && age > 10 * params_.command_timeout)) &&
+      (tel_.mode == Mode::kActive || tel_.mode == Mode::kStandUp)) {
+    if (cmd_timeout) tel_.faults |= fault::kCommandTimeout;
+    q_stand_down_ = s.q;
+    ramp_t_ = 0;
+    tel_.mode = Mode::kStandDown;
+  }
+
+  // ---- the mode machine ----
+  switch (tel_.mode) {
+    case Mode::kIdle:
+    case Mode::kDamping:
+      damping(out);
+      break;
+    case Mode::kStandUp: {
+      ramp_t_ += dt_;
+      const Scalar a = smoothstep(ramp_t_ / params_.stand_up_time);
+      const VecJ q_ref = (1 - a) * q_ramp_start_ + a * params_.q_nominal;
+      standPd(s, q_ref, out);
+      tel_.q_des = q_ref;
+      if (ramp_t_ > params_.stand_up_time + Scalar(0.25)) {
+        tel_.mode = Mode::kActive;
+        wpg_.reset(s.q);
+        wpg_out_ = WpgOutput{};
+        wpg_out_.stance = {true, true, true, true};
+        shaper_.reset(base_.yaw, base_.height_valid ? base_.height : params_.nominal_height);
+        stack_.reset();
+        qp_failures_ = 0;
+      }
+      break;
+    }
+    case Mode::kActive:
+      activeTick(s, cmd, out);
+      break;
+    case Mode::kStandDown: {
+      ramp_t_ += dt_;
+      const Scalar a = smoothstep(ramp_t_ / params_.stand_down_time);
+      // Crouch: knees and hips folded further than nominal, trunk lowered onto the ground.
+      VecJ q_crouch = params_.q_nominal;
+      for (int i = 0; i < kNFeet; ++i) {
+        q_crouch[3 * i + 1] *= Scalar(1.5);
+        q_crouch[3 * i + 2] *= Scalar(1.5);
+      }
+      const RobotConstants& rc = *model_->constants;
+      for (int j = 0; j < kNj; ++j)
+        q_crouch[j] = std::fmin(rc.q_max[j], std::fmax(rc.q_min[j], q_crouch[j]));
+      const VecJ q_ref = (1 - a) * q_stand_down_ + a * q_crouch;
+      standPd(s, q_ref, out);
+      tel_.q_des = q_ref;
+      if (ramp_t_ > params_.stand_down_time) tel_.mode = Mode::kDamping;
+      break;
+    }
+  }
+
+  // ---- safety on the resulting state ----
+  if (tel_.mode == Mode::kActive || tel_.mode == Mode::kStandUp) {
+    const std::uint32_t f =
+        checkState(s) |
+        (tel_.faults & (fault::kQpFailure | fault::kOutputNotFinite | fault::kTorqueLimit));
+    if (f != 0) {
+      tel_.faults |= f;
+      tel_.mode = Mode::kDamping;
+    }
+  }
+  if (tel_.mode == Mode::kDamping || tel_.mode == Mode::kIdle) damping(out);
+
+  // ---- telemetry ----
+  tel_.rpy = base_.rpy;
+  tel_.height = base_.height;
+  for (int i = 0; i < kNFeet; ++i) {
+    tel_.contact[i] = contacts_.contact[i];
+    tel_.normal_force[i] = contacts_.normal_force[i];
+    tel_.W_p_foot[i] = kin_.W_p_foot[i];
+  }
+  tel_.times.total = nsSince(t_start);
+}
+
+void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd,
+                            hal::ActuatorCommand& out) {
+  const RobotConstants& rc = *model_->constants;
+  const bool stop = (s.stamp - cmd.stamp) > params_.command_timeout;
+
+  // ---- walking pattern generator (§3) ----
+  auto t0 = Clock::now();
+  shaper_.update(cmd, dt_, stop);
+  const ShapedCommand& sc = shaper_.shaped();
+  WpgInput wi;
+  wi.dt = dt_;
+  wi.H_v_des = sc.H_v;
+  wi.yaw_rate_des = sc.wz;
+  wi.height_des = sc.height;
+  wi.gait = sc.gait;
+  wi.contact = contacts_.contact;
+  wpg_.update(wi, base_, kin_, s.q, wpg_out_);
+  tel_.times.gait = nsSince(t0);
+
+  // ---- whole-body QP (§2) ----
+  t0 = Clock::now();
+  const Scalar yaw_des = sc.yaw_integrated + sc.yaw_offset;
+  const Mat3 W_R_des = rotRpy(sc.roll, sc.pitch, yaw_des);
+  wbc_in_.dyn = &dyn_;
+  wbc_in_.base = &base_;
+  wbc_in_.q = s.q;
+  wbc_in_.qd = s.qd;
+  wbc_in_.q_des = wpg_out_.q_des;
+  wbc_in_.qd_des = wpg_out_.qd_des;
+  wbc_in_.W_q_B_des = Quat(W_R_des);
+  wbc_in_.W_omega_des = Vec3(0, 0, sc.wz);
+  wbc_in_.W_omegadot_des.setZero();
+  wbc_in_.stance = wpg_out_.stance;
+  wbc_in_.load_scale = wpg_out_.load_scale;
+  wbc_in_.W_n_terrain = Vec3::UnitZ();
+  wbc_in_.friction_mu = params_.friction_mu;
+  buildTasks(wbc_in_, params_, tasks_);
+  tel_.times.qp_build = nsSince(t0);
+
+  t0 = Clock::now();
+  VecX x = x_;
+  if (params_.use_s3)
+    stack_.solveS3(tasks_, params_, x, tel_.qp);
+  else
+    stack_.solveS1(tasks_, params_, x, tel_.qp);
+  tel_.times.qp_solve = nsSince(t0);
+
+  // ---- torques from the actuated rows of eq. 3 ----
+  t0 = Clock::now();
+  if (tel_.qp.status == WbcStatus::kFailed) {
+    // Hold the last good solution for this tick; max_qp_failures in a row -> damping.
+    if (++qp_failures_ >= params_.max_qp_failures) tel_.faults |= fault::kQpFailure;
+  } else {
+    qp_failures_ = 0;
+    x_ = x;
+  }
+  VecJ tau = inverseDynamicsTorques(dyn_, x_);
+  if (!tau.allFinite()) {
+    tel_.faults |= fault::kOutputNotFinite;
+    tau.setZero();
+  }
+  int saturated = 0;
+  for (int j = 0; j < kNj; ++j) {
+    if (std::abs(tau[j]) > 2 * rc.tau_max[j]) tel_.faults |= fault::kTorqueLimit;
+    if (std::abs(tau[j]) > rc.tau_max[j]) {
+      ++saturated;
+      tau[j] = std::copysign(rc.tau_max[j], tau[j]);
+    }
+  }
+  out.setAll(hal::JointMode::kTorque);
+  out.tau_ff = tau;
+  tel_.times.torques = nsSince(t0);
+
+  // ---- telemetry ----
+  tel_.tau = tau;
+  tel_.torque_saturations = saturated;
+  tel_.gait = wpg_out_.schedule.gait;
+  tel_.phase = wpg_out_.schedule.phase;
+  tel_.leg_state = wpg_out_.state;
+  tel_.stance = wpg_out_.stance;
+  tel_.q_des = wpg_out_.q_des;
+  tel_.rpy_des = Vec3(sc.roll, sc.pitch, wrapAngle(yaw_des));
+  tel_.height_des = sc.height;
+  tel_.H_v_cmd = sc.H_v;
+  tel_.wz_cmd = sc.wz;
+  for (int i = 0; i < kNFeet; ++i) {
+    tel_.W_p_foot_des[i] = wpg_out_.W_p_foot_des[i];
+    tel_.W_F_qp[i] = x_.template segment<3>(kNv + 3 * i);
+  }
+  tel_.residuals = taskResiduals(tasks_, x_);
+}
+
+}  // namespace wbc

@@ -1,0 +1,132 @@
+// firmware/controller — one control tick of the locomotion framework (DESIGN.md
+// "One control tick"): estimation, model, walking pattern generator, whole-body
+// QP (S1 or S3), torques, safety and the mode machine.
+//
+// Room: firmware core (tick path). Only what a robot measures comes in
+// (hal::SensorData: encoders, joint torques, IMU) plus the operator command; a
+// hal::ActuatorCommand goes out. No heap, no exceptions, bounded work per tick:
+// every loop has a compile-time bound and the QP an iteration limit.
+//
+// Modes:  kIdle --StandUp--> kStandUp --(ramp done)--> kActive --StandDown--> kStandDown
+//         --(ramp done)--> kDamping.  Any fault -> kDamping (latched; leaving it is an
+//         explicit StandUp request once the fault is gone). Damp request -> kDamping.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "common/command.hpp"
+#include "controller/command_shaper.hpp"
+#include "controller/params.hpp"
+#include "estimation/estimation.hpp"
+#include "gait/walking_pattern_generator.hpp"
+#include "hal/hal.hpp"
+#include "model/robot_model.hpp"
+#include "wbc/tasks.hpp"
+#include "wbc/wbc_solver.hpp"
+
+namespace wbc {
+
+enum class Mode : std::uint8_t { kIdle = 0, kStandUp, kActive, kStandDown, kDamping };
+const char* toString(Mode m);
+
+/// Fault bits (latched until the next StandUp request clears them).
+namespace fault {
+inline constexpr std::uint32_t kNone = 0;
+inline constexpr std::uint32_t kSensorNotFinite = 1u << 0;  ///< NaN/inf in joint or IMU data
+inline constexpr std::uint32_t kSensorStale = 1u << 1;      ///< joint/IMU data too old or flagged
+inline constexpr std::uint32_t kQpFailure = 1u << 2;  ///< non-optimal QP max_qp_failures times
+inline constexpr std::uint32_t kOutputNotFinite = 1u << 3;  ///< NaN in the torques
+inline constexpr std::uint32_t kJointLimit = 1u << 4;       ///< joint beyond limit + margin
+inline constexpr std::uint32_t kTorqueLimit = 1u << 5;  ///< QP torque far beyond the effort limit
+inline constexpr std::uint32_t kTilt = 1u << 6;         ///< trunk tilt past tilt_limit
+inline constexpr std::uint32_t kCommandTimeout = 1u << 7;  ///< operator silent (stand down)
+inline constexpr std::uint32_t kNotConfigured = 1u << 8;   ///< tick before configure()
+}  // namespace fault
+
+/// Per-stage CPU time of the last tick [ns] (DESIGN.md stages).
+struct StageTimes {
+  std::int64_t estimation = 0, model = 0, gait = 0, qp_build = 0, qp_solve = 0, torques = 0,
+               total = 0;
+};
+
+/// Everything worth logging about one tick. Plain data.
+struct ControllerTelemetry {
+  Mode mode = Mode::kIdle;
+  std::uint32_t faults = 0;
+  Gait gait = Gait::kStand;
+  Scalar phase = 0;
+  std::array<LegState, kNFeet> leg_state{};
+  std::array<bool, kNFeet> stance{};
+  std::array<bool, kNFeet> contact{};         ///< haptic estimate (eq. 18)
+  std::array<Scalar, kNFeet> normal_force{};  ///< estimated [N]
+  std::array<Vec3, kNFeet> W_F_qp{};          ///< QP contact forces [N]
+  std::array<Vec3, kNFeet> W_p_foot_des{};    ///< foot references rel. to the base, in W [m]
+  std::array<Vec3, kNFeet> W_p_foot{};        ///< measured feet rel. to the base, in W [m]
+  Vec3 rpy = Vec3::Zero();                    ///< measured base roll/pitch/yaw [rad]
+  Vec3 rpy_des = Vec3::Zero();                ///< references [rad]
+  Scalar height = 0;                          ///< estimated base height, eq. 17 [m]
+  Scalar height_des = 0;                      ///< [m]
+  Vec2 H_v_cmd = Vec2::Zero();                ///< shaped velocity command [m/s]
+  Scalar wz_cmd = 0;                          ///< shaped yaw-rate command [rad/s]
+  VecJ q_des = VecJ::Zero();                  ///< postural reference [rad]
+  VecJ tau = VecJ::Zero();                    ///< torque sent [N m]
+  WbcSolveInfo qp{};
+  TaskResiduals residuals{};
+  int torque_saturations = 0;  ///< joints clipped this tick
+  StageTimes times{};
+};
+
+class Controller {
+ public:
+  /// Binds the robot model and parameters (both must outlive the controller).
+  /// Returns false (and stays unconfigured) if they are inconsistent.
+  bool configure(const RobotModel& model, const ControllerParams& params, Scalar control_period);
+  /// Back to kIdle, faults cleared, warm starts forgotten.
+  void reset();
+  /// One tick: sensors + operator command -> actuation. Never throws, never allocates.
+  void tick(const hal::SensorData& sensors, const OperatorCommand& command,
+            hal::ActuatorCommand& out);
+
+  Mode mode() const { return tel_.mode; }
+  std::uint32_t faults() const { return tel_.faults; }
+  const ControllerTelemetry& telemetry() const { return tel_; }
+  /// Switch the stack at run time (S1 <-> S3); the next QP warm-starts from scratch.
+  void setStack(bool use_s3);
+
+ private:
+  std::uint32_t checkSensors(const hal::SensorData& s) const;
+  std::uint32_t checkState(const hal::SensorData& s) const;
+  void damping(hal::ActuatorCommand& out) const;
+  /// Joint PD with weight support (stand-up / stand-down ramps).
+  void standPd(const hal::SensorData& s, const VecJ& q_ref, hal::ActuatorCommand& out);
+  void activeTick(const hal::SensorData& s, const OperatorCommand& c, hal::ActuatorCommand& out);
+
+  const RobotModel* model_ = nullptr;
+  ControllerParams params_{};
+  Scalar dt_ = 0.001;
+
+  CommandShaper shaper_{};
+  WalkingPatternGenerator wpg_{};
+  WbcStack stack_{};
+  ModelInput model_in_{};
+  ModelKinematics kin_{};
+  ModelDynamics dyn_{};
+  BaseState base_{};
+  ContactEstimate contacts_{};
+  WpgOutput wpg_out_{};
+  WbcInput wbc_in_{};
+  WbcTasks tasks_{};
+  VecX x_ = VecX::Zero();
+
+  ControllerTelemetry tel_{};
+  VecJ q_ramp_start_ = VecJ::Zero();
+  VecJ q_stand_down_ = VecJ::Zero();
+  Scalar ramp_t_ = 0;
+  int qp_failures_ = 0;
+  double last_command_stamp_ = -1;
+  double silent_since_ = -1;
+  bool configured_ = false;
+};
+
+}  // namespace wbc

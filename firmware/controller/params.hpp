@@ -1,0 +1,89 @@
+// firmware/controller — every tunable of the controller in one fixed-size struct.
+//
+// Room: firmware core. Plain data; filled at start-up (firmware/app/params_yaml,
+// host/start-up only) from robots/<name>/params.yaml and validated there.
+// Defaults are the paper's HyQ values (Table 2 and §5); units in each comment.
+#pragma once
+
+#include <array>
+
+#include "common/types.hpp"
+
+namespace wbc {
+
+/// A gait as a timed footstep sequence (paper §3.1).
+struct GaitParams {
+  Scalar swing_frequency = 2.0;  ///< f_sw [Hz]: a swing lasts T_sw = 1/f_sw (Table 2, eq. 19, 26)
+  Scalar duty_factor = 0.5;      ///< fraction of the cycle a leg is in stance [-], in (0, 1)
+  /// Phase [0, 1) of the cycle at which each leg (LF, RF, LH, RH) lifts off.
+  std::array<Scalar, kNumLegs> liftoff_phase = {0.0, 0.5, 0.5, 0.0};
+  Scalar step_height = 0.1;  ///< H_s [m] (Table 2)
+};
+
+/// Stance/swing posture gains for one leg's three joints (HAA, HFE, KFE) (§5, eq. 9).
+struct LegGains {
+  Vec3 kp = Vec3::Constant(500);  ///< [1/s^2], or [N m/rad] when inertia-scaled (App. A)
+  Vec3 kd = Vec3::Constant(20);   ///< [1/s],   or [N m s/rad] when inertia-scaled
+};
+
+struct ControllerParams {
+  // ---- robot posture ----------------------------------------------------------------------
+  VecJ q_nominal = VecJ::Zero();  ///< nominal joint posture (paper Fig. 2) [rad]
+  Scalar nominal_height = 0.5;    ///< base height above the stance feet at q_nominal [m]
+
+  // ---- whole-body QP, stack S1 (eq. 15) / S3 (eq. 14) -----------------------------------------
+  Scalar w_contact = 1e6;                      ///< weight of the contact tasks (eq. 7) [-]
+  Scalar w_orientation = 1e3;                  ///< weight of the trunk orientation task (eq. 8) [-]
+  Scalar w_posture = 1.0;                      ///< weight of the postural task (eq. 9) [-]
+  Scalar regularization = 1e-6;                ///< lambda of eq. 13 (Table 2 "eta") [-]
+  Vec3 kp_orientation = Vec3::Constant(1000);  ///< K_P,o [1/s^2] (§5)
+  Vec3 kd_orientation = Vec3::Constant(100);   ///< K_D,o [1/s] (§5; capped at 400 on HyQ, §4.4)
+  LegGains swing_gains{Vec3::Constant(300), Vec3(8, 12, 5)};       ///< §5 swing
+  LegGains stance_gains{Vec3::Constant(500), Vec3::Constant(20)};  ///< §5 stance
+  bool posture_inertia_scaling = false;  ///< pre-multiply posture gains by M_leg^-1 (App. A, §4.1)
+  bool use_s3 = false;                   ///< hard priorities (S3 cascade) instead of S1
+
+  Scalar friction_mu = 0.8;   ///< mu of eq. 10 (paper §5: 0.8) [-]
+  Scalar f_max_xy = 1000;     ///< |F_x|, |F_y| bound of eq. 11 (Table 2) [N]
+  Scalar f_min_z = 20;        ///< lower F_z bound in stance (Table 2) [N]
+  Scalar f_max_z = 1000;      ///< upper F_z bound in stance (Table 2) [N]
+  Scalar qdd_max = 500;       ///< joint acceleration bound of eq. 12 (Table 2) [rad/s^2]
+  Scalar base_acc_max = 500;  ///< bound on base linear [m/s^2] and angular [rad/s^2] acceleration
+  Scalar load_ramp_time = 0.05;  ///< smooth loading/unloading of F_z bounds (§4.2, §6) [s]
+
+  // ---- walking pattern generator (§3) -------------------------------------------------------
+  GaitParams trot{};
+  GaitParams crawl{2.0, 0.75, {0.25, 0.75, 0.0, 0.5}, 0.1};  ///< LH, LF, RH, RF sequence
+  Scalar clik_gain = 10;                                     ///< P of eq. 30-31 (Table 2) [1/s]
+  Scalar contact_threshold = 50;  ///< normal force for haptic touch-down (§4.3) [N]
+  Scalar max_reach_depth = 0.12;  ///< how far below lift-off height a swing may reach (§3.3) [m]
+  Scalar max_step_length = 0.3;   ///< bound on L_s of eq. 24 (leg workspace) [m]
+
+  // ---- operator command limits ----------------------------------------------------------------
+  Scalar vx_max = 0.6;           ///< [m/s]
+  Scalar vy_max = 0.3;           ///< [m/s]
+  Scalar wz_max = 0.6;           ///< [rad/s]
+  Scalar lin_acc_max = 0.5;      ///< rate limit of vx, vy [m/s^2]
+  Scalar yaw_acc_max = 1.0;      ///< rate limit of wz [rad/s^2]
+  Scalar roll_max = 0.2;         ///< [rad]
+  Scalar pitch_max = 0.2;        ///< [rad]
+  Scalar yaw_offset_max = 0.3;   ///< [rad]
+  Scalar angle_rate_max = 0.3;   ///< rate limit of roll/pitch/yaw references [rad/s]
+  Scalar height_min = 0.4;       ///< [m]
+  Scalar height_max = 0.6;       ///< [m]
+  Scalar height_rate_max = 0.1;  ///< [m/s]
+
+  // ---- modes and safety ---------------------------------------------------------------------
+  Scalar stand_up_time = 1.5;           ///< ramp of the stand-up PD [s]
+  Scalar stand_down_time = 1.5;         ///< ramp of the stand-down PD [s]
+  Vec3 stand_kp = Vec3(300, 300, 300);  ///< stand-up joint PD stiffness [N m/rad]
+  Vec3 stand_kd = Vec3(15, 15, 15);     ///< stand-up joint PD damping [N m s/rad]
+  Scalar damping_kd = 10;               ///< joint damping in the safe state [N m s/rad]
+  Scalar tilt_limit = 0.6;              ///< trunk tilt that trips the safe state [rad]
+  Scalar command_timeout = 0.5;         ///< operator command age that stops walking [s]
+  Scalar sensor_timeout = 0.005;        ///< joint/IMU data age that trips the safe state [s]
+  int max_qp_failures = 2;              ///< consecutive non-optimal QP results before damping [-]
+  Scalar joint_limit_margin = 0.05;     ///< beyond the URDF limit by this much trips damping [rad]
+};
+
+}  // namespace wbc

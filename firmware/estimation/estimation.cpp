@@ -1,0 +1,52 @@
+#include "estimation/estimation.hpp"
+
+#include <Eigen/LU>
+
+#include "common/rotation.hpp"
+
+namespace wbc {
+
+void updateBaseState(const Quat& W_q_B_imu, const Vec3& B_omega_gyro, const ModelKinematics& kin,
+                     const std::array<bool, kNFeet>& stance, BaseState& s) {
+  s.W_q_B = W_q_B_imu.normalized();
+  s.W_R_B = s.W_q_B.toRotationMatrix();
+  s.rpy = rpyFromRotation(s.W_R_B);
+  s.yaw = headingYaw(s.W_R_B);
+  s.W_R_H = rotZ(s.yaw);
+  s.H_R_B = s.W_R_H.transpose() * s.W_R_B;
+  s.B_omega_B = B_omega_gyro;
+  s.W_omega_B = s.W_R_B * B_omega_gyro;
+  Scalar sum_z = 0;
+  int n = 0;
+  for (int i = 0; i < kNFeet; ++i) {
+    s.H_p_foot[i] = s.H_R_B * kin.B_p_foot[i];  // eq. 16
+    if (stance[i]) {
+      sum_z += s.H_p_foot[i].z();
+      ++n;
+    }
+  }
+  if (n > 0) {
+    s.height = -sum_z / Scalar(n);  // eq. 17
+    s.height_valid = true;
+  }
+}
+
+void estimateContacts(const ModelDynamics& dyn, const VecJ& tau_measured, const Vec3& W_n_terrain,
+                      Scalar threshold, ContactEstimate& out) {
+  for (int i = 0; i < kNFeet; ++i) {
+    const int c = 6 + kJointsPerLeg * i;
+    const Mat3 J = dyn.W_J_foot[i].template block<3, 3>(0, c);
+    const Vec3 r =
+        tau_measured.template segment<3>(kJointsPerLeg * i) - dyn.h.template segment<3>(c);
+    // eq. 18: J^T F = h_i - tau_i  (leg rows of eq. 3 with qdd neglected)
+    Eigen::PartialPivLU<Mat3> lu(J.transpose());
+    const Scalar det = J.determinant();
+    Vec3 F = Vec3::Zero();
+    if (std::abs(det) > Scalar(1e-9)) F = -lu.solve(r);
+    out.W_F_foot[i] = F;
+    out.normal_force[i] = F.dot(W_n_terrain);
+    out.contact[i] = out.normal_force[i] > threshold;
+  }
+}
+
+}  // namespace wbc

@@ -1,0 +1,75 @@
+// firmware/gait — foothold planner (paper §3.2, eq. 19-25) and elliptic swing
+// trajectory (§3.3, eq. 26-29).
+//
+// Room: firmware core (tick path). Header-only pure functions.
+// Frames: everything robo-centric. H is the horizontal frame at the base origin
+// (W rotated by the base yaw); the swing frame S has its origin at the lift-off
+// foot, the yaw of H plus psi_s, and the terrain roll/pitch.
+#pragma once
+
+#include <cmath>
+
+#include "common/rotation.hpp"
+#include "common/types.hpp"
+
+namespace wbc {
+
+/// Result of the foothold planner for one swinging leg.
+struct Foothold {
+  Vec2 H_dL = Vec2::Zero();  ///< total foot displacement dL_bar_xy in H, eq. 23 [m]
+  Scalar step_length = 0;    ///< L_s, eq. 24 [m]
+  Scalar step_heading = 0;   ///< psi_s, eq. 25 [rad], w.r.t. the x axis of H
+};
+
+/// Eq. 19-25. `H_v_des` desired base velocity (vx, vy) in H [m/s]; `yaw_rate_des` [rad/s];
+/// `f_sw` swing frequency [Hz]; `H_p_hip` the swinging leg's hip in H [m];
+/// `H_p_vf` its virtual foothold x_f^0 in H [m]; `H_p_foot` the current foot x_f in H [m].
+/// The step is clamped to `max_step` [m] (leg workspace).
+inline Foothold planFoothold(const Vec2& H_v_des, Scalar yaw_rate_des, Scalar f_sw,
+                             const Vec3& H_p_hip, const Vec2& H_p_vf, const Vec2& H_p_foot,
+                             Scalar max_step) {
+  const Vec2 dL_xy0 = H_v_des / f_sw;  // eq. 19
+  const Vec2 dL_h0 =
+      Vec2(-yaw_rate_des * H_p_hip.y(), yaw_rate_des * H_p_hip.x()) / f_sw;  // eq. 20
+  const Vec2 dL_xy = dL_h0 + dL_xy0;                                         // eq. 21
+  const Vec2 vf = H_p_vf - H_p_foot;                                         // eq. 22
+  Foothold f;
+  f.H_dL = dL_xy + vf;  // eq. 23
+  const Scalar n = f.H_dL.norm();
+  if (n > max_step) f.H_dL *= max_step / n;
+  f.step_length = f.H_dL.norm();                        // eq. 24
+  f.step_heading = std::atan2(f.H_dL.y(), f.H_dL.x());  // eq. 25
+  return f;
+}
+
+/// Swing-frame rotation R_S for heading psi (about z) and terrain roll/pitch.
+inline Mat3 swingFrameRotation(Scalar psi, Scalar terrain_roll, Scalar terrain_pitch) {
+  return rotZ(psi) * rotRpy(terrain_roll, terrain_pitch, 0);
+}
+
+/// Point of the swing in the swing frame S at time t since lift-off [s] (eq. 26) and its
+/// time derivative (eq. 29). Beyond t = T_sw the foot keeps reaching down at the
+/// touch-down speed until `max_reach` [m] below the lift-off height (§3.3).
+inline void swingPoint(Scalar step_length, Scalar step_height, Scalar f_sw, Scalar t,
+                       Scalar max_reach, Vec3& S_p, Vec3& S_v) {
+  constexpr Scalar kPi = Scalar(3.14159265358979323846);
+  const Scalar T_sw = Scalar(1) / f_sw;
+  if (t <= T_sw) {
+    const Scalar a = kPi * f_sw * t;
+    S_p = Vec3(step_length / 2 * (1 - std::cos(a)), 0, step_height * std::sin(a));  // eq. 26
+    S_v = Vec3(kPi * f_sw * step_length / 2 * std::sin(a), 0,
+               kPi * f_sw * step_height * std::cos(a));  // eq. 29
+  } else {
+    const Scalar v_down = kPi * f_sw * step_height;  // |dz/dt| at t = T_sw
+    const Scalar z = -v_down * (t - T_sw);
+    if (z > -max_reach) {
+      S_p = Vec3(step_length, 0, z);
+      S_v = Vec3(0, 0, -v_down);
+    } else {
+      S_p = Vec3(step_length, 0, -max_reach);
+      S_v = Vec3::Zero();
+    }
+  }
+}
+
+}  // namespace wbc

@@ -1,0 +1,147 @@
+#include "gait/walking_pattern_generator.hpp"
+
+#include <Eigen/LU>
+#include <cmath>
+
+namespace wbc {
+
+namespace {
+
+/// Solves J qd = xd with a damped inverse near singularities (stretched leg).
+Vec3 legInverse(const Mat3& J, const Vec3& xd) {
+  constexpr Scalar kDamping2 = Scalar(1e-4);  // (0.01 m)^2: only matters near singular poses
+  const Mat3 JJt = J * J.transpose() + kDamping2 * Mat3::Identity();
+  return J.transpose() * JJt.inverse() * xd;
+}
+
+Scalar clamp(Scalar x, Scalar lo, Scalar hi) { return std::fmin(hi, std::fmax(lo, x)); }
+
+}  // namespace
+
+void WalkingPatternGenerator::configure(const RobotModel& model, const ControllerParams& params) {
+  model_ = &model;
+  params_ = &params;
+  scheduler_.configure(params.trot, params.crawl);
+  // Virtual footholds x_f^0: the nominal feet with the base level (Fig. 6).
+  ModelInput in;
+  in.q = params.q_nominal;
+  ModelKinematics k;
+  model.kinematics(in, k);
+  for (int i = 0; i < kNFeet; ++i) H_p_vf_[i] = k.B_p_foot[i].head<2>();
+}
+
+void WalkingPatternGenerator::reset(const VecJ& q_measured) {
+  scheduler_.reset();
+  for (auto& l : legs_) l = Leg{};
+  q_des_ = q_measured;
+}
+
+void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
+                                     const ModelKinematics& kin, const VecJ& q_measured,
+                                     WpgOutput& out) {
+  const ControllerParams& p = *params_;
+  const RobotConstants& rc = *model_->constants;
+
+  // ---- gait scheduler (§3.1) ----
+  std::array<bool, kNFeet> in_stance{};
+  for (int i = 0; i < kNFeet; ++i) in_stance[i] = legs_[i].state == LegState::kStance;
+  scheduler_.update(in.dt, in.gait, in_stance, out.schedule);
+  const GaitParams& gp =
+      scheduler_.params(out.schedule.gait == Gait::kStand ? in.gait : out.schedule.gait);
+  const Scalar f_sw = gp.swing_frequency;
+  const Scalar T_sw = Scalar(1) / f_sw;
+
+  // ---- per-leg state machine (Fig. 5) with haptic touch-down (§3.3, §4.3) ----
+  for (int i = 0; i < kNFeet; ++i) {
+    Leg& l = legs_[i];
+    out.blind_touchdown[i] = false;
+    if (l.state == LegState::kStance) {
+      l.t_stance += in.dt;
+      if (out.schedule.liftoff[i]) {
+        l.state = LegState::kSwingUp;
+        l.t_swing = 0;
+        l.H_p_liftoff = base.H_p_foot[i];
+      }
+    } else {
+      l.t_swing += in.dt;
+      if (l.state == LegState::kSwingUp && l.t_swing >= T_sw / 2) l.state = LegState::kSwingDown;
+      if (l.state == LegState::kSwingDown && l.t_swing >= T_sw) l.state = LegState::kReaching;
+      const bool detect = l.state == LegState::kSwingDown || l.state == LegState::kReaching;
+      // Past the deepest reach and another half swing: no ground found, stand anyway.
+      const Scalar reach_time =
+          p.max_reach_depth / (Scalar(3.14159265358979) * f_sw * gp.step_height);
+      const bool give_up = l.t_swing > T_sw + reach_time + T_sw / 2;
+      if ((detect && in.contact[i]) || give_up) {
+        out.blind_touchdown[i] = give_up && !in.contact[i];
+        l.state = LegState::kStance;
+        l.t_stance = 0;
+        // Terrain-consistent: the reference restarts where the foot touched (§3.3).
+        q_des_.segment<3>(3 * i) = q_measured.segment<3>(3 * i);
+      }
+    }
+  }
+
+  // ---- CLIK at the reference posture (eq. 30-32) ----
+  ref_in_.W_q_B = base.W_q_B;
+  ref_in_.q = q_des_;
+  model_->kinematics(ref_in_, ref_kin_);
+  const Scalar dH_z = in.height_des - base.height;  // eq. 32
+  const Scalar yaw_rate = base.W_omega_B.z();
+  VecJ qd_des = VecJ::Zero();
+  for (int i = 0; i < kNFeet; ++i) {
+    Leg& l = legs_[i];
+    const Mat3 W_J = base.W_R_B * ref_kin_.B_J_leg[i];
+    const Vec3 W_p_ref = base.W_R_B * ref_kin_.B_p_foot[i];  // FK of the reference posture
+    Vec3 W_xd = Vec3::Zero();
+    Vec3 W_pd = W_p_ref;
+    if (l.state == LegState::kStance) {
+      // eq. 31: stance legs stretch or retract to track the height; the xy part pulls the
+      // reference back to the virtual foothold, so the postural task acts as the "elastic
+      // linkage" that brings the base over the stance feet (§1.2, §2.3).
+      const Vec3 H_p_ref = base.W_R_H.transpose() * W_p_ref;
+      const Vec3 H_err(H_p_vf_[i].x() - H_p_ref.x(), H_p_vf_[i].y() - H_p_ref.y(), -dH_z);
+      W_xd = base.W_R_H * (p.clik_gain * H_err);
+      W_pd = base.W_R_H * Vec3(H_p_vf_[i].x(), H_p_vf_[i].y(), H_p_ref.z() - dH_z);
+    } else {
+      // Robo-centric foothold (eq. 19-25), re-planned every tick from the lift-off foot.
+      const Foothold fh =
+          planFoothold(in.H_v_des, in.yaw_rate_des, f_sw, base.W_R_H.transpose() * kin.W_p_hip[i],
+                       H_p_vf_[i], l.H_p_liftoff.head<2>(), p.max_step_length);
+      Vec3 S_p, S_v;
+      swingPoint(fh.step_length, gp.step_height, f_sw, l.t_swing, p.max_reach_depth, S_p, S_v);
+      const Mat3 H_R_S = swingFrameRotation(fh.step_heading, in.terrain_roll, in.terrain_pitch);
+      const Vec3 H_pd = l.H_p_liftoff + H_R_S * S_p;
+      W_pd = base.W_R_H * H_pd;                            // eq. 27
+      const Vec3 W_vd = base.W_R_H * (H_R_S * S_v) +       // eq. 28: W_R_S S_xdot
+                        Vec3(0, 0, yaw_rate).cross(W_pd);  //   + W_Rdot_S S_x
+      W_xd = W_vd + p.clik_gain * (W_pd - W_p_ref);        // eq. 30
+    }
+    const Vec3 qd_leg = legInverse(W_J, W_xd);
+    qd_des.segment<3>(3 * i) = qd_leg;
+    out.W_p_foot_des[i] = W_pd;
+    out.W_v_foot_des[i] = W_xd;
+  }
+  // q_a,d by integration (§3.4), kept inside the joint limits.
+  for (int j = 0; j < kNj; ++j) {
+    q_des_[j] = clamp(q_des_[j] + qd_des[j] * in.dt, rc.q_min[j], rc.q_max[j]);
+  }
+
+  // ---- outputs, with the smooth loading/unloading of the F_z bound (§4.2, §6) ----
+  for (int i = 0; i < kNFeet; ++i) {
+    const Leg& l = legs_[i];
+    out.state[i] = l.state;
+    out.stance[i] = l.state == LegState::kStance;
+    Scalar s = 0;
+    if (out.stance[i]) {
+      const Scalar ramp = p.load_ramp_time;
+      s = ramp > 0 ? clamp(l.t_stance / ramp, 0, 1) : Scalar(1);
+      const Scalar ttl = out.schedule.time_to_liftoff[i];
+      if (ttl >= 0 && ramp > 0) s = std::fmin(s, clamp(ttl / ramp, 0, 1));
+    }
+    out.load_scale[i] = s;
+  }
+  out.q_des = q_des_;
+  out.qd_des = qd_des;
+}
+
+}  // namespace wbc

@@ -1,0 +1,85 @@
+// firmware/gait — the walking pattern generator (paper §3, Fig. 3-7).
+//
+// Room: firmware core (tick path). Works only at the feet: gait scheduler,
+// per-leg state machine (Fig. 5), robo-centric foothold planner (eq. 19-25),
+// elliptic swing in the swing frame (eq. 26-29), haptic touch-down (§3.3, §4.3)
+// and CLIK to joint references (eq. 30-32). Its output is the joint-space
+// reference of the postural task (§4.1: the swing is sent to the postural task)
+// and which feet carry the robot.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "common/command.hpp"
+#include "common/types.hpp"
+#include "controller/params.hpp"
+#include "estimation/estimation.hpp"
+#include "gait/gait_scheduler.hpp"
+#include "gait/swing.hpp"
+#include "model/robot_model.hpp"
+
+namespace wbc {
+
+/// Per-leg state machine of Fig. 5.
+enum class LegState : std::uint8_t {
+  kStance = 0,     ///< foot on the ground, carrying load
+  kSwingUp = 1,    ///< first half of the swing: haptic detection disabled (§4.3)
+  kSwingDown = 2,  ///< second half: touch-down checked every tick
+  kReaching = 3,   ///< past T_sw without contact: keep reaching down (§3.3)
+};
+
+/// What the WPG needs each tick (all measured or commanded; no base position/velocity).
+struct WpgInput {
+  Scalar dt = 0.001;                   ///< control period [s]
+  Vec2 H_v_des = Vec2::Zero();         ///< desired base velocity in H (shaped) [m/s]
+  Scalar yaw_rate_des = 0;             ///< desired yaw rate (shaped) [rad/s]
+  Scalar height_des = 0.5;             ///< desired base height [m]
+  Gait gait = Gait::kStand;            ///< requested gait
+  Scalar terrain_roll = 0;             ///< terrain inclination for the swing frame [rad]
+  Scalar terrain_pitch = 0;            ///< [rad]
+  std::array<bool, kNFeet> contact{};  ///< haptic contact from eq. 18
+};
+
+struct WpgOutput {
+  VecJ q_des = VecJ::Zero();                   ///< postural reference q_a,d [rad]
+  VecJ qd_des = VecJ::Zero();                  ///< its rate [rad/s]
+  std::array<bool, kNFeet> stance{};           ///< contact task active, forces allowed
+  std::array<LegState, kNFeet> state{};        ///< leg state machine
+  std::array<Scalar, kNFeet> load_scale{};     ///< 0..1 scale of the F_z upper bound (§4.2)
+  std::array<Vec3, kNFeet> W_p_foot_des{};     ///< swing/stance foot reference in W [m]
+  std::array<Vec3, kNFeet> W_v_foot_des{};     ///< its velocity [m/s]
+  std::array<bool, kNFeet> blind_touchdown{};  ///< touch-down forced after max reach (flag)
+  GaitSchedulerOutput schedule{};
+};
+
+class WalkingPatternGenerator {
+ public:
+  /// `model` for forward kinematics at the reference posture (CLIK); `B_p_vf` the
+  /// virtual footholds x_f^0 (nominal foot positions, xy used, in H) [m].
+  void configure(const RobotModel& model, const ControllerParams& params);
+  /// Starts from the measured posture with all feet in stance.
+  void reset(const VecJ& q_measured);
+  /// One tick. `base` and `kin` come from estimation at the measured state.
+  void update(const WpgInput& in, const BaseState& base, const ModelKinematics& kin,
+              const VecJ& q_measured, WpgOutput& out);
+
+ private:
+  struct Leg {
+    LegState state = LegState::kStance;
+    Scalar t_swing = 0;               ///< time since lift-off [s]
+    Scalar t_stance = 10;             ///< time since touch-down [s]
+    Vec3 H_p_liftoff = Vec3::Zero();  ///< foot at lift-off, in H [m]
+  };
+
+  const RobotModel* model_ = nullptr;
+  const ControllerParams* params_ = nullptr;
+  GaitScheduler scheduler_{};
+  std::array<Leg, kNFeet> legs_{};
+  std::array<Vec2, kNFeet> H_p_vf_{};  ///< virtual footholds x_f^0
+  VecJ q_des_ = VecJ::Zero();
+  ModelInput ref_in_{};
+  ModelKinematics ref_kin_{};
+};
+
+}  // namespace wbc

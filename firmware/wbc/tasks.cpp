@@ -1,0 +1,117 @@
+#include "wbc/tasks.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <limits>
+
+#include "common/rotation.hpp"
+
+namespace wbc {
+
+void buildTasks(const WbcInput& in, const ControllerParams& p, WbcTasks& t) {
+  const ModelDynamics& d = *in.dyn;
+  const BaseState& base = *in.base;
+  constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
+
+  // ---- contact tasks, eq. 7: xdd_r = -Jdot v (zero foot acceleration, no feedback) ----
+  t.A_contact.setZero();
+  t.n_contact_rows = 0;
+  for (int i = 0; i < kNFeet; ++i) {
+    if (!in.stance[i]) continue;
+    t.A_contact.template block<3, kNv>(t.n_contact_rows, 0) = d.W_J_foot[i];
+    t.b_contact.template segment<3>(t.n_contact_rows) = -d.W_Jdv_foot[i];
+    t.n_contact_rows += 3;
+  }
+
+  // ---- trunk orientation task, eq. 8 with the error of footnote 8 ----
+  // J_bl = [0 I 0] is constant for v in W axes, so Jdot_bl v = 0.
+  t.e_orientation = quaternionError(base.W_q_B, in.W_q_B_des);
+  t.b_orientation = in.W_omegadot_des - p.kp_orientation.cwiseProduct(t.e_orientation) +
+                    p.kd_orientation.cwiseProduct(in.W_omega_des - base.W_omega_B);
+
+  // ---- postural task, eq. 9, gains scheduled on swing/stance (§5) ----
+  // The paper prints "- K_D (qd_d - qd)"; the damping must oppose the rate error, so +.
+  for (int i = 0; i < kNFeet; ++i) {
+    const LegGains& g = in.stance[i] ? p.stance_gains : p.swing_gains;
+    const Vec3 e = in.q_des.template segment<3>(3 * i) - in.q.template segment<3>(3 * i);
+    const Vec3 ed = in.qd_des.template segment<3>(3 * i) - in.qd.template segment<3>(3 * i);
+    Vec3 a = g.kp.cwiseProduct(e) + g.kd.cwiseProduct(ed);
+    if (p.posture_inertia_scaling) {
+      // App. A (A3): qdd_r = M_leg^-1 tau_r, so the gains act as joint stiffness/damping.
+      const Mat3 M_leg = d.M.template block<3, 3>(6 + 3 * i, 6 + 3 * i);
+      a = M_leg.llt().solve(a);
+    }
+    t.b_posture.template segment<3>(3 * i) = a;
+  }
+
+  // ---- C_fb, eq. 4: M_fb qdd - J_c,fb^T F = -h_fb ----
+  t.A_dyn.template block<6, kNv>(0, 0) = d.M.template block<6, kNv>(0, 0);
+  for (int i = 0; i < kNFeet; ++i)
+    t.A_dyn.template block<6, 3>(0, kNv + 3 * i) =
+        -d.W_J_foot[i].template block<3, 6>(0, 0).transpose();
+  t.b_dyn = -d.h.template head<6>();
+
+  // ---- C_fc, eq. 10: |F_t| <= (sqrt(2)/2) mu F_n, as a 4-sided pyramid ----
+  const Vec3 n = in.W_n_terrain.normalized();
+  Vec3 t1 = Vec3::UnitX() - n.x() * n;  // tangent closest to x of W
+  if (t1.norm() < Scalar(1e-6)) t1 = Vec3::UnitY() - n.y() * n;
+  t1.normalize();
+  const Vec3 t2 = n.cross(t1);
+  const Scalar mu_p = Scalar(0.7071067811865476) * in.friction_mu;
+  t.C_fric.setZero();
+  for (int i = 0; i < kNFeet; ++i) {
+    const int r = 4 * i, c = kNv + 3 * i;
+    t.C_fric.template block<1, 3>(r + 0, c) = (t1 - mu_p * n).transpose();
+    t.C_fric.template block<1, 3>(r + 1, c) = (-t1 - mu_p * n).transpose();
+    t.C_fric.template block<1, 3>(r + 2, c) = (t2 - mu_p * n).transpose();
+    t.C_fric.template block<1, 3>(r + 3, c) = (-t2 - mu_p * n).transpose();
+    // Rows of an unloaded foot (F fixed at 0) are dropped (+-inf): they would be
+    // 0 <= 0, degenerate and useless.
+    const bool loaded = in.stance[i] && in.load_scale[i] > 0;
+    for (int k = 0; k < 4; ++k) {
+      t.c_lo[r + k] = -kInf;
+      t.c_hi[r + k] = loaded ? Scalar(0) : kInf;
+    }
+  }
+
+  // ---- C_qdd (eq. 12) and C_Fc (eq. 11), with the loading ramp of §4.2 ----
+  t.lb.template head<6>().setConstant(-p.base_acc_max);
+  t.ub.template head<6>().setConstant(p.base_acc_max);
+  t.lb.template segment<kNj>(6).setConstant(-p.qdd_max);
+  t.ub.template segment<kNj>(6).setConstant(p.qdd_max);
+  for (int i = 0; i < kNFeet; ++i) {
+    const int c = kNv + 3 * i;
+    const Scalar s =
+        in.stance[i] ? std::fmax(Scalar(0), std::fmin(Scalar(1), in.load_scale[i])) : Scalar(0);
+    const Scalar fxy = s > 0 ? p.f_max_xy : Scalar(0);
+    t.lb[c + 0] = -fxy;
+    t.ub[c + 0] = fxy;
+    t.lb[c + 1] = -fxy;
+    t.ub[c + 1] = fxy;
+    t.lb[c + 2] = s * p.f_min_z;
+    t.ub[c + 2] = std::fmax(s * p.f_min_z, s * p.f_max_z);
+  }
+}
+
+VecJ inverseDynamicsTorques(const ModelDynamics& d, const VecX& x) {
+  VecJ tau =
+      d.M.template block<kNj, kNv>(6, 0) * x.template head<kNv>() + d.h.template segment<kNj>(6);
+  for (int i = 0; i < kNFeet; ++i)
+    tau -=
+        d.W_J_foot[i].template block<3, kNj>(0, 6).transpose() * x.template segment<3>(kNv + 3 * i);
+  return tau;
+}
+
+TaskResiduals taskResiduals(const WbcTasks& t, const VecX& x) {
+  TaskResiduals r;
+  const auto qdd = x.template head<kNv>();
+  if (t.n_contact_rows > 0) {
+    Eigen::Matrix<Scalar, 3 * kNFeet, 1> e = t.A_contact * qdd - t.b_contact;
+    r.contact = e.head(t.n_contact_rows).norm();
+  }
+  r.orientation = (qdd.template segment<3>(3) - t.b_orientation).norm();
+  r.posture = (qdd.template segment<kNj>(6) - t.b_posture).norm();
+  return r;
+}
+
+}  // namespace wbc

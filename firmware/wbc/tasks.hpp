@@ -1,0 +1,82 @@
+// firmware/wbc — tasks and constraints of the whole-body inverse-dynamics QP
+// (paper §2.1-2.3), built into fixed-size storage every tick.
+//
+// Room: firmware core (tick path). No heap, no exceptions.
+// Decision variables x = [qdd (18); F (12)]: generalized accelerations
+// (W_a_B [m/s^2], W_alpha_B [rad/s^2], joint qdd [rad/s^2]) and the ground
+// reaction forces on the feet LF, RF, LH, RH in W [N].
+#pragma once
+
+#include <array>
+
+#include "common/types.hpp"
+#include "controller/params.hpp"
+#include "estimation/estimation.hpp"
+#include "model/robot_model.hpp"
+
+namespace wbc {
+
+inline constexpr int kNx = kNv + 3 * kNFeet;  ///< QP variables (30)
+inline constexpr int kNeqDyn = 6;             ///< eq. 4 rows
+inline constexpr int kNfric = 4 * kNFeet;     ///< eq. 10 rows (4-sided pyramid per foot)
+
+using VecX = Eigen::Matrix<Scalar, kNx, 1>;
+using MatX = Eigen::Matrix<Scalar, kNx, kNx>;
+
+/// What the tasks need each tick; everything measured or referenced, no base position.
+struct WbcInput {
+  const ModelDynamics* dyn = nullptr;       ///< M, h, foot Jacobians, Jdot v at the measured state
+  const BaseState* base = nullptr;          ///< orientation, angular velocity
+  VecJ q = VecJ::Zero();                    ///< measured joint angles [rad]
+  VecJ qd = VecJ::Zero();                   ///< measured joint rates [rad/s]
+  VecJ q_des = VecJ::Zero();                ///< postural reference (WPG) [rad]
+  VecJ qd_des = VecJ::Zero();               ///< postural reference rate [rad/s]
+  Quat W_q_B_des = Quat::Identity();        ///< trunk orientation reference
+  Vec3 W_omega_des = Vec3::Zero();          ///< [rad/s]
+  Vec3 W_omegadot_des = Vec3::Zero();       ///< [rad/s^2]
+  std::array<bool, kNFeet> stance{};        ///< contact tasks and forces on these feet
+  std::array<Scalar, kNFeet> load_scale{};  ///< 0..1 scale of F_z bounds (§4.2)
+  Vec3 W_n_terrain = Vec3::UnitZ();         ///< terrain normal for the friction cones
+  Scalar friction_mu = 0.8;                 ///< [-]
+};
+
+/// The three tasks as least-squares rows ||A x - b||^2 (eq. 6-9) and the constraints
+/// (eq. 4, 10, 11, 12), kept apart so S1 (weighted sum) and S3 (cascade) share them.
+struct WbcTasks {
+  // Contact tasks, eq. 7: J_c,i qdd = -Jdot_c,i v for the stance feet (rows 3*k.. of the
+  // n_contact_rows used ones). Only the qdd block is non-zero.
+  Eigen::Matrix<Scalar, 3 * kNFeet, kNv> A_contact = decltype(A_contact)::Zero();
+  Eigen::Matrix<Scalar, 3 * kNFeet, 1> b_contact = decltype(b_contact)::Zero();
+  int n_contact_rows = 0;
+  // Trunk orientation task, eq. 8: J_bl = [0 I 0] selects W_alpha_B; b = xdd_r.
+  Vec3 b_orientation = Vec3::Zero();
+  Vec3 e_orientation = Vec3::Zero();  ///< quaternion error e_o (footnote 8) [rad]
+  // Postural task, eq. 9: qdd_a = qdd_r.
+  VecJ b_posture = VecJ::Zero();
+
+  // Constraints.
+  Eigen::Matrix<Scalar, kNeqDyn, kNx> A_dyn = decltype(A_dyn)::Zero();  ///< eq. 4
+  Eigen::Matrix<Scalar, kNeqDyn, 1> b_dyn = decltype(b_dyn)::Zero();
+  Eigen::Matrix<Scalar, kNfric, kNx> C_fric = decltype(C_fric)::Zero();  ///< eq. 10
+  Eigen::Matrix<Scalar, kNfric, 1> c_lo = decltype(c_lo)::Zero();
+  Eigen::Matrix<Scalar, kNfric, 1> c_hi = decltype(c_hi)::Zero();
+  VecX lb = VecX::Zero();  ///< eq. 11-12 (swing feet: forces fixed at 0)
+  VecX ub = VecX::Zero();
+};
+
+/// Fills `t` from the input (paper eq. 4, 7-12). `gains` selects the swing/stance
+/// postural gains per leg (§5); `M` leg blocks are used for the inertia scaling (App. A).
+void buildTasks(const WbcInput& in, const ControllerParams& p, WbcTasks& t);
+
+/// Torques from the actuated rows of eq. 3: tau = M_a qdd + h_a - J_c,a^T F [N m].
+VecJ inverseDynamicsTorques(const ModelDynamics& dyn, const VecX& x);
+
+/// Weighted residual norms of the tasks at x (for telemetry and tests).
+struct TaskResiduals {
+  Scalar contact = 0;      ///< ||A_c x - b_c|| [m/s^2]
+  Scalar orientation = 0;  ///< ||alpha - xdd_r|| [rad/s^2]
+  Scalar posture = 0;      ///< ||qdd_a - qdd_r|| [rad/s^2]
+};
+TaskResiduals taskResiduals(const WbcTasks& t, const VecX& x);
+
+}  // namespace wbc

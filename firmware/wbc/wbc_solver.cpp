@@ -1,0 +1,142 @@
+#include "wbc/wbc_solver.hpp"
+
+namespace wbc {
+
+namespace {
+
+using HessQ = Eigen::Matrix<Scalar, kNv, kNv>;
+
+/// Common constraint block of every level: eq. 4 (first rows), eq. 10, eq. 11-12.
+template <class Problem>
+void setConstraints(const WbcTasks& t, Problem& qp) {
+  qp.n_eq = kNeqDyn;
+  qp.A_eq.template topRows<kNeqDyn>() = t.A_dyn.template cast<qp::Real>();
+  qp.b_eq.template head<kNeqDyn>() = t.b_dyn.template cast<qp::Real>();
+  qp.n_ineq = kNfric;
+  qp.C.template topRows<kNfric>() = t.C_fric.template cast<qp::Real>();
+  qp.c_lo.template head<kNfric>() = t.c_lo.template cast<qp::Real>();
+  qp.c_hi.template head<kNfric>() = t.c_hi.template cast<qp::Real>();
+  qp.lb = t.lb.template cast<qp::Real>();
+  qp.ub = t.ub.template cast<qp::Real>();
+}
+
+/// Accumulates w * ||A qdd - b||^2 of the contact rows into (Hqq, fq) (halved form).
+void addContact(const WbcTasks& t, Scalar w, HessQ& Hqq, VecV& fq) {
+  for (int r = 0; r < t.n_contact_rows; r += 3) {
+    const Mat3V J = t.A_contact.template block<3, kNv>(r, 0);
+    Hqq.noalias() += w * J.transpose() * J;
+    fq.noalias() -= w * J.transpose() * t.b_contact.template segment<3>(r);
+  }
+}
+
+void addOrientation(const WbcTasks& t, Scalar w, HessQ& Hqq, VecV& fq) {
+  for (int k = 0; k < 3; ++k) Hqq(3 + k, 3 + k) += w;
+  fq.template segment<3>(3) -= w * t.b_orientation;
+}
+
+void addPosture(const WbcTasks& t, Scalar w, HessQ& Hqq, VecV& fq) {
+  for (int k = 0; k < kNj; ++k) Hqq(6 + k, 6 + k) += w;
+  fq.template segment<kNj>(6) -= w * t.b_posture;
+}
+
+/// H = blkdiag(Hqq + lambda I, lambda I) (forces carry only the regulariser), f = [fq; 0].
+template <class Problem>
+void setCost(const HessQ& Hqq, const VecV& fq, Scalar lambda, Problem& qp) {
+  qp.H.setZero();
+  qp.H.template topLeftCorner<kNv, kNv>() = Hqq.template cast<qp::Real>();
+  for (int k = 0; k < kNx; ++k) qp.H(k, k) += lambda;
+  qp.f.setZero();
+  qp.f.template head<kNv>() = fq.template cast<qp::Real>();
+}
+
+}  // namespace
+
+void WbcStack::reset() {
+  s1_ws_ = qp::S1Workspace{};
+  for (auto& w : s3_ws_) w = qp::S3Workspace{};
+}
+
+void WbcStack::solveS1(const WbcTasks& t, const ControllerParams& p, VecX& x, WbcSolveInfo& info) {
+  HessQ Hqq = HessQ::Zero();
+  VecV fq = VecV::Zero();
+  addContact(t, p.w_contact, Hqq, fq);          // eq. 7, weight w_c
+  addOrientation(t, p.w_orientation, Hqq, fq);  // eq. 8, weight w_bl
+  addPosture(t, p.w_posture, Hqq, fq);          // eq. 9
+  setCost(Hqq, fq, p.regularization, s1_);      // + lambda ||x||^2 (eq. 13)
+  setConstraints(t, s1_);
+  const qp::Status st = qp::solve(s1_, settings_, s1_ws_, s1_res_);
+  info.levels = 1;
+  info.qp_status[0] = st;
+  info.iterations[0] = s1_res_.iterations;
+  info.eq_dropped[0] = s1_res_.n_eq_dropped;
+  info.primal_residual = Scalar(s1_res_.primal_residual);
+  info.objective = Scalar(s1_res_.objective);
+  if (st == qp::Status::kOptimal) {
+    x = s1_res_.x.template cast<Scalar>();
+    info.status = WbcStatus::kOk;
+  } else {
+    info.status = WbcStatus::kFailed;
+  }
+}
+
+void WbcStack::solveS3(const WbcTasks& t, const ControllerParams& p, VecX& x, WbcSolveInfo& info) {
+  info.levels = 0;
+  info.primal_residual = 0;
+  info.status = WbcStatus::kFailed;
+  qp::S3Problem& qp = s3_;
+  setConstraints(t, qp);
+  int n_eq = kNeqDyn;
+  bool have = false;
+  Eigen::Matrix<qp::Real, kNx, 1> x_prev = Eigen::Matrix<qp::Real, kNx, 1>::Zero();
+
+  for (int level = 0; level < 3; ++level) {
+    HessQ Hqq = HessQ::Zero();
+    VecV fq = VecV::Zero();
+    if (level == 0) addContact(t, Scalar(1), Hqq, fq);
+    if (level == 1) addOrientation(t, Scalar(1), Hqq, fq);
+    if (level == 2) addPosture(t, Scalar(1), Hqq, fq);
+    if (level == 0 && t.n_contact_rows == 0) {
+      // No stance foot: the contact level is empty, only the regulariser is left.
+    }
+    setCost(Hqq, fq, p.regularization, qp);
+    qp.n_eq = n_eq;
+    const qp::Status st = qp::solve(qp, settings_, s3_ws_[level], s3_res_[level]);
+    const auto& res = s3_res_[level];
+    info.levels = level + 1;
+    info.qp_status[level] = st;
+    info.iterations[level] = res.iterations;
+    info.eq_dropped[level] = res.n_eq_dropped;
+    if (st != qp::Status::kOptimal) {
+      // A failed lower level falls back to the solution of the level above (flagged).
+      if (have) {
+        x = x_prev.template cast<Scalar>();
+        info.status = WbcStatus::kFallback;
+      }
+      return;
+    }
+    x_prev = res.x;
+    have = true;
+    info.primal_residual = std::fmax(info.primal_residual, Scalar(res.primal_residual));
+    info.objective = Scalar(res.objective);
+    // eq. 13: the next levels keep this level's optimum, A_k x = A_k x_k*.
+    if (level == 0) {
+      for (int r = 0; r < t.n_contact_rows; ++r) {
+        qp.A_eq.row(n_eq).setZero();
+        qp.A_eq.row(n_eq).template head<kNv>() = t.A_contact.row(r).template cast<qp::Real>();
+        qp.b_eq[n_eq] = qp.A_eq.row(n_eq).dot(res.x);
+        ++n_eq;
+      }
+    } else if (level == 1) {
+      for (int k = 0; k < 3; ++k) {
+        qp.A_eq.row(n_eq).setZero();
+        qp.A_eq(n_eq, 3 + k) = 1;
+        qp.b_eq[n_eq] = res.x[3 + k];
+        ++n_eq;
+      }
+    }
+  }
+  x = x_prev.template cast<Scalar>();
+  info.status = WbcStatus::kOk;
+}
+
+}  // namespace wbc

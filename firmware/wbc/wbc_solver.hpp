@@ -1,0 +1,59 @@
+// firmware/wbc — stacks S1 (eq. 15: one weighted QP) and S3 (eq. 14: a cascade
+// of QPs, eq. 13) over the tasks of tasks.hpp, solved with the project's own
+// active-set solver (firmware/qp).
+//
+// Room: firmware core (tick path). The solver problems and workspaces are plain
+// members (fixed-size, caller-owned in DAQP style); each level keeps its own
+// workspace so the previous tick's active set warm-starts every solve.
+#pragma once
+
+#include <cstdint>
+
+#include "controller/params.hpp"
+#include "qp/qp_shapes.hpp"
+#include "wbc/tasks.hpp"
+
+namespace wbc {
+
+/// Outcome of one stack solve.
+enum class WbcStatus : std::uint8_t {
+  kOk = 0,        ///< every level optimal
+  kFallback = 1,  ///< S3: a lower level failed; the solution of the level above is used (flagged)
+  kFailed = 2,    ///< no usable solution (S1 failed, or S3's first level failed)
+};
+
+struct WbcSolveInfo {
+  WbcStatus status = WbcStatus::kFailed;
+  qp::Status qp_status[3] = {qp::Status::kInvalidInput, qp::Status::kInvalidInput,
+                             qp::Status::kInvalidInput};  ///< per level (S1: level 0)
+  int iterations[3] = {0, 0, 0};                          ///< per level
+  int levels = 0;                                         ///< QPs solved this tick
+  int eq_dropped[3] = {0, 0, 0};  ///< dependent priority rows removed per level (S3)
+  Scalar primal_residual = 0;     ///< worst relative constraint violation over levels
+  Scalar objective = 0;           ///< of the last level solved
+};
+
+class WbcStack {
+ public:
+  /// Forget the warm starts (after a mode change).
+  void reset();
+  /// Stack S1 (eq. 15): min sum_k w_k ||A_k x - b_k||^2 + lambda ||x||^2 s.t. eq. 4, 10-12.
+  void solveS1(const WbcTasks& t, const ControllerParams& p, VecX& x, WbcSolveInfo& info);
+  /// Stack S3 (eq. 13-14): contact, then orientation, then posture as strict levels. Each
+  /// level keeps the optima of the levels above as equalities A_j x = A_j x_j*; rows that
+  /// are linearly dependent on the ones already there (two feet on one rigid trunk, the
+  /// orientation rows against the contact rows) are detected and dropped by the solver's
+  /// dependency test on the active equality set, never by guessing their rank here.
+  void solveS3(const WbcTasks& t, const ControllerParams& p, VecX& x, WbcSolveInfo& info);
+
+ private:
+  qp::Settings settings_{};
+  qp::S1Problem s1_{};
+  qp::S1Workspace s1_ws_{};
+  qp::S1Result s1_res_{};
+  qp::S3Problem s3_{};
+  qp::S3Workspace s3_ws_[3]{};
+  qp::S3Result s3_res_[3]{};
+};
+
+}  // namespace wbc

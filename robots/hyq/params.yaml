@@ -1,0 +1,57 @@
+# HyQ-class controller parameters. Defaults are the paper's (Raiola et al. 2020):
+# Table 2 and §5. Units: SI, angles in rad. Every key is required.
+robot: hyq
+posture:
+  # Nominal posture (paper Fig. 2; DESIGN.md "Facts the paper's text lacks"),
+  # in this project's joint convention (robots/README.md): LF, RF, LH, RH x HAA, HFE, KFE.
+  q_nominal: [0.1, 0.75, -1.5,  -0.1, 0.75, -1.5,  0.1, -0.75, 1.5,  -0.1, -0.75, 1.5]
+  nominal_height: 0.50      # base above the foot centres at q_nominal [m] (eq. 17)
+wbc:
+  stack: S1                 # S1 (eq. 15) or S3 (eq. 14)
+  w_contact: 1.0e6          # eq. 7 weight; levels differ by >= 1e3 (§2.3)
+  w_orientation: 1.0e3      # eq. 8 weight
+  w_posture: 1.0            # eq. 9 weight
+  regularization: 1.0e-6    # Table 2 Hessian regularisation
+  kp_orientation: [1000, 1000, 1000]   # §5 [1/s^2]
+  kd_orientation: [100, 100, 100]      # §5 [1/s]
+  posture_swing:  {kp: [300, 300, 300], kd: [8, 12, 5]}     # §5
+  posture_stance: {kp: [500, 500, 500], kd: [20, 20, 20]}   # §5
+  posture_inertia_scaling: false       # App. A / §4.1 option
+  friction_mu: 0.8          # §5
+  f_max_xy: 1000            # Table 2 [N]
+  f_min_z: 20               # Table 2 [N]
+  f_max_z: 1000             # Table 2 [N]
+  qdd_max: 500              # Table 2 [rad/s^2]
+  base_acc_max: 500         # same bound on the base [m/s^2, rad/s^2]
+  load_ramp_time: 0.05      # smooth (un)loading of F_z bounds (§4.2, §6) [s]
+gait:
+  trot:  {swing_frequency: 2.0, duty_factor: 0.5,  liftoff_phase: [0.0, 0.5, 0.5, 0.0],   step_height: 0.1}
+  crawl: {swing_frequency: 2.0, duty_factor: 0.75, liftoff_phase: [0.25, 0.75, 0.0, 0.5], step_height: 0.1}
+  clik_gain: 10             # Table 2 P [1/s]
+  contact_threshold: 50     # §4.3 [N]
+  max_reach_depth: 0.12     # reaching below lift-off height (§3.3) [m]
+  max_step_length: 0.3      # leg workspace bound on L_s [m]
+limits:
+  vx_max: 0.6
+  vy_max: 0.3
+  wz_max: 0.6
+  lin_acc_max: 0.5
+  yaw_acc_max: 1.0
+  roll_max: 0.2
+  pitch_max: 0.2
+  yaw_offset_max: 0.3
+  angle_rate_max: 0.3
+  height_min: 0.40
+  height_max: 0.56
+  height_rate_max: 0.1
+safety:
+  stand_up_time: 1.5
+  stand_down_time: 1.5
+  stand_kp: [300, 300, 300]
+  stand_kd: [15, 15, 15]
+  damping_kd: 10
+  tilt_limit: 0.6
+  command_timeout: 0.5
+  sensor_timeout: 0.005
+  max_qp_failures: 2
+  joint_limit_margin: 0.05
