@@ -1,0 +1,20 @@
+// firmware/qp — the QP shapes of the controller's stacks (paper eq. 13-15).
+#pragma once
+
+#include "qp/qp_solver.hpp"
+
+namespace wbc::qp {
+
+inline constexpr int kS1Vars = 30;           ///< 18 joint accelerations + 12 contact forces
+inline constexpr int kS1MaxEq = 6;           ///< floating-base dynamics rows (eq. 4)
+inline constexpr int kS1MaxIneq = 16;        ///< 4 friction-pyramid rows per foot (eq. 10)
+inline constexpr int kS3MaxEq = 6 + 12 + 3;  ///< eq. 4 + contact (12) + orientation (3) priorities
+
+using S1Problem = Problem<kS1Vars, kS1MaxEq, kS1MaxIneq>;
+using S1Workspace = Workspace<kS1Vars, kS1MaxEq, kS1MaxIneq>;
+using S1Result = Result<kS1Vars, kS1MaxEq, kS1MaxIneq>;
+using S3Problem = Problem<kS1Vars, kS3MaxEq, kS1MaxIneq>;
+using S3Workspace = Workspace<kS1Vars, kS3MaxEq, kS1MaxIneq>;
+using S3Result = Result<kS1Vars, kS3MaxEq, kS1MaxIneq>;
+
+}  // namespace wbc::qp

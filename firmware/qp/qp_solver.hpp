@@ -1,0 +1,1033 @@
+// firmware/qp — fixed-size dense active-set QP solver (issue 3).
+//
+// Room: firmware core (reached by the 1 kHz tick). Eigen fixed-size storage + std only;
+// no heap, no exceptions, no RTTI, no Eigen::Dynamic storage. Everything is sized by
+// template parameters; the caller owns every struct (DAQP api.h style:
+// problem / settings / workspace / result).
+//
+// Problem (paper eq. 13 / 15, one level of the iHQP cascade):
+//
+//   min  1/2 x^T H x + f^T x
+//   s.t. A_eq x = b_eq                 (n_eq <= MaxEq rows; may be dependent: S3 cascade)
+//        c_lo <= C x <= c_hi           (n_ineq <= MaxIneq two-sided rows, +-inf allowed)
+//        lb <= x <= ub                 (simple bounds; lb == ub fixes a variable)
+//
+// For stack S1 on HyQ: x = (qdd [18], F_c [12]), A_eq = first six rows of eq. 3 (eq. 4),
+// C = friction pyramids (eq. 10, 4 rows per stance foot), bounds = eq. 11 / 12 (Table 2);
+// swing-foot forces are fixed at 0 with lb = ub = 0.
+//
+// ALGORITHM — Goldfarb–Idnani (GI) dual active-set method, with the problem's structure
+// exploited. Why GI:
+//  * H is strictly convex by construction (lambda = 1e-6 regulariser, eq. 13), so the
+//    unconstrained minimiser is a dual-feasible start and no phase-1 is needed; the
+//    dual method is finite and reports infeasibility exactly when a violated constraint
+//    is linearly dependent on the active ones with no droppable inequality (GI 1983,
+//    Step 2(c)), so an infeasible QP terminates in at most |active| + 1 steps.
+//  * It works on the factorisation J = L^-T Q, R (L L^T = H, L^-1 N_A = Q [R; 0]) updated
+//    by Givens rotations (Powell 1985 numerically stable variant, the one in quadprog /
+//    eiquadprog), i.e. orthogonal updates only; the ill-conditioning of H (cond ~ 1e12
+//    from the 1e-6 force regulariser) enters once, through L, and is not squared as in
+//    the Schur complement A H^-1 A^T of range-space dual methods (DAQP forms M = A R^-1
+//    for *all* rows each time H changes — 80 % of its time on this problem, issue 3).
+//  * Cost per step is O(n^2) with n = 30 and typically 6 eq + <= 10 active rows at S1.
+// Structure exploited:
+//  * Fixed variables (lb == ub, e.g. swing-foot forces) are eliminated before
+//    factorising: trot S1 has 24 free variables, not 30. Rows left with no free
+//    variables are checked once and dropped.
+//  * The trailing diagonal block of H (the force block carries only lambda * I) is
+//    detected; Cholesky and L^-T are dense only on the leading block.
+//  * Simple bounds are bounds: J^T e_k is a row of J (O(n) instead of O(n^2)).
+//  * Two-sided rows are one constraint with a side; at most one side is active.
+//  * The factorisation L^-T of the reduced H is kept in the workspace and reused when the
+//    caller says H is unchanged (Settings::reuse_factorization) and the fixed set is the same.
+//  * Warm start (default on): the previous active set is tried first as the order in
+//    which violated constraints enter. This keeps GI's invariants (every step is a
+//    regular GI step), so a wrong guess costs iterations, never correctness.
+//  * Dependent equality rows (S3 cascade, eq. 13 / 14): an equality whose normal is in
+//    the span of the active ones (||J2^T n|| <= dependency_tol ||J^T n||) is dropped if
+//    it is satisfied to tolerance, else the problem is reported kInfeasible.
+// Never silently wrong: after the active set is found, the KKT system of that set is
+// iteratively refined with the same factors (two steps, O(n^2) each), inactive rows are
+// re-checked (the loop resumes if one is violated), and residuals are recomputed from
+// the returned (x, y) on the ORIGINAL problem. kOptimal only if
+//   primal residual <= primal_tol (relative to each row's scale),
+//   dual residual (stationarity + multiplier signs) <= dual_tol,
+//   complementarity <= dual_tol;
+// otherwise kNumericalFailure.
+//
+// References:
+//  D. Goldfarb, A. Idnani, "A numerically stable dual method for solving strictly convex
+//    quadratic programs", Math. Programming 27 (1983) 1–33.
+//  M.J.D. Powell, "On the quadratic programming algorithm of Goldfarb and Idnani",
+//    Math. Programming Study 25 (1985) 46–61.
+//  B.A. Turlach, A. Weingessel, quadprog (R / Fortran qpgen2); L. Di Gaspero, QuadProg++;
+//    eiquadprog (Eigen port) — structure of the add/delete Givens updates.
+//  D. Arnström, A. Bemporad, D. Axehill, "A dual active-set solver for embedded quadratic
+//    programming using recursive LDL^T updates", IEEE TAC 67(8) 2022 (DAQP) — API style.
+//
+// Multiplier convention (as OSQP / DAQP): H x + f + A_eq^T y_eq + C^T y_ineq + y_bound = 0,
+// y > 0 where the upper side is active, y < 0 where the lower side is active, y = 0 if
+// inactive; y_bound of a fixed variable may have either sign.
+//
+// Arithmetic is always double: cond(H) ~ 1e12 cannot be handled in float, so the solver
+// does not follow wbc::Scalar (a float build converts at the call site).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace wbc::qp {
+
+using Real = double;
+inline constexpr Real kInf = std::numeric_limits<Real>::infinity();
+
+/// Outcome of solve(). Only kOptimal carries a solution that passed the final KKT check.
+enum class Status : std::uint8_t {
+  kOptimal = 0,       ///< KKT residuals within tolerance (checked on the original problem)
+  kIterationLimit,    ///< Settings::max_iterations reached; x is the last iterate
+  kInfeasible,        ///< constraints inconsistent (incl. inconsistent equalities)
+  kInvalidInput,      ///< NaN/inf in data, lb > ub, c_lo > c_hi, row count out of range,
+                      ///< H not symmetric or not positive definite on the free variables
+  kNumericalFailure,  ///< active set found but the refined solution misses the tolerance
+};
+
+/// Human-readable status name (string literal, no allocation).
+constexpr const char* statusName(Status s) {
+  switch (s) {
+    case Status::kOptimal:
+      return "optimal";
+    case Status::kIterationLimit:
+      return "iteration_limit";
+    case Status::kInfeasible:
+      return "infeasible";
+    case Status::kInvalidInput:
+      return "invalid_input";
+    case Status::kNumericalFailure:
+      return "numerical_failure";
+  }
+  return "unknown";
+}
+
+/// Solver settings. Defaults are the controller's.
+struct Settings {
+  int max_iterations = 200;          ///< GI add/drop steps, always enforced (bounded worst case)
+  bool warm_start = true;            ///< try the previous active set first
+  bool reuse_factorization = false;  ///< caller promises H unchanged since the last solve()
+  Real primal_tol = 1e-9;            ///< violation relative to max(1, |bound|, sum_j |a_j x_j|)
+  Real dual_tol = 1e-9;              ///< stationarity / sign / complementarity, relative
+  Real dependency_tol = 1e-10;       ///< ||J2^T n|| <= tol * ||J^T n||: n is dependent
+  int refinement_steps = 2;          ///< KKT iterative refinement steps on the final active set
+};
+
+/// Problem data, caller-owned. Only the first n_eq / n_ineq rows are read.
+template <int N, int MaxEq, int MaxIneq>
+struct Problem {
+  static_assert(N > 0 && MaxEq >= 0 && MaxIneq >= 0, "sizes must be non-negative");
+  using VecN = Eigen::Matrix<Real, N, 1>;
+  Eigen::Matrix<Real, N, N> H =
+      Eigen::Matrix<Real, N, N>::Identity();  ///< symmetric PD on free vars
+  VecN f = VecN::Zero();
+  int n_eq = 0;
+  Eigen::Matrix<Real, MaxEq, N> A_eq = Eigen::Matrix<Real, MaxEq, N>::Zero();
+  Eigen::Matrix<Real, MaxEq, 1> b_eq = Eigen::Matrix<Real, MaxEq, 1>::Zero();
+  int n_ineq = 0;
+  Eigen::Matrix<Real, MaxIneq, N> C = Eigen::Matrix<Real, MaxIneq, N>::Zero();
+  Eigen::Matrix<Real, MaxIneq, 1> c_lo = Eigen::Matrix<Real, MaxIneq, 1>::Constant(-kInf);
+  Eigen::Matrix<Real, MaxIneq, 1> c_hi = Eigen::Matrix<Real, MaxIneq, 1>::Constant(kInf);
+  VecN lb = VecN::Constant(-kInf);
+  VecN ub = VecN::Constant(kInf);
+};
+
+/// Solution and diagnostics.
+template <int N, int MaxEq, int MaxIneq>
+struct Result {
+  Status status = Status::kInvalidInput;
+  int iterations = 0;  ///< GI steps (constraint additions + drops)
+  Real objective = 0;  ///< 1/2 x^T H x + f^T x at the returned x
+  Eigen::Matrix<Real, N, 1> x = Eigen::Matrix<Real, N, 1>::Zero();
+  Eigen::Matrix<Real, MaxEq, 1> y_eq = Eigen::Matrix<Real, MaxEq, 1>::Zero();
+  Eigen::Matrix<Real, MaxIneq, 1> y_ineq = Eigen::Matrix<Real, MaxIneq, 1>::Zero();
+  Eigen::Matrix<Real, N, 1> y_bound = Eigen::Matrix<Real, N, 1>::Zero();
+  Real primal_residual = 0;  ///< max relative constraint violation
+  Real dual_residual = 0;    ///< max(relative stationarity, relative multiplier-sign error)
+  Real complementarity = 0;  ///< max relative |y_i * slack_i|
+  int n_active = 0;          ///< active inequality rows + bounds (excl. fixed variables)
+  int n_eq_dropped = 0;      ///< dependent (redundant) equality rows dropped
+  int n_free = 0;            ///< variables after eliminating fixed ones
+  const char* message = "";  ///< static string: reason for a non-optimal status
+};
+
+/// Constraint identifiers used in the workspace active-set arrays (reduced numbering).
+namespace detail {
+enum : std::int8_t { kInactive = 0, kLower = 1, kUpper = -1, kRedundant = 2 };
+}
+
+/// Caller-owned solver memory. Keep one per problem stream (warm start and factorisation
+/// reuse live here). Large: declare it static or as a member, not on a small stack.
+template <int N, int MaxEq, int MaxIneq>
+struct Workspace {
+  static constexpr int kMaxCons = MaxEq + MaxIneq + N;
+  using MatN = Eigen::Matrix<Real, N, N>;
+  using VecN = Eigen::Matrix<Real, N, 1>;
+  // Reduced problem (free variables only, in their original order).
+  int nf = 0;
+  std::array<int, N> free_index{};     ///< reduced -> original variable index
+  std::array<int, N> reduced_index{};  ///< original -> reduced index, -1 if fixed
+  std::array<std::uint8_t, N> fixed{};
+  MatN Hr = MatN::Zero();
+  VecN fr = VecN::Zero();
+  Eigen::Matrix<Real, MaxEq, N> Ar = Eigen::Matrix<Real, MaxEq, N>::Zero();
+  Eigen::Matrix<Real, MaxEq, 1> br = Eigen::Matrix<Real, MaxEq, 1>::Zero();
+  Eigen::Matrix<Real, MaxIneq, N> Cr = Eigen::Matrix<Real, MaxIneq, N>::Zero();
+  Eigen::Matrix<Real, MaxIneq, 1> clo = Eigen::Matrix<Real, MaxIneq, 1>::Zero();
+  Eigen::Matrix<Real, MaxIneq, 1> chi = Eigen::Matrix<Real, MaxIneq, 1>::Zero();
+  Eigen::Matrix<Real, MaxIneq, 1> c_norm = Eigen::Matrix<Real, MaxIneq, 1>::Zero();
+  Eigen::Matrix<Real, MaxEq, 1> a_norm = Eigen::Matrix<Real, MaxEq, 1>::Zero();
+  // Factorisation: J0 = L^-T of the reduced H (kept for reuse), J = J0 Q, R.
+  MatN J0 = MatN::Zero();
+  MatN J = MatN::Zero();
+  MatN R = MatN::Zero();
+  int n_dense = 0;  ///< leading dense block of Hr; the rest is diagonal
+  bool factor_valid = false;
+  std::array<std::uint8_t, N> factor_fixed{};  ///< fixed mask the factorisation was made for
+  // Iterate.
+  VecN x = VecN::Zero();
+  VecN d = VecN::Zero();
+  VecN z = VecN::Zero();
+  VecN r = VecN::Zero();
+  VecN u = VecN::Zero();  ///< GI multipliers of the active set (>= 0 for inequalities)
+  VecN t0 = VecN::Zero();
+  VecN t1 = VecN::Zero();
+  int q = 0;     ///< active-set size
+  int q_eq = 0;  ///< leading active entries that are equalities
+  std::array<int, N> act_id{};
+  std::array<std::int8_t, N> act_side{};
+  std::array<std::int8_t, kMaxCons> state{};  ///< per constraint id: detail::kInactive, ...
+  // Warm start: previous active inequalities in ORIGINAL numbering
+  // (id < MaxIneq: row of C; id >= MaxIneq: bound of variable id - MaxIneq).
+  int prev_count = 0;
+  std::array<int, MaxIneq + N> prev_id{};
+  std::array<std::int8_t, MaxIneq + N> prev_side{};
+};
+
+namespace detail {
+
+inline bool finite(Real v) { return std::isfinite(v); }
+inline Real absr(Real v) { return std::fabs(v); }
+inline Real maxr(Real a, Real b) { return a > b ? a : b; }
+
+/// Residuals of (x, y) on the original problem. Shared by solve() and the host tool.
+template <int N, int MaxEq, int MaxIneq>
+void residualsImpl(const Problem<N, MaxEq, MaxIneq>& p, Result<N, MaxEq, MaxIneq>& res) {
+  const auto& x = res.x;
+  Real primal = 0, comp = 0, sign_err = 0;
+  Eigen::Matrix<Real, N, 1> g = p.H * x + p.f;  // gradient, then stationarity residual
+  Real g_scale =
+      maxr(1.0, maxr(g.template lpNorm<Eigen::Infinity>(), p.f.template lpNorm<Eigen::Infinity>()));
+  // Per-variable scale of H x (|H||x|) so the 1e-6 force block is judged on its own scale.
+  Real hx_scale = 0;
+  for (int i = 0; i < N; ++i) {
+    Real s = 0;
+    for (int j = 0; j < N; ++j) s += absr(p.H(i, j) * x(j));
+    hx_scale = maxr(hx_scale, s);
+  }
+  g_scale = maxr(g_scale, hx_scale);
+  Real y_scale = 1;
+  for (int i = 0; i < p.n_eq; ++i) {
+    Real ax = 0, s = absr(p.b_eq(i));
+    for (int j = 0; j < N; ++j) {
+      ax += p.A_eq(i, j) * x(j);
+      s += absr(p.A_eq(i, j) * x(j));
+    }
+    primal = maxr(primal, absr(ax - p.b_eq(i)) / maxr(1.0, s));
+    for (int j = 0; j < N; ++j) {
+      g(j) += p.A_eq(i, j) * res.y_eq(i);
+      y_scale = maxr(y_scale, absr(p.A_eq(i, j) * res.y_eq(i)));
+    }
+  }
+  for (int i = 0; i < p.n_ineq; ++i) {
+    Real ax = 0, s = 0;
+    for (int j = 0; j < N; ++j) {
+      ax += p.C(i, j) * x(j);
+      s += absr(p.C(i, j) * x(j));
+    }
+    const Real lo = p.c_lo(i), hi = p.c_hi(i), y = res.y_ineq(i);
+    Real sc = s;
+    if (finite(lo)) sc = maxr(sc, absr(lo));
+    if (finite(hi)) sc = maxr(sc, absr(hi));
+    sc = maxr(1.0, sc);
+    if (finite(lo)) primal = maxr(primal, (lo - ax) / sc);
+    if (finite(hi)) primal = maxr(primal, (ax - hi) / sc);
+    // y > 0 needs a finite upper side, y < 0 a finite lower side.
+    if (y > 0) {
+      if (!finite(hi))
+        sign_err = maxr(sign_err, y);
+      else
+        comp = maxr(comp, y * absr(hi - ax) / (maxr(1.0, y) * sc));
+    } else if (y < 0) {
+      if (!finite(lo))
+        sign_err = maxr(sign_err, -y);
+      else
+        comp = maxr(comp, -y * absr(ax - lo) / (maxr(1.0, -y) * sc));
+    }
+    for (int j = 0; j < N; ++j) {
+      g(j) += p.C(i, j) * y;
+      y_scale = maxr(y_scale, absr(p.C(i, j) * y));
+    }
+  }
+  for (int j = 0; j < N; ++j) {
+    const Real lo = p.lb(j), hi = p.ub(j), y = res.y_bound(j), xj = x(j);
+    Real sc = absr(xj);
+    if (finite(lo)) sc = maxr(sc, absr(lo));
+    if (finite(hi)) sc = maxr(sc, absr(hi));
+    sc = maxr(1.0, sc);
+    if (finite(lo)) primal = maxr(primal, (lo - xj) / sc);
+    if (finite(hi)) primal = maxr(primal, (xj - hi) / sc);
+    const bool fixed = lo == hi;
+    if (!fixed) {
+      if (y > 0) {
+        if (!finite(hi))
+          sign_err = maxr(sign_err, y);
+        else
+          comp = maxr(comp, y * absr(hi - xj) / (maxr(1.0, y) * sc));
+      } else if (y < 0) {
+        if (!finite(lo))
+          sign_err = maxr(sign_err, -y);
+        else
+          comp = maxr(comp, -y * absr(xj - lo) / (maxr(1.0, -y) * sc));
+      }
+    }
+    g(j) += y;
+    y_scale = maxr(y_scale, absr(y));
+  }
+  const Real stat_scale = maxr(g_scale, y_scale);
+  res.primal_residual = primal > 0 ? primal : 0;
+  res.dual_residual = maxr(g.template lpNorm<Eigen::Infinity>(), sign_err) / stat_scale;
+  res.complementarity = comp;
+  res.objective = 0.5 * x.dot(p.H * x) + p.f.dot(x);
+}
+
+}  // namespace detail
+
+/// Public residual computation (e.g. to re-check a result after copying it around).
+template <int N, int MaxEq, int MaxIneq>
+void computeResiduals(const Problem<N, MaxEq, MaxIneq>& p, Result<N, MaxEq, MaxIneq>& res) {
+  detail::residualsImpl(p, res);
+}
+
+/// Forget the warm-start active set and the cached factorisation.
+template <int N, int MaxEq, int MaxIneq>
+void resetWorkspace(Workspace<N, MaxEq, MaxIneq>& w) {
+  w.prev_count = 0;
+  w.factor_valid = false;
+}
+
+namespace detail {
+
+template <int N, int MaxEq, int MaxIneq>
+class Engine {
+ public:
+  using P = Problem<N, MaxEq, MaxIneq>;
+  using W = Workspace<N, MaxEq, MaxIneq>;
+  using Res = Result<N, MaxEq, MaxIneq>;
+
+  Engine(const P& p, const Settings& s, W& w, Res& res) : p_(p), s_(s), w_(w), res_(res) {}
+
+  void run() {
+    res_.iterations = 0;
+    res_.n_eq_dropped = 0;
+    res_.message = "";
+    res_.y_eq.setZero();
+    res_.y_ineq.setZero();
+    res_.y_bound.setZero();
+    if (!validate()) {
+      finishInvalid();
+      return;
+    }
+    reduce();
+    if (!factorize()) {
+      res_.status = Status::kInvalidInput;
+      res_.message = "H is not positive definite on the free variables";
+      finishInvalid();
+      return;
+    }
+    Status st = iterate();
+    finish(st);
+  }
+
+ private:
+  const P& p_;
+  const Settings& s_;
+  W& w_;
+  Res& res_;
+  int ne_ = 0, ni_ = 0, nf_ = 0;
+
+  int idIneq(int i) const { return ne_ + i; }
+  int idBound(int k) const { return ne_ + ni_ + k; }
+
+  // ---------------------------------------------------------------- validation
+  bool fail(const char* msg) {
+    res_.status = Status::kInvalidInput;
+    res_.message = msg;
+    return false;
+  }
+
+  bool validate() {
+    ne_ = p_.n_eq;
+    ni_ = p_.n_ineq;
+    if (ne_ < 0 || ne_ > MaxEq) return fail("n_eq out of range");
+    if (ni_ < 0 || ni_ > MaxIneq) return fail("n_ineq out of range");
+    Real hmax = 0;
+    for (int j = 0; j < N; ++j)
+      for (int i = 0; i < N; ++i) {
+        if (!finite(p_.H(i, j))) return fail("H has NaN/inf");
+        hmax = maxr(hmax, absr(p_.H(i, j)));
+      }
+    for (int j = 0; j < N; ++j)
+      for (int i = j + 1; i < N; ++i)
+        if (absr(p_.H(i, j) - p_.H(j, i)) > 1e-12 * hmax) return fail("H is not symmetric");
+    for (int j = 0; j < N; ++j) {
+      if (!finite(p_.f(j))) return fail("f has NaN/inf");
+      const Real lo = p_.lb(j), hi = p_.ub(j);
+      if (std::isnan(lo) || std::isnan(hi)) return fail("bound is NaN");
+      if (lo > hi) return fail("lb > ub");
+      if (lo == kInf || hi == -kInf) return fail("bound lb = +inf or ub = -inf");
+    }
+    for (int i = 0; i < ne_; ++i) {
+      if (!finite(p_.b_eq(i))) return fail("b_eq has NaN/inf");
+      for (int j = 0; j < N; ++j)
+        if (!finite(p_.A_eq(i, j))) return fail("A_eq has NaN/inf");
+    }
+    for (int i = 0; i < ni_; ++i) {
+      const Real lo = p_.c_lo(i), hi = p_.c_hi(i);
+      if (std::isnan(lo) || std::isnan(hi)) return fail("c_lo/c_hi is NaN");
+      if (lo > hi) return fail("c_lo > c_hi");
+      if (lo == kInf || hi == -kInf) return fail("c_lo = +inf or c_hi = -inf");
+      for (int j = 0; j < N; ++j)
+        if (!finite(p_.C(i, j))) return fail("C has NaN/inf");
+    }
+    return true;
+  }
+
+  // ------------------------------------------------- eliminate fixed variables
+  void reduce() {
+    nf_ = 0;
+    for (int j = 0; j < N; ++j) {
+      const bool fx = p_.lb(j) == p_.ub(j);
+      w_.fixed[j] = fx ? 1 : 0;
+      if (fx) {
+        w_.reduced_index[j] = -1;
+      } else {
+        w_.reduced_index[j] = nf_;
+        w_.free_index[nf_++] = j;
+      }
+    }
+    w_.nf = nf_;
+    res_.n_free = nf_;
+    for (int a = 0; a < nf_; ++a) {
+      const int ja = w_.free_index[a];
+      Real fa = p_.f(ja);
+      for (int j = 0; j < N; ++j)
+        if (w_.fixed[j]) fa += p_.H(ja, j) * p_.lb(j);
+      w_.fr(a) = fa;
+      for (int b = 0; b < nf_; ++b) w_.Hr(a, b) = p_.H(ja, w_.free_index[b]);
+    }
+    for (int i = 0; i < ne_; ++i) {
+      Real b = p_.b_eq(i), nrm = 0;
+      for (int j = 0; j < N; ++j)
+        if (w_.fixed[j]) b -= p_.A_eq(i, j) * p_.lb(j);
+      for (int a = 0; a < nf_; ++a) {
+        const Real v = p_.A_eq(i, w_.free_index[a]);
+        w_.Ar(i, a) = v;
+        nrm += v * v;
+      }
+      w_.br(i) = b;
+      w_.a_norm(i) = std::sqrt(nrm);
+    }
+    for (int i = 0; i < ni_; ++i) {
+      Real shift = 0, nrm = 0;
+      for (int j = 0; j < N; ++j)
+        if (w_.fixed[j]) shift += p_.C(i, j) * p_.lb(j);
+      for (int a = 0; a < nf_; ++a) {
+        const Real v = p_.C(i, w_.free_index[a]);
+        w_.Cr(i, a) = v;
+        nrm += v * v;
+      }
+      w_.clo(i) = p_.c_lo(i) - shift;  // -inf stays -inf
+      w_.chi(i) = p_.c_hi(i) - shift;
+      w_.c_norm(i) = std::sqrt(nrm);
+    }
+  }
+
+  // ------------------------------ Cholesky of the reduced H and J0 = L^-T
+  bool factorize() {
+    bool same = w_.factor_valid && s_.reuse_factorization;
+    if (same)
+      for (int j = 0; j < N; ++j)
+        if (w_.fixed[j] != w_.factor_fixed[j]) same = false;
+    if (same) return true;
+    w_.factor_valid = false;
+    const int n = nf_;
+    // Trailing diagonal block: the contact-force block of S1 is lambda * I (eq. 13).
+    int nd = n;
+    while (nd > 0) {
+      const int k = nd - 1;
+      bool diag = true;
+      for (int j = 0; j < n && diag; ++j)
+        if (j != k && w_.Hr(k, j) != 0) diag = false;
+      if (!diag) break;
+      --nd;
+    }
+    w_.n_dense = nd;
+    auto& L = w_.R;  // scratch: lower-triangular Cholesky factor of the dense block
+    for (int j = 0; j < nd; ++j) {
+      Real djj = w_.Hr(j, j);
+      for (int k = 0; k < j; ++k) djj -= L(j, k) * L(j, k);
+      if (!(djj > 0) || !finite(djj)) return false;
+      const Real ljj = std::sqrt(djj);
+      L(j, j) = ljj;
+      for (int i = j + 1; i < nd; ++i) {
+        Real v = w_.Hr(i, j);
+        for (int k = 0; k < j; ++k) v -= L(i, k) * L(j, k);
+        L(i, j) = v / ljj;
+      }
+    }
+    auto& J0 = w_.J0;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) J0(i, j) = 0;
+    // Linv = L^-1 (lower), stored transposed in J0 (upper): J0(i, j) = Linv(j, i).
+    for (int c = 0; c < nd; ++c) {
+      J0(c, c) = 1.0 / L(c, c);
+      for (int i = c + 1; i < nd; ++i) {
+        Real v = 0;
+        for (int k = c; k < i; ++k) v -= L(i, k) * J0(c, k);
+        J0(c, i) = v / L(i, i);
+      }
+    }
+    for (int k = nd; k < n; ++k) {
+      const Real hkk = w_.Hr(k, k);
+      if (!(hkk > 0)) return false;
+      J0(k, k) = 1.0 / std::sqrt(hkk);
+    }
+    w_.factor_fixed = w_.fixed;
+    w_.factor_valid = true;
+    return true;
+  }
+
+  // ------------------------------------------------------ constraint access
+  // Constraint in GI form: n^T x >= b with n = side * a, b = side * bound.
+  Real rowDot(int id, const Eigen::Matrix<Real, N, 1>& v) const {
+    const int n = nf_;
+    Real s = 0;
+    if (id < ne_) {
+      for (int a = 0; a < n; ++a) s += w_.Ar(id, a) * v(a);
+    } else if (id < ne_ + ni_) {
+      const int i = id - ne_;
+      for (int a = 0; a < n; ++a) s += w_.Cr(i, a) * v(a);
+    } else {
+      s = v(id - ne_ - ni_);
+    }
+    return s;
+  }
+  Real rowBound(int id, std::int8_t side) const {
+    if (id < ne_) return w_.br(id);
+    if (id < ne_ + ni_) return side == kLower ? w_.clo(id - ne_) : w_.chi(id - ne_);
+    const int j = w_.free_index[id - ne_ - ni_];
+    return side == kLower ? p_.lb(j) : p_.ub(j);
+  }
+  /// Scale of row id at x: max(1, |bound|, sum |a_j x_j|) — the row's own floating-point scale.
+  Real rowScale(int id, Real bound) const {
+    const int n = nf_;
+    Real s = finite(bound) ? absr(bound) : 0;
+    if (id < ne_) {
+      Real t = 0;
+      for (int a = 0; a < n; ++a) t += absr(w_.Ar(id, a) * w_.x(a));
+      s = maxr(s, t);
+    } else if (id < ne_ + ni_) {
+      const int i = id - ne_;
+      Real t = 0;
+      for (int a = 0; a < n; ++a) t += absr(w_.Cr(i, a) * w_.x(a));
+      s = maxr(s, t);
+    } else {
+      s = maxr(s, absr(w_.x(id - ne_ - ni_)));
+    }
+    return maxr(1.0, s);
+  }
+  /// GI slack s = n^T x - b (negative = violated).
+  Real slack(int id, std::int8_t side) const {
+    const Real ax = rowDot(id, w_.x);
+    const Real b = rowBound(id, side);
+    return side == kUpper ? b - ax : ax - b;
+  }
+  /// d = J^T n for constraint (id, side).
+  void computeD(int id, std::int8_t side) {
+    const int n = nf_;
+    const auto& J = w_.J;
+    if (id >= ne_ + ni_) {
+      const int k = id - ne_ - ni_;
+      for (int j = 0; j < n; ++j) w_.d(j) = side * J(k, j);
+      return;
+    }
+    for (int a = 0; a < n; ++a) w_.t0(a) = id < ne_ ? w_.Ar(id, a) : w_.Cr(id - ne_, a);
+    for (int j = 0; j < n; ++j) {
+      Real v = 0;
+      for (int a = 0; a < n; ++a) v += J(a, j) * w_.t0(a);
+      w_.d(j) = side * v;
+    }
+  }
+
+  // ------------------------------------------------------ GI factor updates
+  /// Append the constraint whose d = J^T n is in w_.d: rotate d(q..n-1) onto d(q).
+  void addToFactor() {
+    const int n = nf_;
+    auto& J = w_.J;
+    auto& d = w_.d;
+    const int q = w_.q;
+    for (int j = n - 1; j > q; --j) {
+      Real cc = d(j - 1), ss = d(j);
+      const Real h = std::hypot(cc, ss);
+      if (h == 0) continue;
+      d(j) = 0;
+      ss /= h;
+      cc /= h;
+      if (cc < 0) {
+        cc = -cc;
+        ss = -ss;
+        d(j - 1) = -h;
+      } else {
+        d(j - 1) = h;
+      }
+      const Real xny = ss / (1.0 + cc);
+      for (int k = 0; k < n; ++k) {
+        const Real a = J(k, j - 1), b = J(k, j);
+        const Real na = a * cc + b * ss;
+        J(k, j - 1) = na;
+        J(k, j) = xny * (a + na) - b;
+      }
+    }
+    for (int i = 0; i <= q; ++i) w_.R(i, q) = d(i);
+    for (int i = q + 1; i < n; ++i) w_.R(i, q) = 0;
+    w_.q = q + 1;
+  }
+
+  /// Remove active entry at position pos (an inequality) and retriangularise R.
+  void dropFromFactor(int pos) {
+    const int n = nf_;
+    auto& R = w_.R;
+    auto& J = w_.J;
+    int q = w_.q;
+    const int id = w_.act_id[pos];
+    w_.state[id] = kInactive;
+    for (int i = pos; i < q - 1; ++i) {
+      w_.act_id[i] = w_.act_id[i + 1];
+      w_.act_side[i] = w_.act_side[i + 1];
+      w_.u(i) = w_.u(i + 1);
+      for (int k = 0; k < n; ++k) R(k, i) = R(k, i + 1);
+    }
+    for (int k = 0; k < n; ++k) R(k, q - 1) = 0;
+    --q;
+    w_.q = q;
+    for (int j = pos; j < q; ++j) {
+      Real cc = R(j, j), ss = R(j + 1, j);
+      const Real h = std::hypot(cc, ss);
+      if (h == 0) continue;
+      cc /= h;
+      ss /= h;
+      R(j + 1, j) = 0;
+      if (cc < 0) {
+        R(j, j) = -h;
+        cc = -cc;
+        ss = -ss;
+      } else {
+        R(j, j) = h;
+      }
+      const Real xny = ss / (1.0 + cc);
+      for (int k = j + 1; k < q; ++k) {
+        const Real a = R(j, k), b = R(j + 1, k);
+        const Real na = a * cc + b * ss;
+        R(j, k) = na;
+        R(j + 1, k) = xny * (a + na) - b;
+      }
+      for (int k = 0; k < n; ++k) {
+        const Real a = J(k, j), b = J(k, j + 1);
+        const Real na = a * cc + b * ss;
+        J(k, j) = na;
+        J(k, j + 1) = xny * (na + a) - b;
+      }
+    }
+  }
+
+  // -------------------------------------------------------------- GI steps
+  enum class Step : std::uint8_t { kAdded, kSkipped, kInfeasible, kLimit };
+
+  /// Bring violated constraint (id, side) into the active set (GI Steps 2–3), including
+  /// the partial steps that drop blocking inequalities on the way.
+  Step enter(int id, std::int8_t side) {
+    const int n = nf_;
+    const bool is_eq = id < ne_;
+    Real u_new = 0;
+    for (;;) {
+      if (res_.iterations >= s_.max_iterations) return Step::kLimit;
+      ++res_.iterations;
+      const Real s = slack(id, side);
+      computeD(id, side);
+      const int q = w_.q;
+      Real dn2 = 0, d2n2 = 0;
+      for (int j = 0; j < n; ++j) dn2 += w_.d(j) * w_.d(j);
+      for (int j = q; j < n; ++j) d2n2 += w_.d(j) * w_.d(j);
+      const bool dependent = !(d2n2 > s_.dependency_tol * s_.dependency_tol * dn2) || dn2 == 0;
+      // z = J2 d2 (primal step direction), r = R^-1 d1 (dual step direction).
+      for (int k = 0; k < n; ++k) w_.z(k) = 0;
+      if (!dependent)
+        for (int j = q; j < n; ++j) {
+          const Real dj = w_.d(j);
+          for (int k = 0; k < n; ++k) w_.z(k) += w_.J(k, j) * dj;
+        }
+      for (int i = q - 1; i >= 0; --i) {
+        Real v = w_.d(i);
+        for (int k = i + 1; k < q; ++k) v -= w_.R(i, k) * w_.r(k);
+        w_.r(i) = v / w_.R(i, i);
+      }
+      // Partial step: largest dual step keeping active inequality multipliers >= 0.
+      Real t1 = kInf;
+      int l = -1;
+      for (int k = w_.q_eq; k < q; ++k)
+        if (w_.r(k) > 0) {
+          const Real tk = w_.u(k) / w_.r(k);
+          if (tk < t1) {
+            t1 = tk;
+            l = k;
+          }
+        }
+      // Full step; clamped at 0 in case rounding made p satisfied after a partial step.
+      const Real t2 = dependent ? kInf : maxr(0.0, -s / d2n2);
+      if (dependent && is_eq) {
+        // Equalities are entered before any inequality: the row is in the span of the
+        // active equalities. Redundant if satisfied, else the equalities are inconsistent.
+        const Real tol = s_.primal_tol * rowScale(id, rowBound(id, side));
+        if (absr(s) <= tol) return Step::kSkipped;
+        return Step::kInfeasible;
+      }
+      const Real t = t1 < t2 ? t1 : t2;
+      if (t == kInf) return Step::kInfeasible;
+      if (t2 == kInf) {
+        // Dual step only, then drop the blocking inequality and retry.
+        for (int k = 0; k < q; ++k) w_.u(k) -= t * w_.r(k);
+        u_new += t;
+        dropFromFactor(l);
+        continue;
+      }
+      for (int k = 0; k < n; ++k) w_.x(k) += t * w_.z(k);
+      for (int k = 0; k < q; ++k) w_.u(k) -= t * w_.r(k);
+      u_new += t;
+      if (t == t2) {
+        addToFactor();
+        w_.act_id[q] = id;
+        w_.act_side[q] = side;
+        w_.u(q) = u_new;
+        w_.state[id] = side;
+        if (is_eq) w_.q_eq = w_.q;
+        return Step::kAdded;
+      }
+      dropFromFactor(l);  // partial step: p stays the entering constraint (GI Step 3)
+    }
+  }
+
+  /// Most violated inactive inequality (scaled by row norm); returns false if none.
+  bool mostViolated(int& id_out, std::int8_t& side_out) {
+    const int n = nf_;
+    Real worst = 0;
+    id_out = -1;
+    const Real tol = 0.5 * s_.primal_tol;
+    for (int i = 0; i < ni_; ++i) {
+      const int id = idIneq(i);
+      if (w_.state[id] != kInactive || w_.c_norm(i) == 0) continue;
+      Real ax = 0, sc = 0;
+      for (int a = 0; a < n; ++a) {
+        const Real v = w_.Cr(i, a) * w_.x(a);
+        ax += v;
+        sc += absr(v);
+      }
+      const Real lo = w_.clo(i), hi = w_.chi(i);
+      if (ax < lo) {
+        const Real v = lo - ax;
+        if (v > tol * maxr(1.0, maxr(sc, absr(lo))) && v / w_.c_norm(i) > worst) {
+          worst = v / w_.c_norm(i);
+          id_out = id;
+          side_out = kLower;
+        }
+      } else if (ax > hi) {
+        const Real v = ax - hi;
+        if (v > tol * maxr(1.0, maxr(sc, absr(hi))) && v / w_.c_norm(i) > worst) {
+          worst = v / w_.c_norm(i);
+          id_out = id;
+          side_out = kUpper;
+        }
+      }
+    }
+    for (int k = 0; k < n; ++k) {
+      const int id = idBound(k);
+      if (w_.state[id] != kInactive) continue;
+      const int j = w_.free_index[k];
+      const Real xk = w_.x(k), lo = p_.lb(j), hi = p_.ub(j);
+      if (xk < lo) {
+        const Real v = lo - xk;
+        if (v > tol * maxr(1.0, absr(lo)) && v > worst) {
+          worst = v;
+          id_out = id;
+          side_out = kLower;
+        }
+      } else if (xk > hi) {
+        const Real v = xk - hi;
+        if (v > tol * maxr(1.0, absr(hi)) && v > worst) {
+          worst = v;
+          id_out = id;
+          side_out = kUpper;
+        }
+      }
+    }
+    return id_out >= 0;
+  }
+
+  /// Rows whose coefficients all vanish after eliminating fixed variables: check once.
+  bool constantRowsFeasible() {
+    for (int i = 0; i < ni_; ++i) {
+      if (w_.c_norm(i) != 0) continue;
+      Real sc = 1;
+      if (finite(w_.clo(i))) sc = maxr(sc, absr(w_.clo(i)));
+      if (finite(w_.chi(i))) sc = maxr(sc, absr(w_.chi(i)));
+      if (w_.clo(i) > s_.primal_tol * sc || w_.chi(i) < -s_.primal_tol * sc) return false;
+    }
+    return true;
+  }
+
+  /// KKT iterative refinement on the current active set using the GI factors:
+  /// dx = J1 R^-T r_p + J2 (J^T r_d)_2,  du = R^-1 (R^-T r_p - (J^T r_d)_1).
+  void refine() {
+    const int n = nf_, q = w_.q;
+    auto& rd = w_.t0;
+    auto& v = w_.t1;
+    for (int step = 0; step < s_.refinement_steps; ++step) {
+      // r_d = N u - (H x + f)
+      for (int a = 0; a < n; ++a) {
+        Real g = w_.fr(a);
+        for (int b = 0; b < n; ++b) g += w_.Hr(a, b) * w_.x(b);
+        rd(a) = -g;
+      }
+      for (int k = 0; k < q; ++k) {
+        const int id = w_.act_id[k];
+        const Real us = w_.u(k) * w_.act_side[k];
+        if (id < ne_) {
+          for (int a = 0; a < n; ++a) rd(a) += w_.Ar(id, a) * us;
+        } else if (id < ne_ + ni_) {
+          for (int a = 0; a < n; ++a) rd(a) += w_.Cr(id - ne_, a) * us;
+        } else {
+          rd(id - ne_ - ni_) += us;
+        }
+      }
+      // r_p = b - n^T x for active rows; v = R^-T r_p (forward substitution).
+      for (int k = 0; k < q; ++k) {
+        const Real rp = -slack(w_.act_id[k], w_.act_side[k]);
+        Real val = rp;
+        for (int i = 0; i < k; ++i) val -= w_.R(i, k) * v(i);
+        v(k) = val / w_.R(k, k);
+      }
+      // w = J^T r_d into d.
+      for (int j = 0; j < n; ++j) {
+        Real val = 0;
+        for (int a = 0; a < n; ++a) val += w_.J(a, j) * rd(a);
+        w_.d(j) = val;
+      }
+      // dx = J [v; w2]
+      for (int j = q; j < n; ++j) v(j) = w_.d(j);
+      for (int a = 0; a < n; ++a) {
+        Real val = 0;
+        for (int j = 0; j < n; ++j) val += w_.J(a, j) * v(j);
+        w_.x(a) += val;
+      }
+      // du = R^-1 (v - w1)
+      for (int i = q - 1; i >= 0; --i) {
+        Real val = v(i) - w_.d(i);
+        for (int k = i + 1; k < q; ++k) val -= w_.R(i, k) * w_.r(k);
+        w_.r(i) = val / w_.R(i, i);
+      }
+      for (int k = 0; k < q; ++k) w_.u(k) += w_.r(k);
+    }
+  }
+
+  Status iterate() {
+    const int n = nf_;
+    const int total = ne_ + ni_ + n;
+    for (int i = 0; i < total; ++i) w_.state[i] = kInactive;
+    w_.q = 0;
+    w_.q_eq = 0;
+    w_.J = w_.J0;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) w_.R(i, j) = 0;
+    if (!constantRowsFeasible()) {
+      res_.message = "a constraint row on fixed variables only is violated";
+      return Status::kInfeasible;
+    }
+    // Unconstrained minimiser x = -H^-1 f = -J0 J0^T f.
+    for (int j = 0; j < n; ++j) {
+      Real v = 0;
+      for (int a = 0; a <= j && a < n; ++a) v += w_.J0(a, j) * w_.fr(a);
+      w_.t0(j) = v;
+    }
+    for (int a = 0; a < n; ++a) {
+      Real v = 0;
+      for (int j = a; j < n; ++j) v += w_.J0(a, j) * w_.t0(j);
+      w_.x(a) = -v;
+    }
+    // Equalities first (never dropped afterwards).
+    for (int i = 0; i < ne_; ++i) {
+      const Real ax = rowDot(i, w_.x);
+      const std::int8_t side = ax - w_.br(i) > 0 ? kUpper : kLower;
+      if (w_.a_norm(i) == 0) {
+        if (absr(w_.br(i)) <= s_.primal_tol * maxr(1.0, absr(w_.br(i)))) {
+          w_.state[i] = kRedundant;
+          ++res_.n_eq_dropped;
+          continue;
+        }
+        res_.message = "equality row on fixed variables only is violated";
+        return Status::kInfeasible;
+      }
+      const Step st = enter(i, side);
+      if (st == Step::kLimit) return limit();
+      if (st == Step::kInfeasible) {
+        res_.message = "equality constraints are inconsistent";
+        return Status::kInfeasible;
+      }
+      if (st == Step::kSkipped) {
+        w_.state[i] = kRedundant;
+        ++res_.n_eq_dropped;
+      }
+    }
+    // Warm start: previous active inequalities enter first if violated.
+    if (s_.warm_start) {
+      for (int k = 0; k < w_.prev_count; ++k) {
+        const int pid = w_.prev_id[k];
+        int id;
+        if (pid < MaxIneq) {
+          if (pid >= ni_ || w_.c_norm(pid) == 0) continue;
+          id = idIneq(pid);
+        } else {
+          const int j = pid - MaxIneq;
+          const int kr = w_.reduced_index[j];
+          if (kr < 0) continue;
+          id = idBound(kr);
+        }
+        const std::int8_t side = w_.prev_side[k];
+        if (w_.state[id] != kInactive) continue;
+        if (!finite(rowBound(id, side))) continue;
+        const Real s = slack(id, side);
+        if (!(s < -0.5 * s_.primal_tol * rowScale(id, rowBound(id, side)))) continue;
+        const Step st = enter(id, side);
+        if (st == Step::kLimit) return limit();
+        if (st == Step::kInfeasible) return infeasible();
+      }
+    }
+    for (int pass = 0; pass < 4; ++pass) {
+      int id;
+      std::int8_t side = kLower;
+      while (mostViolated(id, side)) {
+        const Step st = enter(id, side);
+        if (st == Step::kLimit) return limit();
+        if (st == Step::kInfeasible) return infeasible();
+      }
+      refine();
+      if (!mostViolated(id, side)) return Status::kOptimal;  // re-check after refinement
+    }
+    return Status::kOptimal;  // final KKT check decides
+  }
+
+  Status limit() {
+    res_.message = "iteration limit";
+    return Status::kIterationLimit;
+  }
+  Status infeasible() {
+    res_.message = "violated constraint is dependent on the active set with no droppable row";
+    return Status::kInfeasible;
+  }
+
+  void finishInvalid() {
+    res_.x.setZero();
+    res_.objective = 0;
+    res_.primal_residual = res_.dual_residual = res_.complementarity = kInf;
+    res_.n_active = 0;
+    w_.prev_count = 0;
+    w_.factor_valid = false;
+  }
+
+  void finish(Status st) {
+    // Primal: free from the iterate, fixed from lb.
+    for (int j = 0; j < N; ++j) {
+      const int k = w_.reduced_index[j];
+      res_.x(j) = k >= 0 ? w_.x(k) : p_.lb(j);
+    }
+    // Multipliers: GI gives H x + f = sum u_k n_k with n_k = side_k a_k,
+    // so y (OSQP sign) = -side_k u_k.
+    int n_act = 0;
+    for (int k = 0; k < w_.q; ++k) {
+      const int id = w_.act_id[k];
+      const Real y = -w_.act_side[k] * w_.u(k);
+      if (id < ne_) {
+        res_.y_eq(id) = y;
+      } else if (id < ne_ + ni_) {
+        res_.y_ineq(id - ne_) = y;
+        ++n_act;
+      } else {
+        res_.y_bound(w_.free_index[id - ne_ - ni_]) = y;
+        ++n_act;
+      }
+    }
+    res_.n_active = n_act;
+    // Fixed variables: multiplier from stationarity of their own row.
+    for (int j = 0; j < N; ++j) {
+      if (!w_.fixed[j]) continue;
+      Real g = p_.f(j);
+      for (int i = 0; i < N; ++i) g += p_.H(j, i) * res_.x(i);
+      for (int i = 0; i < ne_; ++i) g += p_.A_eq(i, j) * res_.y_eq(i);
+      for (int i = 0; i < ni_; ++i) g += p_.C(i, j) * res_.y_ineq(i);
+      res_.y_bound(j) = -g;
+    }
+    residualsImpl(p_, res_);
+    if (st == Status::kOptimal) {
+      const bool ok = res_.primal_residual <= s_.primal_tol && res_.dual_residual <= s_.dual_tol &&
+                      res_.complementarity <= s_.dual_tol;
+      if (!ok) {
+        st = Status::kNumericalFailure;
+        res_.message = "refined solution misses the KKT tolerance";
+      }
+    }
+    res_.status = st;
+    // Remember the active inequalities for the next warm start (only from a good solve).
+    w_.prev_count = 0;
+    if (st == Status::kOptimal) {
+      for (int k = w_.q_eq; k < w_.q; ++k) {
+        const int id = w_.act_id[k];
+        const int pid = id < ne_ + ni_ ? id - ne_ : MaxIneq + w_.free_index[id - ne_ - ni_];
+        w_.prev_id[w_.prev_count] = pid;
+        w_.prev_side[w_.prev_count] = w_.act_side[k];
+        ++w_.prev_count;
+      }
+    }
+  }
+};
+
+}  // namespace detail
+
+/// Solve the QP. No allocation, no exceptions; iteration limit always enforced.
+/// Returns result.status. Workspace carries the warm-start active set and the factorisation.
+template <int N, int MaxEq, int MaxIneq>
+Status solve(const Problem<N, MaxEq, MaxIneq>& problem, const Settings& settings,
+             Workspace<N, MaxEq, MaxIneq>& workspace, Result<N, MaxEq, MaxIneq>& result) {
+  detail::Engine<N, MaxEq, MaxIneq> engine(problem, settings, workspace, result);
+  engine.run();
+  return result.status;
+}
+
+}  // namespace wbc::qp

@@ -1,0 +1,15 @@
+# tests/qp: QP solver tests (issue 3). ALGLIB (Debian libalglib-dev) is the reference.
+find_library(WBC_ALGLIB_LIB NAMES alglib REQUIRED)
+find_path(WBC_ALGLIB_INCLUDE libalglib/optimization.h REQUIRED)
+
+add_library(wbc_qp_testutil STATIC qp_test_util.cpp s1_generator.cpp)
+target_include_directories(wbc_qp_testutil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(wbc_qp_testutil SYSTEM PUBLIC ${WBC_ALGLIB_INCLUDE})
+target_link_libraries(wbc_qp_testutil PUBLIC wbc_qp_io ${WBC_ALGLIB_LIB})
+wbc_warnings(wbc_qp_testutil)
+
+add_executable(qp_tests test_qp_random.cpp)
+target_link_libraries(qp_tests PRIVATE wbc_qp_testutil GTest::gtest_main)
+target_compile_definitions(qp_tests PRIVATE WBC_QP_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data/qp")
+wbc_warnings(qp_tests)
+gtest_discover_tests(qp_tests TEST_PREFIX "qp." DISCOVERY_TIMEOUT 60)

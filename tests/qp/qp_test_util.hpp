@@ -1,0 +1,63 @@
+// tests/qp — shared helpers: random QP generator, an independent KKT checker (does not
+// use any solver internals, only the returned x and multipliers), and the ALGLIB reference.
+#pragma once
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "qp/io/qp_io.hpp"
+#include "qp/qp_solver.hpp"
+
+namespace wbc::qp::test {
+
+/// Independent KKT measures of (x, y) for a DenseQp (same sign convention as the solver:
+/// H x + f + A_eq^T y_eq + C^T y_ineq + y_bound = 0; y > 0 at an active upper side).
+struct Kkt {
+  double stationarity = 0;     ///< ||grad L||_inf / max(1, ||Hx||, ||f||, ||A^T y||)
+  double primal = 0;           ///< max violation / max(1, |bound|, sum |a_j x_j|)
+  double dual_sign = 0;        ///< max wrong-sign multiplier / max(1, ||y||)
+  double complementarity = 0;  ///< max |y| * slack / (max(1,|y|) * scale)
+  double objective = 0;
+  double worst() const {
+    return std::max(std::max(stationarity, primal), std::max(dual_sign, complementarity));
+  }
+};
+
+Kkt checkKkt(const io::DenseQp& qp, const Eigen::VectorXd& x, const Eigen::VectorXd& y_eq,
+             const Eigen::VectorXd& y_ineq, const Eigen::VectorXd& y_bound);
+
+/// Options for random strictly convex QPs with a known feasible point.
+struct RandomQpOptions {
+  int n = 10, n_eq = 2, n_ineq = 8;
+  double frac_bounded = 0.7;    ///< share of variables with finite bounds
+  double frac_fixed = 0.0;      ///< share of variables fixed (lb = ub)
+  double frac_one_sided = 0.3;  ///< share of rows with one infinite side
+  double cond_exp = 2.0;        ///< eigenvalues of H in [1, 10^cond_exp]
+};
+io::DenseQp randomQp(std::mt19937_64& rng, const RandomQpOptions& o);
+
+/// S1-shaped (HyQ-like) instance: x = (qdd [18], F [12]). See s1_generator.cpp.
+struct S1State {
+  double t = 0;  ///< sequence time [s], drives the smooth variation
+  std::array<bool, 4> stance{true, true, true, true};
+};
+io::DenseQp s1Qp(std::mt19937_64& rng, const S1State& state, unsigned model_seed = 7);
+/// 1000-tick (1 kHz) sequence; trot alternates diagonal pairs every `period_ticks`,
+/// stand keeps four feet down. Deterministic.
+std::vector<io::DenseQp> s1Sequence(bool trot, int ticks, unsigned seed = 1);
+
+/// ALGLIB dense QP reference solve. algo: "ipm" (DENSE-IPM) or "bleic".
+struct AlglibResult {
+  bool ok = false;
+  int termination = 0;
+  Eigen::VectorXd x;
+  double objective = 0;
+};
+AlglibResult solveAlglib(const io::DenseQp& qp, const std::string& algo = "ipm",
+                         double eps = 1e-12);
+
+double objectiveOf(const io::DenseQp& qp, const Eigen::VectorXd& x);
+
+}  // namespace wbc::qp::test
