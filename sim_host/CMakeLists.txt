@@ -1,0 +1,25 @@
+# sim_host/: host-only MuJoCo simulator (wbc_sim library + wbc-sim runner).
+# Needs libmujoco-dev (MuJoCo 2.2.2): headers in /usr/include/mujoco, lib libmujoco.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)
+
+add_library(wbc_sim STATIC
+  terrain.cpp world.cpp sim_hal.cpp scenario.cpp runner.cpp
+  controllers.cpp stand_sim_controller.cpp)
+target_include_directories(wbc_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${MUJOCO_INCLUDE_DIR})
+target_link_libraries(wbc_sim PUBLIC wbc_hal wbc_stand wbc_model_api ${MUJOCO_LIBRARY})
+target_compile_definitions(wbc_sim PRIVATE WBC_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/robots")
+if(TARGET wbc_robots)
+  target_link_libraries(wbc_sim PUBLIC wbc_robots)
+  target_compile_definitions(wbc_sim PRIVATE WBC_HAVE_ROBOTS=1)
+endif()
+wbc_warnings(wbc_sim)
+
+add_executable(wbc-sim main.cpp)
+target_link_libraries(wbc-sim PRIVATE wbc_sim)
+wbc_warnings(wbc-sim)
+
+# wbc-plot LOG.csv OUTDIR: Figure-9-style PNGs from a wbc-sim log (python3-matplotlib).
+configure_file(wbc-plot.in ${CMAKE_BINARY_DIR}/wbc-plot @ONLY
+               FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+                                WORLD_READ WORLD_EXECUTE)

@@ -1,0 +1,1 @@
+# tests/sim: closed-loop simulator tests (populated below).
