@@ -16,11 +16,6 @@ std::int64_t nsSince(Clock::time_point t0) {
 
 bool allFinite(const VecJ& v) { return v.allFinite(); }
 
-Scalar smoothstep(Scalar x) {
-  x = std::fmin(Scalar(1), std::fmax(Scalar(0), x));
-  return x * x * (3 - 2 * x);
-}
-
 }  // namespace
 
 const char* toString(Mode m) {
@@ -50,6 +45,25 @@ bool Controller::configure(const RobotModel& model, const ControllerParams& para
   dt_ = control_period;
   shaper_.configure(params_);
   wpg_.configure(model, params_);
+  stand::StandParams sp;
+  sp.q_nominal = params_.q_nominal;
+  for (int j = 0; j < kNj; ++j) {
+    sp.kp[j] = params_.stand_kp[j % 3];
+    sp.kd[j] = params_.stand_kd[j % 3];
+  }
+  sp.ramp_duration = params_.stand_up_time;
+  if (!stand_up_.configure(model, sp)) return false;
+  // Crouch: hips and knees folded further than nominal (inside the joint limits), so the
+  // trunk is lowered before the joints go to damping.
+  const RobotConstants& rc = *model.constants;
+  for (int i = 0; i < kNFeet; ++i) {
+    sp.q_nominal[3 * i + 1] *= Scalar(1.5);
+    sp.q_nominal[3 * i + 2] *= Scalar(1.5);
+  }
+  for (int j = 0; j < kNj; ++j)
+    sp.q_nominal[j] = std::fmin(rc.q_max[j], std::fmax(rc.q_min[j], sp.q_nominal[j]));
+  sp.ramp_duration = params_.stand_down_time;
+  if (!stand_down_.configure(model, sp)) return false;
   configured_ = true;
   reset();
   return true;
@@ -108,26 +122,29 @@ std::uint32_t Controller::checkState(const hal::SensorData& s) const {
 
 void Controller::damping(hal::ActuatorCommand& out) const { out.setAll(hal::JointMode::kDamping); }
 
-void Controller::standPd(const hal::SensorData& s, const VecJ& q_ref, hal::ActuatorCommand& out) {
-  // Weight support: the joint torques that carry m*g shared by the four feet,
-  // tau_ff = g_a - sum_i J_i,a^T F_i (actuated rows of eq. 3 at rest).
-  const RobotConstants& rc = *model_->constants;
-  const Vec3 F(0, 0, rc.total_mass * rc.gravity / Scalar(kNFeet));
-  VecJ tau_ff = dyn_.g.template segment<kNj>(6);
-  for (int i = 0; i < kNFeet; ++i)
-    tau_ff -= dyn_.W_J_foot[i].template block<3, kNj>(0, 6).transpose() * F;
-  const Scalar support = smoothstep(ramp_t_ / params_.stand_up_time);
-  out.setAll(hal::JointMode::kTorque);
-  for (int i = 0; i < kNFeet; ++i) {
-    for (int k = 0; k < 3; ++k) {
-      const int j = 3 * i + k;
-      Scalar tau = params_.stand_kp[k] * (q_ref[j] - s.q[j]) - params_.stand_kd[k] * s.qd[j] +
-                   support * tau_ff[j];
-      tau = std::fmin(rc.tau_max[j], std::fmax(-rc.tau_max[j], tau));
-      out.tau_ff[j] = tau;
-      tel_.tau[j] = tau;
-    }
+void Controller::standTick(stand::StandController& sc, const hal::SensorData& s,
+                           hal::ActuatorCommand& out) {
+  stand::StandInput in;
+  in.t = ramp_t_;
+  in.q = s.q;
+  in.qd = s.qd;
+  in.W_q_B = s.imu.W_q_B;
+  sc.update(in, stand_out_);
+  if (!stand_out_.ok) {
+    tel_.faults |= fault::kOutputNotFinite;
+    damping(out);
+    return;
   }
+  // The joint PD runs in the driver (hal.hpp torque law); tau_ff carries the weight.
+  out.setAll(hal::JointMode::kTorque);
+  out.tau_ff = stand_out_.tau_ff;
+  out.q_ref = stand_out_.q_ref;
+  out.qd_ref = stand_out_.qd_ref;
+  out.kp = stand_out_.kp;
+  out.kd = stand_out_.kd;
+  tel_.q_des = stand_out_.q_ref;
+  tel_.tau = stand_out_.tau_ff + stand_out_.kp.cwiseProduct(stand_out_.q_ref - s.q) +
+             stand_out_.kd.cwiseProduct(stand_out_.qd_ref - s.qd);
 }
 
 void Controller::tick(const hal::SensorData& s, const OperatorCommand& cmd,
@@ -174,7 +191,7 @@ void Controller::tick(const hal::SensorData& s, const OperatorCommand& cmd,
       (tel_.mode == Mode::kIdle || tel_.mode == Mode::kDamping) && !cmd_timeout) {
     tel_.faults = 0;  // explicit recovery
     qp_failures_ = 0;
-    q_ramp_start_ = s.q;
+    stand_up_.reset(s.q, 0);
     ramp_t_ = 0;
     tel_.mode = Mode::kStandUp;
   }
@@ -182,7 +199,7 @@ void Controller::tick(const hal::SensorData& s, const OperatorCommand& cmd,
        (cmd_timeout && age > 10 * params_.command_timeout)) &&
       (tel_.mode == Mode::kActive || tel_.mode == Mode::kStandUp)) {
     if (cmd_timeout) tel_.faults |= fault::kCommandTimeout;
-    q_stand_down_ = s.q;
+    stand_down_.reset(s.q, 0);
     ramp_t_ = 0;
     tel_.mode = Mode::kStandDown;
   }
@@ -195,10 +212,7 @@ void Controller::tick(const hal::SensorData& s, const OperatorCommand& cmd,
       break;
     case Mode::kStandUp: {
       ramp_t_ += dt_;
-      const Scalar a = smoothstep(ramp_t_ / params_.stand_up_time);
-      const VecJ q_ref = (1 - a) * q_ramp_start_ + a * params_.q_nominal;
-      standPd(s, q_ref, out);
-      tel_.q_des = q_ref;
+      standTick(stand_up_, s, out);
       if (ramp_t_ > params_.stand_up_time + Scalar(0.25)) {
         tel_.mode = Mode::kActive;
         wpg_.reset(s.q);
@@ -215,19 +229,7 @@ void Controller::tick(const hal::SensorData& s, const OperatorCommand& cmd,
       break;
     case Mode::kStandDown: {
       ramp_t_ += dt_;
-      const Scalar a = smoothstep(ramp_t_ / params_.stand_down_time);
-      // Crouch: knees and hips folded further than nominal, trunk lowered onto the ground.
-      VecJ q_crouch = params_.q_nominal;
-      for (int i = 0; i < kNFeet; ++i) {
-        q_crouch[3 * i + 1] *= Scalar(1.5);
-        q_crouch[3 * i + 2] *= Scalar(1.5);
-      }
-      const RobotConstants& rc = *model_->constants;
-      for (int j = 0; j < kNj; ++j)
-        q_crouch[j] = std::fmin(rc.q_max[j], std::fmax(rc.q_min[j], q_crouch[j]));
-      const VecJ q_ref = (1 - a) * q_stand_down_ + a * q_crouch;
-      standPd(s, q_ref, out);
-      tel_.q_des = q_ref;
+      standTick(stand_down_, s, out);
       if (ramp_t_ > params_.stand_down_time) tel_.mode = Mode::kDamping;
       break;
     }

@@ -22,6 +22,7 @@
 #include "gait/walking_pattern_generator.hpp"
 #include "hal/hal.hpp"
 #include "model/robot_model.hpp"
+#include "stand/stand_controller.hpp"
 #include "wbc/tasks.hpp"
 #include "wbc/wbc_solver.hpp"
 
@@ -98,8 +99,8 @@ class Controller {
   std::uint32_t checkSensors(const hal::SensorData& s) const;
   std::uint32_t checkState(const hal::SensorData& s) const;
   void damping(hal::ActuatorCommand& out) const;
-  /// Joint PD with weight support (stand-up / stand-down ramps).
-  void standPd(const hal::SensorData& s, const VecJ& q_ref, hal::ActuatorCommand& out);
+  /// Stand-up / stand-down ramp through the stand-in controller (firmware/stand).
+  void standTick(stand::StandController& sc, const hal::SensorData& s, hal::ActuatorCommand& out);
   void activeTick(const hal::SensorData& s, const OperatorCommand& c, hal::ActuatorCommand& out);
 
   const RobotModel* model_ = nullptr;
@@ -120,8 +121,9 @@ class Controller {
   VecX x_ = VecX::Zero();
 
   ControllerTelemetry tel_{};
-  VecJ q_ramp_start_ = VecJ::Zero();
-  VecJ q_stand_down_ = VecJ::Zero();
+  stand::StandController stand_up_{};    ///< ramp to q_nominal (stand-up phase)
+  stand::StandController stand_down_{};  ///< ramp to a crouch (stand-down phase)
+  stand::StandOutput stand_out_{};
   Scalar ramp_t_ = 0;
   int qp_failures_ = 0;
   double last_command_stamp_ = -1;

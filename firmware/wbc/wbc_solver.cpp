@@ -95,10 +95,11 @@ void WbcStack::solveS3(const WbcTasks& t, const ControllerParams& p, VecX& x, Wb
     if (level == 0) addContact(t, Scalar(1), Hqq, fq);
     if (level == 1) addOrientation(t, Scalar(1), Hqq, fq);
     if (level == 2) addPosture(t, Scalar(1), Hqq, fq);
-    if (level == 0 && t.n_contact_rows == 0) {
-      // No stance foot: the contact level is empty, only the regulariser is left.
-    }
-    setCost(Hqq, fq, p.regularization, qp);
+    // eq. 13's lambda, divided by the level's S1 weight: each task is then regularised
+    // exactly as much, relative to itself, as in S1, so S1 and S3 are comparable and the
+    // upper levels are not traded against a regulariser 1e6 times stronger than in S1.
+    const Scalar w = level == 0 ? p.w_contact : (level == 1 ? p.w_orientation : p.w_posture);
+    setCost(Hqq, fq, p.regularization / w, qp);
     qp.n_eq = n_eq;
     const qp::Status st = qp::solve(qp, settings_, s3_ws_[level], s3_res_[level]);
     const auto& res = s3_res_[level];
