@@ -179,13 +179,17 @@ struct Workspace {
   std::array<std::uint8_t, N> fixed{};
   MatN Hr = MatN::Zero();
   VecN fr = VecN::Zero();
-  Eigen::Matrix<Real, MaxEq, N> Ar = Eigen::Matrix<Real, MaxEq, N>::Zero();
+  Eigen::Matrix<Real, N, MaxEq> ArT = Eigen::Matrix<Real, N, MaxEq>::Zero();  ///< reduced A_eq^T
   Eigen::Matrix<Real, MaxEq, 1> br = Eigen::Matrix<Real, MaxEq, 1>::Zero();
-  Eigen::Matrix<Real, MaxIneq, N> Cr = Eigen::Matrix<Real, MaxIneq, N>::Zero();
+  Eigen::Matrix<Real, N, MaxIneq> CrT = Eigen::Matrix<Real, N, MaxIneq>::Zero();  ///< reduced C^T
   Eigen::Matrix<Real, MaxIneq, 1> clo = Eigen::Matrix<Real, MaxIneq, 1>::Zero();
   Eigen::Matrix<Real, MaxIneq, 1> chi = Eigen::Matrix<Real, MaxIneq, 1>::Zero();
   Eigen::Matrix<Real, MaxIneq, 1> c_norm = Eigen::Matrix<Real, MaxIneq, 1>::Zero();
   Eigen::Matrix<Real, MaxEq, 1> a_norm = Eigen::Matrix<Real, MaxEq, 1>::Zero();
+  /// Nonzero pattern of each reduced row (equalities first, then C rows): friction rows
+  /// (eq. 10) touch 2 of 30 variables, so J^T n and C x are computed on the pattern.
+  std::array<int, MaxEq + MaxIneq> nnz{};
+  std::array<std::array<int, N>, MaxEq + MaxIneq> nz{};
   // Factorisation: J0 = L^-T of the reduced H (kept for reuse), J = J0 Q, R.
   MatN J0 = MatN::Zero();
   MatN J = MatN::Zero();
@@ -216,6 +220,20 @@ struct Workspace {
 namespace detail {
 
 inline bool finite(Real v) { return std::isfinite(v); }
+/// Dot product with four accumulators: breaks the add-latency chain of a naive loop
+/// (the J^T n products are the inner kernel of every GI step).
+inline Real dotN(const Real* a, const Real* b, int n) {
+  Real s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  int k = 0;
+  for (; k + 4 <= n; k += 4) {
+    s0 += a[k] * b[k];
+    s1 += a[k + 1] * b[k + 1];
+    s2 += a[k + 2] * b[k + 2];
+    s3 += a[k + 3] * b[k + 3];
+  }
+  for (; k < n; ++k) s0 += a[k] * b[k];
+  return (s0 + s1) + (s2 + s3);
+}
 inline Real absr(Real v) { return std::fabs(v); }
 inline Real maxr(Real a, Real b) { return a > b ? a : b; }
 
@@ -224,17 +242,24 @@ template <int N, int MaxEq, int MaxIneq>
 void residualsImpl(const Problem<N, MaxEq, MaxIneq>& p, Result<N, MaxEq, MaxIneq>& res) {
   const auto& x = res.x;
   Real primal = 0, comp = 0, sign_err = 0;
-  Eigen::Matrix<Real, N, 1> g = p.H * x + p.f;  // gradient, then stationarity residual
-  Real g_scale =
-      maxr(1.0, maxr(g.template lpNorm<Eigen::Infinity>(), p.f.template lpNorm<Eigen::Infinity>()));
-  // Per-variable scale of H x (|H||x|) so the 1e-6 force block is judged on its own scale.
-  Real hx_scale = 0;
-  for (int i = 0; i < N; ++i) {
-    Real s = 0;
-    for (int j = 0; j < N; ++j) s += absr(p.H(i, j) * x(j));
-    hx_scale = maxr(hx_scale, s);
+  // Gradient g = H x + f (becomes the stationarity residual below). Its scale uses
+  // |H||x| per row so the 1e-6 force block is judged on its own scale.
+  Eigen::Matrix<Real, N, 1> g = Eigen::Matrix<Real, N, 1>::Zero();
+  Eigen::Matrix<Real, N, 1> habs = Eigen::Matrix<Real, N, 1>::Zero();
+  for (int j = 0; j < N; ++j) {  // column (axpy) order: no add-latency chain
+    const Real xj = x(j);
+    for (int i = 0; i < N; ++i) {
+      const Real v = p.H(i, j) * xj;
+      g(i) += v;
+      habs(i) += absr(v);
+    }
   }
-  g_scale = maxr(g_scale, hx_scale);
+  const Real xhx = x.dot(g);
+  Real g_scale = 1;
+  for (int i = 0; i < N; ++i) {
+    g(i) += p.f(i);
+    g_scale = maxr(g_scale, maxr(habs(i), absr(p.f(i))));
+  }
   Real y_scale = 1;
   for (int i = 0; i < p.n_eq; ++i) {
     Real ax = 0, s = absr(p.b_eq(i));
@@ -307,7 +332,7 @@ void residualsImpl(const Problem<N, MaxEq, MaxIneq>& p, Result<N, MaxEq, MaxIneq
   res.primal_residual = primal > 0 ? primal : 0;
   res.dual_residual = maxr(g.template lpNorm<Eigen::Infinity>(), sign_err) / stat_scale;
   res.complementarity = comp;
-  res.objective = 0.5 * x.dot(p.H * x) + p.f.dot(x);
+  res.objective = 0.5 * xhx + p.f.dot(x);
 }
 
 }  // namespace detail
@@ -363,7 +388,8 @@ class Engine {
   const Settings& s_;
   W& w_;
   Res& res_;
-  int ne_ = 0, ni_ = 0, nf_ = 0;
+  int ne_ = 0, ni_ = 0, nf_ = 0, nfix_ = 0;
+  std::array<int, N> fix_{};
 
   int idIneq(int i) const { return ne_ + i; }
   int idBound(int k) const { return ne_ + ni_ + k; }
@@ -380,34 +406,30 @@ class Engine {
     ni_ = p_.n_ineq;
     if (ne_ < 0 || ne_ > MaxEq) return fail("n_eq out of range");
     if (ni_ < 0 || ni_ > MaxIneq) return fail("n_ineq out of range");
-    Real hmax = 0;
+    // A sum is non-finite iff some entry is NaN/inf (or the data is ~1e308: invalid too);
+    // one vectorised reduction instead of N^2 branches.
+    if (!finite(p_.H.sum())) return fail("H has NaN/inf");
+    // |H_ij| <= max_k H_kk for a PSD matrix, so the diagonal gives the scale in O(N).
+    const Real hmax = p_.H.diagonal().cwiseAbs().maxCoeff();
+    Real asym = 0;
     for (int j = 0; j < N; ++j)
-      for (int i = 0; i < N; ++i) {
-        if (!finite(p_.H(i, j))) return fail("H has NaN/inf");
-        hmax = maxr(hmax, absr(p_.H(i, j)));
-      }
-    for (int j = 0; j < N; ++j)
-      for (int i = j + 1; i < N; ++i)
-        if (absr(p_.H(i, j) - p_.H(j, i)) > 1e-12 * hmax) return fail("H is not symmetric");
+      for (int i = j + 1; i < N; ++i) asym = maxr(asym, absr(p_.H(i, j) - p_.H(j, i)));
+    if (asym > 1e-12 * hmax) return fail("H is not symmetric");
+    if (!finite(p_.f.sum())) return fail("f has NaN/inf");
+    if (ne_ > 0 && !finite(p_.A_eq.topRows(ne_).sum() + p_.b_eq.head(ne_).sum()))
+      return fail("A_eq/b_eq has NaN/inf");
+    if (ni_ > 0 && !finite(p_.C.topRows(ni_).sum())) return fail("C has NaN/inf");
     for (int j = 0; j < N; ++j) {
-      if (!finite(p_.f(j))) return fail("f has NaN/inf");
       const Real lo = p_.lb(j), hi = p_.ub(j);
       if (std::isnan(lo) || std::isnan(hi)) return fail("bound is NaN");
       if (lo > hi) return fail("lb > ub");
       if (lo == kInf || hi == -kInf) return fail("bound lb = +inf or ub = -inf");
-    }
-    for (int i = 0; i < ne_; ++i) {
-      if (!finite(p_.b_eq(i))) return fail("b_eq has NaN/inf");
-      for (int j = 0; j < N; ++j)
-        if (!finite(p_.A_eq(i, j))) return fail("A_eq has NaN/inf");
     }
     for (int i = 0; i < ni_; ++i) {
       const Real lo = p_.c_lo(i), hi = p_.c_hi(i);
       if (std::isnan(lo) || std::isnan(hi)) return fail("c_lo/c_hi is NaN");
       if (lo > hi) return fail("c_lo > c_hi");
       if (lo == kInf || hi == -kInf) return fail("c_lo = +inf or c_hi = -inf");
-      for (int j = 0; j < N; ++j)
-        if (!finite(p_.C(i, j))) return fail("C has NaN/inf");
     }
     return true;
   }
@@ -427,35 +449,49 @@ class Engine {
     }
     w_.nf = nf_;
     res_.n_free = nf_;
-    for (int a = 0; a < nf_; ++a) {
-      const int ja = w_.free_index[a];
-      Real fa = p_.f(ja);
-      for (int j = 0; j < N; ++j)
-        if (w_.fixed[j]) fa += p_.H(ja, j) * p_.lb(j);
-      w_.fr(a) = fa;
-      for (int b = 0; b < nf_; ++b) w_.Hr(a, b) = p_.H(ja, w_.free_index[b]);
+    nfix_ = 0;
+    for (int j = 0; j < N; ++j)
+      if (w_.fixed[j]) fix_[nfix_++] = j;
+    if (nfix_ == 0) {
+      w_.Hr = p_.H;
+      w_.fr = p_.f;
+    } else {
+      for (int b = 0; b < nf_; ++b) {
+        const int jb = w_.free_index[b];
+        for (int a = 0; a < nf_; ++a) w_.Hr(a, b) = p_.H(w_.free_index[a], jb);
+      }
+      for (int a = 0; a < nf_; ++a) {
+        const int ja = w_.free_index[a];
+        Real fa = p_.f(ja);
+        for (int c = 0; c < nfix_; ++c) fa += p_.H(ja, fix_[c]) * p_.lb(fix_[c]);
+        w_.fr(a) = fa;
+      }
     }
     for (int i = 0; i < ne_; ++i) {
       Real b = p_.b_eq(i), nrm = 0;
-      for (int j = 0; j < N; ++j)
-        if (w_.fixed[j]) b -= p_.A_eq(i, j) * p_.lb(j);
+      for (int c = 0; c < nfix_; ++c) b -= p_.A_eq(i, fix_[c]) * p_.lb(fix_[c]);
+      int cnt = 0;
       for (int a = 0; a < nf_; ++a) {
         const Real v = p_.A_eq(i, w_.free_index[a]);
-        w_.Ar(i, a) = v;
+        w_.ArT(a, i) = v;
         nrm += v * v;
+        if (v != 0) w_.nz[i][cnt++] = a;
       }
+      w_.nnz[i] = cnt;
       w_.br(i) = b;
       w_.a_norm(i) = std::sqrt(nrm);
     }
     for (int i = 0; i < ni_; ++i) {
       Real shift = 0, nrm = 0;
-      for (int j = 0; j < N; ++j)
-        if (w_.fixed[j]) shift += p_.C(i, j) * p_.lb(j);
+      for (int c = 0; c < nfix_; ++c) shift += p_.C(i, fix_[c]) * p_.lb(fix_[c]);
+      int cnt = 0;
       for (int a = 0; a < nf_; ++a) {
         const Real v = p_.C(i, w_.free_index[a]);
-        w_.Cr(i, a) = v;
+        w_.CrT(a, i) = v;
         nrm += v * v;
+        if (v != 0) w_.nz[ne_ + i][cnt++] = a;
       }
+      w_.nnz[ne_ + i] = cnt;
       w_.clo(i) = p_.c_lo(i) - shift;  // -inf stays -inf
       w_.chi(i) = p_.c_hi(i) - shift;
       w_.c_norm(i) = std::sqrt(nrm);
@@ -482,29 +518,28 @@ class Engine {
       --nd;
     }
     w_.n_dense = nd;
-    auto& L = w_.R;  // scratch: lower-triangular Cholesky factor of the dense block
+    // H_dense = U^T U with U upper (column-oriented: every inner loop runs down a
+    // contiguous column); J0 = L^-T = U^-1.
+    auto& U = w_.R;  // scratch
+    auto& inv_diag = w_.t1;
     for (int j = 0; j < nd; ++j) {
-      Real djj = w_.Hr(j, j);
-      for (int k = 0; k < j; ++k) djj -= L(j, k) * L(j, k);
-      if (!(djj > 0) || !finite(djj)) return false;
-      const Real ljj = std::sqrt(djj);
-      L(j, j) = ljj;
-      for (int i = j + 1; i < nd; ++i) {
-        Real v = w_.Hr(i, j);
-        for (int k = 0; k < j; ++k) v -= L(i, k) * L(j, k);
-        L(i, j) = v / ljj;
-      }
+      for (int i = 0; i < j; ++i)
+        U(i, j) = (w_.Hr(i, j) - dotN(&U(0, i), &U(0, j), i)) * inv_diag(i);
+      const Real v = w_.Hr(j, j) - dotN(&U(0, j), &U(0, j), j);
+      if (!(v > 0) || !finite(v)) return false;
+      U(j, j) = std::sqrt(v);
+      inv_diag(j) = 1.0 / U(j, j);
     }
     auto& J0 = w_.J0;
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) J0(i, j) = 0;
-    // Linv = L^-1 (lower), stored transposed in J0 (upper): J0(i, j) = Linv(j, i).
     for (int c = 0; c < nd; ++c) {
-      J0(c, c) = 1.0 / L(c, c);
-      for (int i = c + 1; i < nd; ++i) {
-        Real v = 0;
-        for (int k = c; k < i; ++k) v -= L(i, k) * J0(c, k);
-        J0(c, i) = v / L(i, i);
+      // Column c of U^-1 by back substitution in axpy form.
+      J0(c, c) = 1.0;
+      for (int k = c; k >= 0; --k) {
+        const Real xk = J0(k, c) * inv_diag(k);
+        J0(k, c) = xk;
+        for (int i = 0; i < k; ++i) J0(i, c) -= xk * U(i, k);
       }
     }
     for (int k = nd; k < n; ++k) {
@@ -519,17 +554,14 @@ class Engine {
 
   // ------------------------------------------------------ constraint access
   // Constraint in GI form: n^T x >= b with n = side * a, b = side * bound.
+  Real rowCoef(int id, int a) const { return id < ne_ ? w_.ArT(a, id) : w_.CrT(a, id - ne_); }
   Real rowDot(int id, const Eigen::Matrix<Real, N, 1>& v) const {
-    const int n = nf_;
+    if (id >= ne_ + ni_) return v(id - ne_ - ni_);
+    const int cnt = w_.nnz[id];
+    if (cnt == nf_) return dotN(id < ne_ ? &w_.ArT(0, id) : &w_.CrT(0, id - ne_), v.data(), cnt);
     Real s = 0;
-    if (id < ne_) {
-      for (int a = 0; a < n; ++a) s += w_.Ar(id, a) * v(a);
-    } else if (id < ne_ + ni_) {
-      const int i = id - ne_;
-      for (int a = 0; a < n; ++a) s += w_.Cr(i, a) * v(a);
-    } else {
-      s = v(id - ne_ - ni_);
-    }
+    const auto& nz = w_.nz[id];
+    for (int c = 0; c < cnt; ++c) s += rowCoef(id, nz[c]) * v(nz[c]);
     return s;
   }
   Real rowBound(int id, std::int8_t side) const {
@@ -540,16 +572,12 @@ class Engine {
   }
   /// Scale of row id at x: max(1, |bound|, sum |a_j x_j|) — the row's own floating-point scale.
   Real rowScale(int id, Real bound) const {
-    const int n = nf_;
     Real s = finite(bound) ? absr(bound) : 0;
-    if (id < ne_) {
+    if (id < ne_ + ni_) {
       Real t = 0;
-      for (int a = 0; a < n; ++a) t += absr(w_.Ar(id, a) * w_.x(a));
-      s = maxr(s, t);
-    } else if (id < ne_ + ni_) {
-      const int i = id - ne_;
-      Real t = 0;
-      for (int a = 0; a < n; ++a) t += absr(w_.Cr(i, a) * w_.x(a));
+      const int cnt = w_.nnz[id];
+      const auto& nz = w_.nz[id];
+      for (int c = 0; c < cnt; ++c) t += absr(rowCoef(id, nz[c]) * w_.x(nz[c]));
       s = maxr(s, t);
     } else {
       s = maxr(s, absr(w_.x(id - ne_ - ni_)));
@@ -571,43 +599,52 @@ class Engine {
       for (int j = 0; j < n; ++j) w_.d(j) = side * J(k, j);
       return;
     }
-    for (int a = 0; a < n; ++a) w_.t0(a) = id < ne_ ? w_.Ar(id, a) : w_.Cr(id - ne_, a);
+    const int cnt = w_.nnz[id];
+    const auto& nz = w_.nz[id];
+    for (int c = 0; c < cnt; ++c) w_.t0(c) = side * rowCoef(id, nz[c]);
+    if (2 * cnt > n) {  // dense enough (eq. 4 rows): contiguous column dots
+      const Real* col = id < ne_ ? &w_.ArT(0, id) : &w_.CrT(0, id - ne_);
+      for (int j = 0; j < n; ++j) w_.d(j) = side * dotN(&J(0, j), col, n);
+      return;
+    }
     for (int j = 0; j < n; ++j) {
       Real v = 0;
-      for (int a = 0; a < n; ++a) v += J(a, j) * w_.t0(a);
-      w_.d(j) = side * v;
+      for (int c = 0; c < cnt; ++c) v += J(nz[c], j) * w_.t0(c);
+      w_.d(j) = v;
     }
   }
 
   // ------------------------------------------------------ GI factor updates
-  /// Append the constraint whose d = J^T n is in w_.d: rotate d(q..n-1) onto d(q).
-  void addToFactor() {
+  /// Append the constraint whose d = J^T n is in w_.d and whose primal direction
+  /// z = J2 d2 is in w_.z. One Householder reflection P on columns q..n-1 maps d2 onto
+  /// -sigma e_q (J <- J diag(I, P) keeps J = L^-T Q orthogonal-times-L^-T). Since
+  /// J2 v = z + sigma J(:, q) is already known, the update is a single rank-1 update,
+  /// n (n - q) flops instead of the (n - q) Givens rotations of qpgen2 (~6 n (n - q)).
+  void addToFactor(Real d2n2) {
     const int n = nf_;
     auto& J = w_.J;
     auto& d = w_.d;
     const int q = w_.q;
-    for (int j = n - 1; j > q; --j) {
-      Real cc = d(j - 1), ss = d(j);
-      const Real h = std::hypot(cc, ss);
-      if (h == 0) continue;
-      d(j) = 0;
-      ss /= h;
-      cc /= h;
-      if (cc < 0) {
-        cc = -cc;
-        ss = -ss;
-        d(j - 1) = -h;
-      } else {
-        d(j - 1) = h;
+    const Real d0 = d(q);
+    const Real nrm = std::sqrt(d2n2);
+    const Real sigma = d0 >= 0 ? nrm : -nrm;
+    if (q + 1 < n) {
+      const Real beta = 1.0 / (sigma * (sigma + d0));
+      auto& wv = w_.t0;
+      for (int k = 0; k < n; ++k) wv(k) = w_.z(k) + sigma * J(k, q);
+      {
+        const Real c = beta * (d0 + sigma);
+        for (int k = 0; k < n; ++k) J(k, q) -= c * wv(k);
       }
-      const Real xny = ss / (1.0 + cc);
-      for (int k = 0; k < n; ++k) {
-        const Real a = J(k, j - 1), b = J(k, j);
-        const Real na = a * cc + b * ss;
-        J(k, j - 1) = na;
-        J(k, j) = xny * (a + na) - b;
+      for (int j = q + 1; j < n; ++j) {
+        const Real c = beta * d(j);
+        if (c == 0) continue;
+        for (int k = 0; k < n; ++k) J(k, j) -= c * wv(k);
       }
+    } else {
+      for (int k = 0; k < n; ++k) J(k, q) = -J(k, q);
     }
+    d(q) = -sigma;
     for (int i = 0; i <= q; ++i) w_.R(i, q) = d(i);
     for (int i = q + 1; i < n; ++i) w_.R(i, q) = 0;
     w_.q = q + 1;
@@ -632,7 +669,7 @@ class Engine {
     w_.q = q;
     for (int j = pos; j < q; ++j) {
       Real cc = R(j, j), ss = R(j + 1, j);
-      const Real h = std::hypot(cc, ss);
+      const Real h = std::sqrt(cc * cc + ss * ss);  // magnitudes are far from overflow
       if (h == 0) continue;
       cc /= h;
       ss /= h;
@@ -724,7 +761,7 @@ class Engine {
       for (int k = 0; k < q; ++k) w_.u(k) -= t * w_.r(k);
       u_new += t;
       if (t == t2) {
-        addToFactor();
+        addToFactor(d2n2);
         w_.act_id[q] = id;
         w_.act_side[q] = side;
         w_.u(q) = u_new;
@@ -746,8 +783,10 @@ class Engine {
       const int id = idIneq(i);
       if (w_.state[id] != kInactive || w_.c_norm(i) == 0) continue;
       Real ax = 0, sc = 0;
-      for (int a = 0; a < n; ++a) {
-        const Real v = w_.Cr(i, a) * w_.x(a);
+      const int cnt = w_.nnz[id];
+      const auto& nz = w_.nz[id];
+      for (int c = 0; c < cnt; ++c) {
+        const Real v = w_.CrT(nz[c], i) * w_.x(nz[c]);
         ax += v;
         sc += absr(v);
       }
@@ -812,22 +851,33 @@ class Engine {
     auto& v = w_.t1;
     for (int step = 0; step < s_.refinement_steps; ++step) {
       // r_d = N u - (H x + f)
-      for (int a = 0; a < n; ++a) {
-        Real g = w_.fr(a);
-        for (int b = 0; b < n; ++b) g += w_.Hr(a, b) * w_.x(b);
-        rd(a) = -g;
+      Real g_scale = 1;
+      for (int a = 0; a < n; ++a) rd(a) = -w_.fr(a);
+      for (int b = 0; b < n; ++b) {
+        const Real xb = w_.x(b);
+        for (int a = 0; a < n; ++a) rd(a) -= w_.Hr(a, b) * xb;
       }
+      for (int a = 0; a < n; ++a) g_scale = maxr(g_scale, absr(rd(a)));
       for (int k = 0; k < q; ++k) {
         const int id = w_.act_id[k];
         const Real us = w_.u(k) * w_.act_side[k];
         if (id < ne_) {
-          for (int a = 0; a < n; ++a) rd(a) += w_.Ar(id, a) * us;
+          for (int a = 0; a < n; ++a) rd(a) += w_.ArT(a, id) * us;
         } else if (id < ne_ + ni_) {
-          for (int a = 0; a < n; ++a) rd(a) += w_.Cr(id - ne_, a) * us;
+          for (int a = 0; a < n; ++a) rd(a) += w_.CrT(a, id - ne_) * us;
         } else {
           rd(id - ne_ - ni_) += us;
         }
       }
+      // Already at rounding level (the usual case after one step): stop early.
+      Real rd_max = 0, rp_rel = 0;
+      for (int a = 0; a < n; ++a) rd_max = maxr(rd_max, absr(rd(a)));
+      for (int k = 0; k < q; ++k) {
+        const int id = w_.act_id[k];
+        rp_rel = maxr(rp_rel,
+                      absr(slack(id, w_.act_side[k])) / rowScale(id, rowBound(id, w_.act_side[k])));
+      }
+      if (rd_max <= 1e-4 * s_.dual_tol * g_scale && rp_rel <= 1e-4 * s_.primal_tol) break;
       // r_p = b - n^T x for active rows; v = R^-T r_p (forward substitution).
       for (int k = 0; k < q; ++k) {
         const Real rp = -slack(w_.act_id[k], w_.act_side[k]);
@@ -836,17 +886,12 @@ class Engine {
         v(k) = val / w_.R(k, k);
       }
       // w = J^T r_d into d.
-      for (int j = 0; j < n; ++j) {
-        Real val = 0;
-        for (int a = 0; a < n; ++a) val += w_.J(a, j) * rd(a);
-        w_.d(j) = val;
-      }
+      for (int j = 0; j < n; ++j) w_.d(j) = dotN(&w_.J(0, j), rd.data(), n);
       // dx = J [v; w2]
       for (int j = q; j < n; ++j) v(j) = w_.d(j);
-      for (int a = 0; a < n; ++a) {
-        Real val = 0;
-        for (int j = 0; j < n; ++j) val += w_.J(a, j) * v(j);
-        w_.x(a) += val;
+      for (int j = 0; j < n; ++j) {
+        const Real vj = v(j);
+        for (int a = 0; a < n; ++a) w_.x(a) += w_.J(a, j) * vj;
       }
       // du = R^-1 (v - w1)
       for (int i = q - 1; i >= 0; --i) {
@@ -864,9 +909,7 @@ class Engine {
     for (int i = 0; i < total; ++i) w_.state[i] = kInactive;
     w_.q = 0;
     w_.q_eq = 0;
-    w_.J = w_.J0;
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) w_.R(i, j) = 0;
+    w_.J = w_.J0;  // R needs no clearing: addToFactor writes whole columns
     if (!constantRowsFeasible()) {
       res_.message = "a constraint row on fixed variables only is violated";
       return Status::kInfeasible;
