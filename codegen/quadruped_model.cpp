@@ -1,6 +1,7 @@
 #include "quadruped_model.hpp"
 
 #include <console_bridge/console.h>
+#include <tinyxml2.h>
 
 #include <urdf_parser/urdf_parser.h>
 #include <Eigen/Eigenvalues>
@@ -78,6 +79,15 @@ QuadrupedModel loadQuadruped(const std::string& path, const LoadOptions& opt) {
     if (!probe) throw fail("cannot open file");
   }
 
+  // Well-formedness first: tinyxml2 names the line, urdfdom only says
+  // "Error parsing Element".
+  {
+    tinyxml2::XMLDocument doc;
+    if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS) {
+      throw fail(std::string("malformed XML: ") + doc.ErrorStr());
+    }
+  }
+
   // urdfdom reports malformed XML, missing links/joints and several roots
   // through console_bridge; capture its first error as the message.
   CaptureHandler handler;
@@ -87,7 +97,7 @@ QuadrupedModel loadQuadruped(const std::string& path, const LoadOptions& opt) {
   if (!urdf) {
     std::string why = handler.first_error.empty() ? "not a valid URDF" : handler.first_error;
     while (!why.empty() && (why.back() == '\n' || why.back() == ' ')) why.pop_back();
-    throw fail("URDF parse error: " + why);
+    throw fail("URDF parser: " + why);
   }
 
   QuadrupedModel model;
