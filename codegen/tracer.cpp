@@ -137,7 +137,25 @@ int Tracer::liveStatements() const {
 
 std::string Tracer::code(const std::string& indent) const {
   const std::vector<bool> alive = live();
+  // Each output is stored right after the statement that defines it (constant
+  // outputs first): values then die early instead of staying live to the end
+  // of a function with thousands of statements, which would force spills.
+  std::vector<std::vector<size_t>> after(stmts_.size());
   std::string s;
+  auto store = [&](size_t o) {
+    s.append(indent);
+    s.append(outputs_[o].first);
+    s.append(" = ");
+    s.append(ref(outputs_[o].second));
+    s.append(";\n");
+  };
+  for (size_t o = 0; o < outputs_.size(); ++o) {
+    if (outputs_[o].second.isConst()) {
+      store(o);
+    } else {
+      after[static_cast<size_t>(outputs_[o].second.id)].push_back(o);
+    }
+  }
   for (size_t i = 0; i < stmts_.size(); ++i) {
     if (!alive[i]) continue;
     s.append(indent);
@@ -146,13 +164,7 @@ std::string Tracer::code(const std::string& indent) const {
     s.append(" = ");
     s.append(stmts_[i].expr);
     s.append(";\n");
-  }
-  for (const auto& [lhs, v] : outputs_) {
-    s.append(indent);
-    s.append(lhs);
-    s.append(" = ");
-    s.append(ref(v));
-    s.append(";\n");
+    for (size_t o : after[i]) store(o);
   }
   return s;
 }

@@ -71,7 +71,8 @@ void BM_MuJoCo(benchmark::State& st, TestRobot r) {
     mj_comVel(mj.m, d);
     mj_rne(mj.m, d, 0, h.data());
     for (int f = 0; f < kNFeet; ++f) {
-      mj_jac(mj.m, d, jac.data() + 3 * kNv * f, nullptr, d->xpos + 3 * mj.foot_body[f], mj.foot_body[f]);
+      mj_jac(mj.m, d, jac.data() + 3 * kNv * f, nullptr, d->xpos + 3 * mj.foot_body[f],
+             mj.foot_body[f]);
     }
     benchmark::DoNotOptimize(M.data());
     benchmark::DoNotOptimize(h.data());

@@ -1,6 +1,7 @@
 # Fails if any generated model source uses dynamic-size Eigen types or the heap.
 # -DLIST=<file holding a ;-list of generated files>
 file(READ ${LIST} files)
+string(STRIP "${files}" files)
 if(NOT files)
   message(FATAL_ERROR "no generated files listed in ${LIST}")
 endif()

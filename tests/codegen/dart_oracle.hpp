@@ -31,10 +31,12 @@ inline DartRobot loadDart(const TestRobot& robot) {
   // URDF; DART's default would be 1 kg with unit inertia.
   dart::utils::DartLoader::Options opt;
   opt.mDefaultRootJointType = dart::utils::DartLoader::RootJointType::FLOATING;
-  opt.mDefaultInertia = dart::dynamics::Inertia(0.0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Zero());
+  opt.mDefaultInertia =
+      dart::dynamics::Inertia(0.0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Zero());
   dart::utils::DartLoader loader(opt);
   const std::string xml = stripGeometry(readFile(robot.urdf));
-  const std::string base_uri = "file://" + std::filesystem::path(robot.urdf).parent_path().string() + "/";
+  const std::string base_uri =
+      "file://" + std::filesystem::path(robot.urdf).parent_path().string() + "/";
   d.skel = loader.parseSkeletonString(xml, dart::common::Uri(base_uri));
   if (!d.skel) throw std::runtime_error(std::string("DART cannot load ") + robot.urdf);
   d.skel->setGravity(Eigen::Vector3d(0, 0, -robot.model->constants->gravity));
@@ -51,7 +53,8 @@ inline DartRobot loadDart(const TestRobot& robot) {
   }
   for (int f = 0; f < kNFeet; ++f) {
     d.feet[f] = d.skel->getBodyNode(c.foot_names[f]);
-    if (d.feet[f] == nullptr) throw std::runtime_error(std::string("DART: no body ") + c.foot_names[f]);
+    if (d.feet[f] == nullptr)
+      throw std::runtime_error(std::string("DART: no body ") + c.foot_names[f]);
   }
   return d;
 }

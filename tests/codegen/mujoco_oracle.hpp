@@ -40,19 +40,21 @@ inline std::string mujocoUrdf(const TestRobot& robot) {
   std::string xml = stripGeometry(readFile(robot.urdf));
   const size_t end = xml.rfind("</robot>");
   if (end == std::string::npos) throw std::runtime_error("no </robot> in URDF");
-  const std::string extra = std::string("  <mujoco><compiler discardvisual=\"true\" fusestatic=\"false\" "
-                                        "balanceinertia=\"true\" angle=\"radian\"/></mujoco>\n") +
-                            "  <link name=\"world\"/>\n  <joint name=\"wbc_free_base\" type=\"floating\">\n" +
-                            "    <parent link=\"world\"/>\n    <child link=\"" + robot.root_link +
-                            "\"/>\n  </joint>\n";
+  const std::string extra =
+      std::string(
+          "  <mujoco><compiler discardvisual=\"true\" fusestatic=\"false\" "
+          "balanceinertia=\"true\" angle=\"radian\"/></mujoco>\n") +
+      "  <link name=\"world\"/>\n  <joint name=\"wbc_free_base\" type=\"floating\">\n" +
+      "    <parent link=\"world\"/>\n    <child link=\"" + robot.root_link + "\"/>\n  </joint>\n";
   xml.insert(end, extra);
   return xml;
 }
 
 inline void loadMujoco(const TestRobot& robot, MjRobot& r) {
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("wbc_mj_" + std::string(robot.name) + "_" + std::to_string(::getpid()) + ".urdf"))
-                               .string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() /
+       ("wbc_mj_" + std::string(robot.name) + "_" + std::to_string(::getpid()) + ".urdf"))
+          .string();
   {
     std::ofstream f(path);
     f << mujocoUrdf(robot);
@@ -72,11 +74,13 @@ inline void loadMujoco(const TestRobot& robot, MjRobot& r) {
   }
   for (int f = 0; f < kNFeet; ++f) {
     r.foot_body[f] = mj_name2id(r.m, mjOBJ_BODY, c.foot_names[f]);
-    if (r.foot_body[f] < 0) throw std::runtime_error(std::string("MuJoCo: no body ") + c.foot_names[f]);
+    if (r.foot_body[f] < 0)
+      throw std::runtime_error(std::string("MuJoCo: no body ") + c.foot_names[f]);
   }
   r.base_body = mj_name2id(r.m, mjOBJ_BODY, robot.root_link);
   const int free_joint = r.m->body_jntadr[r.base_body];
-  if (free_joint < 0 || r.m->jnt_type[free_joint] != mjJNT_FREE || r.m->jnt_dofadr[free_joint] != 0) {
+  if (free_joint < 0 || r.m->jnt_type[free_joint] != mjJNT_FREE ||
+      r.m->jnt_dofadr[free_joint] != 0) {
     throw std::runtime_error("MuJoCo: root link has no free joint at dof 0");
   }
 }

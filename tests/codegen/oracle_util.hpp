@@ -8,8 +8,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
-#include <numbers>
 #include <fstream>
+#include <numbers>
 #include <random>
 #include <regex>
 #include <sstream>
@@ -30,16 +30,16 @@ struct TestRobot {
   const char* name;
   const char* urdf;  ///< absolute path
   const RobotModel* model;
-  const char* root_link;  ///< URDF root link (the floating base)
+  const char* root_link;                        ///< URDF root link (the floating base)
   void (*leg)(int, const Vec3&, Vec3&, Mat3&);  ///< generated legKinematics()
 };
 
 /// All robots compiled into this test binary.
 inline std::vector<TestRobot> testRobots() {
   std::vector<TestRobot> r;
-#define WBC_TEST_ROBOT_ENTRY(NAME, URDF) \
+#define WBC_TEST_ROBOT_ENTRY(NAME, URDF)                                                  \
   r.push_back({#NAME, URDF, &wbc::gen::NAME::robotModel(), wbc::gen::NAME::kBodyLinks[0], \
-                &wbc::gen::NAME::legKinematics});
+               &wbc::gen::NAME::legKinematics});
   WBC_TEST_ROBOTS(WBC_TEST_ROBOT_ENTRY)
 #undef WBC_TEST_ROBOT_ENTRY
   return r;

@@ -67,7 +67,8 @@ class ModelProps : public ::testing::TestWithParam<TestRobot> {};
 ModelInput advance(const ModelInput& in, double dt) {
   ModelInput o = in;
   const double w = in.W_omega_B.norm();
-  const Eigen::AngleAxisd rot(w * dt, w > 0 ? Eigen::Vector3d(in.W_omega_B / w) : Eigen::Vector3d::UnitZ());
+  const Eigen::AngleAxisd rot(w * dt,
+                              w > 0 ? Eigen::Vector3d(in.W_omega_B / w) : Eigen::Vector3d::UnitZ());
   o.W_q_B = (Quat(rot) * in.W_q_B).normalized();
   o.q = in.q + dt * in.qd;
   return o;
@@ -93,7 +94,8 @@ TEST_P(ModelProps, JdotTimesVMatchesFiniteDifferenceOfJ) {
     // Richardson-extrapolated central difference: error O(dt^4).
     for (int f = 0; f < kNFeet; ++f) {
       auto cdf = [&](double dt) {
-        return Eigen::Matrix<double, 3, 18>((footJ(m, advance(in, dt), f) - footJ(m, advance(in, -dt), f)) / (2 * dt));
+        return Eigen::Matrix<double, 3, 18>(
+            (footJ(m, advance(in, dt), f) - footJ(m, advance(in, -dt), f)) / (2 * dt));
       };
       const double h = 1e-4;
       const Mat3x18 Jdot = (4.0 * cdf(h / 2) - cdf(h)) / 3.0;
@@ -101,7 +103,8 @@ TEST_P(ModelProps, JdotTimesVMatchesFiniteDifferenceOfJ) {
       worst = std::max(worst, (d.W_Jdv_foot[f] - ref).norm() / std::max(ref.norm(), 1.0));
     }
   }
-  std::printf("[ %s ] Jdot*v vs finite difference of J: max rel err %.2e\n", GetParam().name, worst);
+  std::printf("[ %s ] Jdot*v vs finite difference of J: max rel err %.2e\n", GetParam().name,
+              worst);
   EXPECT_LT(worst, 1e-8);
 }
 
@@ -191,7 +194,9 @@ TEST_P(ModelProps, GeneratedCodeAllocatesNothing) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, ModelProps, ::testing::ValuesIn(testRobots()),
-                         [](const ::testing::TestParamInfo<TestRobot>& i) { return std::string(i.param.name); });
+                         [](const ::testing::TestParamInfo<TestRobot>& i) {
+                           return std::string(i.param.name);
+                         });
 
 }  // namespace
 }  // namespace wbc::test

@@ -59,9 +59,10 @@ TEST_P(DartOracle, RandomStatesAgreeTo1e10) {
       }
     }
   }
-  std::printf("[ %s vs DART, %d states ] max rel err: W_p_foot %.2e  W_J_foot %.2e  J_base_ang %.2e  "
-              "Jdot*v %.2e  M %.2e  h %.2e  g %.2e\n",
-              robot.name, kStates, e.p, e.J, e.Jang, e.Jdv, e.M, e.h, e.g);
+  std::printf(
+      "[ %s vs DART, %d states ] max rel err: W_p_foot %.2e  W_J_foot %.2e  J_base_ang %.2e  "
+      "Jdot*v %.2e  M %.2e  h %.2e  g %.2e\n",
+      robot.name, kStates, e.p, e.J, e.Jang, e.Jdv, e.M, e.h, e.g);
   EXPECT_LT(e.p, kTol);
   EXPECT_LT(e.J, kTol);
   EXPECT_LT(e.Jang, kTol);
@@ -72,7 +73,9 @@ TEST_P(DartOracle, RandomStatesAgreeTo1e10) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, DartOracle, ::testing::ValuesIn(testRobots()),
-                         [](const ::testing::TestParamInfo<TestRobot>& i) { return std::string(i.param.name); });
+                         [](const ::testing::TestParamInfo<TestRobot>& i) {
+                           return std::string(i.param.name);
+                         });
 
 }  // namespace
 }  // namespace wbc::test

@@ -55,8 +55,9 @@ TEST_P(MujocoOracle, RandomStatesAgree) {
     eM = std::max(eM, relErr(dyn.M, Mat18(T.transpose() * M_mj * T)));
     eh = std::max(eh, relErr(dyn.h, Vec18(T.transpose() * h_mj)));
   }
-  std::printf("[ %s vs MuJoCo %s, %d states ] max rel err: W_p_foot %.2e  W_J_foot %.2e  M %.2e  h %.2e\n",
-              robot.name, mj_versionString(), kStates, ep, eJ, eM, eh);
+  std::printf(
+      "[ %s vs MuJoCo %s, %d states ] max rel err: W_p_foot %.2e  W_J_foot %.2e  M %.2e  h %.2e\n",
+      robot.name, mj_versionString(), kStates, ep, eJ, eM, eh);
   EXPECT_LT(ep, kTolKin);
   EXPECT_LT(eJ, kTolKin);
   EXPECT_LT(eM, kTolDyn);
@@ -64,7 +65,9 @@ TEST_P(MujocoOracle, RandomStatesAgree) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, MujocoOracle, ::testing::ValuesIn(testRobots()),
-                         [](const ::testing::TestParamInfo<TestRobot>& i) { return std::string(i.param.name); });
+                         [](const ::testing::TestParamInfo<TestRobot>& i) {
+                           return std::string(i.param.name);
+                         });
 
 }  // namespace
 }  // namespace wbc::test
