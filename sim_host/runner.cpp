@@ -306,6 +306,13 @@ RunSummary runSim(const RunConfig& cfg, std::ostream& out, std::ostream& err) {
   sum.tilt_final = gt.tilt;
   sum.exit_code = sum.fell ? 1 : 0;
 
+  const mjData* d = world->data();
+  for (int w :
+       {mjWARN_CONTACTFULL, mjWARN_CNSTRFULL, mjWARN_BADQACC, mjWARN_BADQVEL, mjWARN_BADQPOS}) {
+    if (d->warning[w].number > 0)
+      err << "wbc-sim: warning: MuJoCo warning " << w << " raised " << d->warning[w].number
+          << " times (see mjtWarning in mjdata.h)\n";
+  }
   if (log.isOpen() && !log.commit()) return failWith(3, "cannot finish log '" + cfg.log_path + "'");
 
   char buf[512];

@@ -209,13 +209,17 @@ double Terrain::height(double x, double y) const {
       auto at = [&](int rr, int cc) {
         return static_cast<double>(hdata_[static_cast<std::size_t>(rr) * n_ + cc]);
       };
-      const double z = (1 - fw) * ((1 - fu) * at(r, c) + fu * at(r, c + 1)) +
-                       fw * ((1 - fu) * at(r + 1, c) + fu * at(r + 1, c + 1));
+      // Two triangles per cell split along the (r, c)-(r+1, c+1) diagonal, as MuJoCo's
+      // heightfield prisms are.
+      const double z =
+          fu >= fw
+              ? at(r, c) + fu * (at(r, c + 1) - at(r, c)) + fw * (at(r + 1, c + 1) - at(r, c + 1))
+              : at(r, c) + fw * (at(r + 1, c) - at(r, c)) + fu * (at(r + 1, c + 1) - at(r + 1, c));
       return z * std::max(spec_.amplitude, 1e-4);
     }
     case TerrainType::kSteps: {
       const double k = std::floor((x - 1.0) / spec_.step_width);
-      if (k < 0) return 0;
+      if (k < 0 || x > 1.0 + spec_.step_width * spec_.step_count + 3.0) return 0;
       return spec_.step_height * std::min(k + 1, static_cast<double>(spec_.step_count));
     }
     case TerrainType::kBoxes: {

@@ -213,7 +213,7 @@ std::unique_ptr<World> World::create(const WorldConfig& cfg, std::string& error)
                    std::to_string(cfg.noslip_iterations) + "\" gravity=\"0 0 -9.81\"/>\n");
   }
   const std::regex size_re(R"(<size[^>]*/>)");
-  xml = std::regex_replace(xml, size_re, "<size njmax=\"3000\" nconmax=\"600\"/>",
+  xml = std::regex_replace(xml, size_re, "<size njmax=\"500\" nconmax=\"200\"/>",
                            std::regex_constants::format_first_only);
   const std::string geom_default =
       "<geom contype=\"2\" conaffinity=\"1\" condim=\"3\" friction=\"" + num(cfg.friction) +

@@ -1,1 +1,29 @@
-# tests/sim: closed-loop simulator tests (populated below).
+# tests/sim: the MuJoCo host simulator (sim_host/) and the stand-in controller.
+if(NOT TARGET wbc_sim)
+  return()
+endif()
+
+add_executable(test_sim_parts test_sim_parts.cpp)
+target_link_libraries(test_sim_parts PRIVATE wbc_sim wbc_robots GTest::gtest_main)
+wbc_warnings(test_sim_parts)
+gtest_discover_tests(test_sim_parts DISCOVERY_TIMEOUT 30 PROPERTIES LABELS sim)
+
+add_executable(test_stand test_stand.cpp)
+target_link_libraries(test_stand PRIVATE wbc_stand wbc_robots GTest::gtest_main)
+wbc_warnings(test_stand)
+gtest_discover_tests(test_stand DISCOVERY_TIMEOUT 30 PROPERTIES LABELS sim)
+
+add_executable(test_sim_closed_loop test_sim_closed_loop.cpp)
+target_link_libraries(test_sim_closed_loop PRIVATE wbc_sim GTest::gtest_main)
+wbc_warnings(test_sim_closed_loop)
+gtest_discover_tests(test_sim_closed_loop DISCOVERY_TIMEOUT 30 PROPERTIES LABELS sim TIMEOUT 120)
+
+add_test(NAME sim.bad_input
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh $<TARGET_FILE:wbc-sim> ${PROJECT_SOURCE_DIR}/robots)
+set_tests_properties(sim.bad_input PROPERTIES LABELS sim TIMEOUT 60)
+
+if(WBC_BUILD_BENCHMARKS)
+  add_executable(bench_sim bench_sim.cpp)
+  target_link_libraries(bench_sim PRIVATE wbc_sim benchmark::benchmark)
+  wbc_warnings(bench_sim)
+endif()
