@@ -188,8 +188,9 @@ struct Workspace {
   Eigen::Matrix<Real, MaxEq, 1> a_norm = Eigen::Matrix<Real, MaxEq, 1>::Zero();
   /// Nonzero pattern of each reduced row (equalities first, then C rows): friction rows
   /// (eq. 10) touch 2 of 30 variables, so J^T n and C x are computed on the pattern.
-  std::array<int, MaxEq + MaxIneq> nnz{};
-  std::array<std::array<int, N>, MaxEq + MaxIneq> nz{};
+  static constexpr int kMaxRows = MaxEq + MaxIneq > 0 ? MaxEq + MaxIneq : 1;
+  std::array<int, kMaxRows> nnz{};
+  std::array<std::array<int, N>, kMaxRows> nz{};
   // Factorisation: J0 = L^-T of the reduced H (kept for reuse), J = J0 Q, R.
   MatN J0 = MatN::Zero();
   MatN J = MatN::Zero();

@@ -8,8 +8,20 @@ target_include_directories(wbc_qp_testutil SYSTEM PUBLIC ${WBC_ALGLIB_INCLUDE})
 target_link_libraries(wbc_qp_testutil PUBLIC wbc_qp_io ${WBC_ALGLIB_LIB})
 wbc_warnings(wbc_qp_testutil)
 
-add_executable(qp_tests test_qp_random.cpp)
+add_executable(qp_tests test_qp_random.cpp test_qp_degenerate.cpp test_qp_alglib.cpp test_qp_s1.cpp
+                        test_qp_io.cpp)
 target_link_libraries(qp_tests PRIVATE wbc_qp_testutil GTest::gtest_main)
 target_compile_definitions(qp_tests PRIVATE WBC_QP_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data/qp")
 wbc_warnings(qp_tests)
 gtest_discover_tests(qp_tests TEST_PREFIX "qp." DISCOVERY_TIMEOUT 60)
+
+# Separate binary: it replaces malloc / operator new to count allocations during solve().
+add_executable(qp_alloc_tests test_qp_alloc.cpp)
+target_link_libraries(qp_alloc_tests PRIVATE wbc_qp_testutil GTest::gtest_main)
+wbc_warnings(qp_alloc_tests)
+gtest_discover_tests(qp_alloc_tests TEST_PREFIX "qp." DISCOVERY_TIMEOUT 60)
+
+# Regenerates tests/data/qp (run by hand; the files are committed).
+add_executable(qp_make_data make_qp_data.cpp)
+target_link_libraries(qp_make_data PRIVATE wbc_qp_testutil)
+wbc_warnings(qp_make_data)

@@ -157,9 +157,25 @@ io::DenseQp randomQp(std::mt19937_64& rng, const RandomQpOptions& o) {
   return qp;
 }
 
-AlglibResult solveAlglib(const io::DenseQp& qp, const std::string& algo, double eps) {
+AlglibResult solveAlglib(const io::DenseQp& qp_in, const std::string& algo, double eps) {
   AlglibResult out;
-  const int n = qp.n;
+  // Jacobi scaling x = D y, D_i = 1/sqrt(H_ii): an equivalent QP (same objective values)
+  // without the 1e12 spread of the diagonal (S1: forces carry only lambda = 1e-6), which
+  // otherwise stops ALGLIB's solvers ~1e-4 short of the optimum.
+  const int n = qp_in.n;
+  std::vector<double> D(n);
+  for (int i = 0; i < n; ++i) D[i] = 1.0 / std::sqrt(std::max(qp_in.H[i * n + i], 1e-300));
+  io::DenseQp qp = qp_in;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) qp.H[i * n + j] *= D[i] * D[j];
+    qp.f[i] *= D[i];
+    qp.lb[i] /= D[i];
+    qp.ub[i] /= D[i];
+  }
+  for (int r = 0; r < qp.n_eq; ++r)
+    for (int j = 0; j < n; ++j) qp.A_eq[r * n + j] *= D[j];
+  for (int r = 0; r < qp.n_ineq; ++r)
+    for (int j = 0; j < n; ++j) qp.C[r * n + j] *= D[j];
   alglib::minqpstate st;
   alglib::minqpreport rep;
   alglib::minqpcreate(n, st);
@@ -199,13 +215,6 @@ AlglibResult solveAlglib(const io::DenseQp& qp, const std::string& algo, double 
     }
     alglib::minqpsetlc2dense(st, A, al, au, m);
   }
-  // Variable scales: the S1 force block lives at ~1e2 N, accelerations at ~1e1 rad/s^2.
-  for (int i = 0; i < n; ++i) {
-    double sc = 1;
-    if (std::isfinite(qp.lb[i]) && std::isfinite(qp.ub[i]) && qp.ub[i] > qp.lb[i])
-      sc = std::max(1.0, 0.1 * (qp.ub[i] - qp.lb[i]));
-    s[i] = sc;
-  }
   alglib::minqpsetscale(st, s);
   if (algo == "bleic") {
     alglib::minqpsetalgobleic(st, 0.0, 0.0, eps, 0);
@@ -220,8 +229,8 @@ AlglibResult solveAlglib(const io::DenseQp& qp, const std::string& algo, double 
   out.termination = static_cast<int>(rep.terminationtype);
   out.ok = rep.terminationtype > 0;
   out.x.resize(n);
-  for (int i = 0; i < n; ++i) out.x(i) = x[i];
-  out.objective = objectiveOf(qp, out.x);
+  for (int i = 0; i < n; ++i) out.x(i) = D[i] * x[i];
+  out.objective = objectiveOf(qp_in, out.x);
   return out;
 }
 

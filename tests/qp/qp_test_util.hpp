@@ -60,4 +60,45 @@ AlglibResult solveAlglib(const io::DenseQp& qp, const std::string& algo = "ipm",
 
 double objectiveOf(const io::DenseQp& qp, const Eigen::VectorXd& x);
 
+/// Solve a DenseQp with a fixed-size solver and check its KKT conditions independently.
+template <int N, int E, int I>
+struct Solved {
+  Result<N, E, I> res;
+  Kkt kkt;
+  bool fits = false;
+};
+
+template <int N, int E, int I>
+Solved<N, E, I> solveDense(const io::DenseQp& qp, Workspace<N, E, I>& ws,
+                           const Settings& st = Settings{}) {
+  Problem<N, E, I> p;
+  Solved<N, E, I> out;
+  out.fits = io::toProblem(qp, p);
+  if (!out.fits) return out;
+  solve(p, st, ws, out.res);
+  const Eigen::VectorXd x = out.res.x.head(qp.n), ye = out.res.y_eq.head(qp.n_eq),
+                        yi = out.res.y_ineq.head(qp.n_ineq), yb = out.res.y_bound.head(qp.n);
+  out.kkt = checkKkt(qp, x, ye, yi, yb);
+  return out;
+}
+
+/// Small dense QP builder for hand-made cases.
+inline io::DenseQp emptyQp(int n, int n_eq = 0, int n_ineq = 0) {
+  io::DenseQp qp;
+  qp.n = n;
+  qp.n_eq = n_eq;
+  qp.n_ineq = n_ineq;
+  qp.H.assign(static_cast<size_t>(n) * n, 0.0);
+  for (int i = 0; i < n; ++i) qp.H[i * n + i] = 1.0;
+  qp.f.assign(n, 0.0);
+  qp.A_eq.assign(static_cast<size_t>(n_eq) * n, 0.0);
+  qp.b_eq.assign(n_eq, 0.0);
+  qp.C.assign(static_cast<size_t>(n_ineq) * n, 0.0);
+  qp.c_lo.assign(n_ineq, -INFINITY);
+  qp.c_hi.assign(n_ineq, INFINITY);
+  qp.lb.assign(n, -INFINITY);
+  qp.ub.assign(n, INFINITY);
+  return qp;
+}
+
 }  // namespace wbc::qp::test

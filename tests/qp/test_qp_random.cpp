@@ -9,25 +9,6 @@ namespace wbc::qp::test {
 namespace {
 
 template <int N, int E, int I>
-struct Solved {
-  Result<N, E, I> res;
-  Kkt kkt;
-};
-
-template <int N, int E, int I>
-Solved<N, E, I> solveDense(const io::DenseQp& qp, Workspace<N, E, I>& ws,
-                           const Settings& st = Settings{}) {
-  Problem<N, E, I> p;
-  EXPECT_TRUE(io::toProblem(qp, p));
-  Solved<N, E, I> out;
-  solve(p, st, ws, out.res);
-  Eigen::VectorXd x = out.res.x.head(qp.n), ye = out.res.y_eq.head(qp.n_eq),
-                  yi = out.res.y_ineq.head(qp.n_ineq), yb = out.res.y_bound.head(qp.n);
-  out.kkt = checkKkt(qp, x, ye, yi, yb);
-  return out;
-}
-
-template <int N, int E, int I>
 void runRandom(int count, RandomQpOptions o, unsigned seed) {
   std::mt19937_64 rng(seed);
   Workspace<N, E, I> ws;
