@@ -1,16 +1,21 @@
 // The algorithms, run once on traced scalars (tracer.hpp).
 //
-// Everything is computed in the base frame B, where only the 12 joint angles
-// enter, and rotated to W at the end: base position and base linear velocity
-// are zero by contract, so the base pose enters only through W_R_B.
+// Base position and base linear velocity are zero by contract, so the base
+// pose enters only through W_R_B: everything is computed relative to the base
+// and rotated to W at the end.
 //
-//  - forward kinematics per leg: p_j (joint origins), R_j (body orientations),
-//    z_j (joint axes), foot point, all in B;
-//  - velocities/accelerations (absolute, expressed in B) with v_dot = 0:
-//    Jdot*v of the feet and the RNEA body forces for h;
-//  - CRBA with composite bodies about the base origin O: for joint j with unit
-//    rate, the subtree's linear momentum L_j and angular momentum n_j about O
-//    give the joint columns of M; the base block is the whole robot's composite.
+//  - kinematics per leg in B: joint origins p_j, body orientations R_j, axes
+//    z_j, foot point, leg Jacobian columns z_j x (p_foot - p_j);
+//  - RNEA (h) in body-local frames, where link offsets, centres of mass,
+//    inertias and joint axes are constants, mostly sparse, so the tracer folds
+//    most products away. The base origin accelerates at -g, so each body force
+//    includes its weight; the foot acceleration of the same pass, with the
+//    offset removed, is Jdot*v (v_dot = 0);
+//  - CRBA (M) with composite bodies (mass, first moment, inertia about the
+//    joint origin) in local frames; the momenta of composite j under a unit
+//    rate of joint j are carried up the chain for the M_ij and to B for the
+//    base coupling; the whole-robot composite in B gives the base block;
+//  - g from the composite first moments and gravity rotated into each frame.
 //
 // Coordinates: M and h are first formed for v_B = (B_v_B, B_omega_B, qd) and
 // then mapped with T = diag(W_R_B, W_R_B, I): M = T M_B T^T, h = T h_B. For h
@@ -195,6 +200,62 @@ Traced traceKinematics(const QuadrupedModel& m) {
   return {t.code("  "), t.liveStatements(), {}};
 }
 
+/// Rigid-body spatial quantities of a composite body about a frame origin, in
+/// that frame's axes: mass [kg], first moment h = m c [kg m], rotational
+/// inertia J about the origin [kg m^2].
+struct Composite {
+  Sym m;
+  SVec3 h;
+  SMat3 J;
+};
+
+/// The joint transform of body b: child axes in parent axes E = C Rot(q), and
+/// the (constant) child origin r in the parent frame.
+struct JointX {
+  SMat3 C, Rot;
+  SVec3 r;
+};
+
+SVec3 toChild(SymAlgebra& A, const JointX& X, const SVec3& v) {
+  return A.mulT(X.Rot, A.mulT(X.C, v));
+}
+SVec3 toParent(SymAlgebra& A, const JointX& X, const SVec3& v) {
+  return A.mul(X.C, A.mul(X.Rot, v));
+}
+
+/// Composite of a child (its own frame) moved into the parent frame:
+/// h' = E h + m r, J' = E J E^T + 2 (r.h_E) I - r h_E^T - h_E r^T + m (|r|^2 I - r r^T).
+Composite toParent(SymAlgebra& A, const JointX& X, const Composite& c) {
+  Tracer& t = A.t;
+  const SVec3 hE = toParent(A, X, c.h);
+  const SMat3 JE = A.congruence(X.C, A.congruence(X.Rot, c.J));
+  Composite o;
+  o.m = c.m;
+  o.h = A.add(hE, A.scale(c.m, X.r));
+  const Sym rh2 = t.mul(Tracer::k(2.0), A.dot(X.r, hE));
+  SMat3 J = JE;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      Sym e = t.sub(SymAlgebra::at(JE, i, j),
+                    t.add(t.mul(X.r[static_cast<size_t>(i)], hE[static_cast<size_t>(j)]),
+                          t.mul(hE[static_cast<size_t>(i)], X.r[static_cast<size_t>(j)])));
+      if (i == j) e = t.add(e, rh2);
+      J[static_cast<size_t>(3 * i + j)] = e;
+    }
+  o.J = A.add(J, pointInertia(A, c.m, X.r));
+  return o;
+}
+
+Composite bodyComposite(const Body& b) {
+  const Eigen::Matrix3d J = b.I_com + b.mass * (b.com.squaredNorm() * Eigen::Matrix3d::Identity() -
+                                                b.com * b.com.transpose());
+  return {Tracer::k(b.mass), SymAlgebra::k(Eigen::Vector3d(b.mass * b.com)), SymAlgebra::k(J)};
+}
+
+Composite addComposite(SymAlgebra& A, const Composite& a, const Composite& b) {
+  return {A.t.add(a.m, b.m), A.add(a.h, b.h), A.add(a.J, b.J)};
+}
+
 Traced traceDynamics(const QuadrupedModel& m) {
   Tracer t;
   SymAlgebra A{t};
@@ -202,10 +263,12 @@ Traced traceDynamics(const QuadrupedModel& m) {
   Traced res;
   SymMat18 M;
   std::array<Sym, 18> h, g;
+  const Sym zero = Tracer::k(0.0);
 
   const Sym grav = Tracer::k(m.gravity);
   const SVec3 wB = A.mulT(in.R, in.omegaW);  // base angular velocity in B
-  // -g in B (gravity points along -z of W): the "up" direction scaled by g.
+  // -g in B (gravity points along -z of W). RNEA runs with the base origin
+  // accelerating at -g, so every body force includes its weight for free.
   const SVec3 upB = {SymAlgebra::at(in.R, 2, 0), SymAlgebra::at(in.R, 2, 1),
                      SymAlgebra::at(in.R, 2, 2)};
   const SVec3 mgB = A.scale(grav, upB);
@@ -218,99 +281,106 @@ Traced traceDynamics(const QuadrupedModel& m) {
   const SVec3 F0 = A.scale(m0, A.add(A.cross(wB, A.cross(wB, c0)), mgB));
   SVec3 F_all = F0;
   SVec3 N_all = A.add(A.cross(wB, A.mul(I0, wB)), A.cross(c0, F0));
-  SVec3 h1_all = SymAlgebra::k(Eigen::Vector3d(b0.mass * b0.com));
-  SMat3 J_all = SymAlgebra::k(
-      Eigen::Matrix3d(b0.I_com + b0.mass * (b0.com.squaredNorm() * Eigen::Matrix3d::Identity() -
-                                            b0.com * b0.com.transpose())));
+  Composite all = bodyComposite(b0);
 
   std::array<LegTrace, 4> legs;
   for (int l = 0; l < 4; ++l) {
     const size_t lu = static_cast<size_t>(l);
     LegTrace& L = legs[lu];
     L = legForward(A, m, l, &in.c[3 * lu], &in.s[3 * lu]);
-    // Velocities and accelerations (absolute, B axes), v_dot = 0.
-    std::array<SVec3, 3> w, dw, a, com, F, N;
-    std::array<SMat3, 3> I;
-    std::array<Sym, 3> mass;
-    SVec3 wprev = wB, dwprev = SymAlgebra::zero(), aprev = SymAlgebra::zero(),
-          pprev = SymAlgebra::zero();
+    std::array<JointX, 3> X;
+    std::array<SVec3, 3> axis, w, dw, a, F, N;
+    std::array<Sym, 3> qd;
+    // Forward pass in body-local frames: constant link offsets, centres of
+    // mass, inertias and axes are sparse there, so most products fold away.
+    SVec3 wp = wB, dwp = SymAlgebra::zero(), ap = mgB;
     for (size_t j = 0; j < 3; ++j) {
       const Body& b = m.bodies[1 + 3 * lu + j];
-      const SVec3 r = A.sub(L.p[j], pprev);
-      a[j] = A.add(aprev, A.add(A.cross(dwprev, r), A.cross(wprev, A.cross(wprev, r))));
-      const SVec3 zqd = A.scale(in.qd[3 * lu + j], L.z[j]);
-      dw[j] = A.add(dwprev, A.cross(wprev, zqd));
-      w[j] = A.add(wprev, zqd);
-      com[j] = A.add(L.p[j], A.mul(L.R[j], SymAlgebra::k(b.com)));
-      const SVec3 rc = A.sub(com[j], L.p[j]);
-      const SVec3 acom = A.add(a[j], A.add(A.cross(dw[j], rc), A.cross(w[j], A.cross(w[j], rc))));
-      I[j] = A.congruence(L.R[j], SymAlgebra::k(b.I_com));
-      mass[j] = Tracer::k(b.mass);
-      F[j] = A.scale(mass[j], A.add(acom, mgB));
-      N[j] = A.add(A.mul(I[j], dw[j]), A.cross(w[j], A.mul(I[j], w[j])));
-      wprev = w[j];
-      dwprev = dw[j];
-      aprev = a[j];
-      pprev = L.p[j];
+      X[j] = {SymAlgebra::k(b.P_R_J), axisRot(A, b.axis, in.c[3 * lu + j], in.s[3 * lu + j]),
+              SymAlgebra::k(b.P_p_J)};
+      axis[j] = SymAlgebra::k(b.axis);
+      qd[j] = in.qd[3 * lu + j];
+      const SVec3 ao = A.add(ap, A.add(A.cross(dwp, X[j].r), A.cross(wp, A.cross(wp, X[j].r))));
+      const SVec3 wpc = toChild(A, X[j], wp);
+      const SVec3 dwpc = toChild(A, X[j], dwp);
+      a[j] = toChild(A, X[j], ao);
+      const SVec3 aqd = A.scale(qd[j], axis[j]);
+      w[j] = A.add(wpc, aqd);
+      dw[j] = A.add(dwpc, A.cross(wpc, aqd));
+      const SVec3 c = SymAlgebra::k(b.com);
+      const SMat3 I = SymAlgebra::k(b.I_com);
+      const SVec3 acom = A.add(a[j], A.add(A.cross(dw[j], c), A.cross(w[j], A.cross(w[j], c))));
+      F[j] = A.scale(Tracer::k(b.mass), acom);
+      N[j] = A.add(A.add(A.mul(I, dw[j]), A.cross(w[j], A.mul(I, w[j]))), A.cross(c, F[j]));
+      wp = w[j], dwp = dw[j], ap = a[j];
     }
-    // Foot acceleration = Jdot * v (v_dot = 0), B axes.
-    const SVec3 rf = A.sub(L.foot, L.p[2]);
-    const SVec3 a_foot = A.add(a[2], A.add(A.cross(dw[2], rf), A.cross(w[2], A.cross(w[2], rf))));
-    const SVec3 W_a_foot = A.mul(in.R, a_foot);
-    for (int i = 0; i < 3; ++i)
+    // Foot acceleration (local frame of the KFE body) -> B -> W, minus the
+    // -g offset of the RNEA base acceleration: Jdot*v.
+    const SVec3 rf = SymAlgebra::k(m.foot_in_body[lu]);
+    const SVec3 af = A.add(a[2], A.add(A.cross(dw[2], rf), A.cross(w[2], A.cross(w[2], rf))));
+    const SVec3 W_af = A.mul(in.R, A.mul(L.R[2], af));
+    for (size_t i = 0; i < 3; ++i) {
       t.output("dyn.W_Jdv_foot[" + std::to_string(l) + "][" + std::to_string(i) + "]",
-               W_a_foot[static_cast<size_t>(i)]);
-
-    // Composite bodies (from the foot up) and subtree forces about O.
-    std::array<Sym, 3> mS;
-    std::array<SVec3, 3> h1S, FS, NS;
-    std::array<SMat3, 3> JS;
+               i == 2 ? t.sub(W_af[i], grav) : W_af[i]);
+    }
+    // Backward pass: subtree force/moment about each body origin, joint torques.
+    SVec3 Ft = F[2], Nt = N[2];
     for (int jj = 2; jj >= 0; --jj) {
       const size_t j = static_cast<size_t>(jj);
-      const SVec3 h1 = A.scale(mass[j], com[j]);
-      const SMat3 Jb = A.add(I[j], pointInertia(A, mass[j], com[j]));
-      const SVec3 Nb = A.add(N[j], A.cross(com[j], F[j]));
-      if (j == 2) {
-        mS[j] = mass[j], h1S[j] = h1, JS[j] = Jb, FS[j] = F[j], NS[j] = Nb;
-      } else {
-        mS[j] = t.add(mS[j + 1], mass[j]);
-        h1S[j] = A.add(h1S[j + 1], h1);
-        JS[j] = A.add(JS[j + 1], Jb);
-        FS[j] = A.add(FS[j + 1], F[j]);
-        NS[j] = A.add(NS[j + 1], Nb);
+      if (j < 2) {
+        const SVec3 Fc = toParent(A, X[j + 1], Ft);
+        const SVec3 Nc = A.add(toParent(A, X[j + 1], Nt), A.cross(X[j + 1].r, Fc));
+        Ft = A.add(F[j], Fc);
+        Nt = A.add(N[j], Nc);
       }
+      h[6 + 3 * lu + j] = A.dot(axis[j], Nt);
     }
-    F_all = A.add(F_all, FS[0]);
-    N_all = A.add(N_all, NS[0]);
-    h1_all = A.add(h1_all, h1S[0]);
-    J_all = A.add(J_all, JS[0]);
+    const SVec3 FB = toParent(A, X[0], Ft);
+    F_all = A.add(F_all, FB);
+    N_all = A.add(N_all, A.add(toParent(A, X[0], Nt), A.cross(X[0].r, FB)));
 
-    std::array<SVec3, 3> vO, Lm, nO;
+    // Gravity alone: axis . (h_c x g) with the composite first moment h_c
+    // about each joint and gravity rotated into that frame.
+    // CRBA: composites from the foot up, in local frames.
+    std::array<Composite, 3> Cj;
+    Cj[2] = bodyComposite(m.bodies[1 + 3 * lu + 2]);
+    for (int jj = 1; jj >= 0; --jj) {
+      const size_t j = static_cast<size_t>(jj);
+      Cj[j] = addComposite(A, bodyComposite(m.bodies[1 + 3 * lu + j]),
+                           toParent(A, X[j + 1], Cj[j + 1]));
+    }
+    SVec3 gj = mgB;
     for (size_t j = 0; j < 3; ++j) {
-      const size_t col = 6 + 3 * lu + j;
-      // Joint generalized forces: axis . (moment of the subtree about p_j).
-      h[col] = A.dot(L.z[j], A.sub(NS[j], A.cross(L.p[j], FS[j])));
-      g[col] = A.dot(L.z[j], A.cross(A.sub(h1S[j], A.scale(mS[j], L.p[j])), mgB));
-      // Unit rate of joint j: velocity of the point at O, subtree momenta.
-      vO[j] = A.cross(L.p[j], L.z[j]);
-      Lm[j] = A.add(A.scale(mS[j], vO[j]), A.cross(L.z[j], h1S[j]));
-      nO[j] = A.add(A.mul(JS[j], L.z[j]), A.cross(h1S[j], vO[j]));
-      const SVec3 WL = A.mul(in.R, Lm[j]), Wn = A.mul(in.R, nO[j]);
-      for (size_t r = 0; r < 3; ++r) {
-        M(static_cast<int>(r), static_cast<int>(col)) = WL[r];
-        M(static_cast<int>(3 + r), static_cast<int>(col)) = Wn[r];
+      gj = toChild(A, X[j], gj);
+      g[6 + 3 * lu + j] = A.dot(axis[j], A.cross(Cj[j].h, gj));
+    }
+    for (size_t j = 0; j < 3; ++j) {
+      // Unit rate of joint j: momenta of composite j about origin j.
+      SVec3 Lm = A.cross(axis[j], Cj[j].h);
+      SVec3 n = A.mul(Cj[j].J, axis[j]);
+      const int col = static_cast<int>(6 + 3 * lu + j);
+      for (int ii = static_cast<int>(j); ii >= 0; --ii) {
+        const size_t i = static_cast<size_t>(ii);
+        if (i < j) {
+          Lm = toParent(A, X[i + 1], Lm);
+          n = A.add(toParent(A, X[i + 1], n), A.cross(X[i + 1].r, Lm));
+        }
+        M(static_cast<int>(6 + 3 * lu + i), col) = A.dot(axis[i], n);
+      }
+      const SVec3 LB = toParent(A, X[0], Lm);
+      const SVec3 nB = A.add(toParent(A, X[0], n), A.cross(X[0].r, LB));
+      const SVec3 WL = A.mul(in.R, LB), Wn = A.mul(in.R, nB);
+      for (int r = 0; r < 3; ++r) {
+        M(r, col) = WL[static_cast<size_t>(r)];
+        M(3 + r, col) = Wn[static_cast<size_t>(r)];
       }
     }
-    for (size_t j = 0; j < 3; ++j)
-      for (size_t i = 0; i <= j; ++i)
-        M(static_cast<int>(6 + 3 * lu + i), static_cast<int>(6 + 3 * lu + j)) =
-            t.add(A.dot(L.z[i], nO[j]), A.dot(vO[i], Lm[j]));
+    all = addComposite(A, all, toParent(A, X[0], Cj[0]));
   }
   // Base rows.
   const Sym mtot = Tracer::k(m.totalMass());
-  const SVec3 Wh1 = A.mul(in.R, h1_all);
-  const SMat3 WJ = A.congruence(in.R, J_all);
-  const Sym zero = Tracer::k(0.0);
+  const SVec3 Wh1 = A.mul(in.R, all.h);
+  const SMat3 WJ = A.congruence(in.R, all.J);
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
       M(i, j) = i == j ? mtot : zero;

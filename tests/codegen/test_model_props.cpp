@@ -161,7 +161,9 @@ TEST_P(ModelProps, MassMatrixSymmetricPositiveDefiniteAndGravity) {
     m.dynamics(in, k, d0);
     EXPECT_LT((d0.h - d0.g).norm(), 1e-12 * d0.g.norm());
     EXPECT_LT((d0.g - d.g).norm(), 1e-12 * d0.g.norm());
-    for (int f = 0; f < kNFeet; ++f) EXPECT_EQ(d0.W_Jdv_foot[f], Vec3::Zero());
+    // Jdot*v vanishes at zero velocity, up to the rounding of the RNEA's -g
+    // base-acceleration offset that the generated code removes (~1e-15 m/s^2).
+    for (int f = 0; f < kNFeet; ++f) EXPECT_LT(d0.W_Jdv_foot[f].norm(), 1e-13);
   }
 }
 
