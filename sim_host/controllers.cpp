@@ -36,8 +36,8 @@ const Entry kControllers[] = {
      [] { return makePassiveSimController(hal::JointMode::kDisabled); }},
     {"damp", "joint damping (the safe state): the robot sinks",
      [] { return makePassiveSimController(hal::JointMode::kDamping); }},
-    // {"wbc", "whole-body controller (firmware/controller)", [] { return makeWbcSimController();
-    // }},
+    {"wbc", "the whole-body locomotion controller, stack S1 or S3 (firmware/controller)",
+     [] { return makeWbcSimController(); }},
 };
 
 }  // namespace

@@ -50,6 +50,7 @@ std::string controllerNames();
 
 // Built-in controllers (constructors used by the table in controllers.cpp).
 std::unique_ptr<SimController> makeStandSimController();  ///< stand_sim_controller.cpp
+std::unique_ptr<SimController> makeWbcSimController();  ///< wbc_sim_controller.cpp
 std::unique_ptr<SimController> makePassiveSimController(hal::JointMode mode);  ///< controllers.cpp
 
 }  // namespace wbc::sim

@@ -151,6 +151,8 @@ ControllerParams read(const Reader& r) {
   p.contact_threshold = r.number("gait.contact_threshold", 0, kBig);
   p.max_reach_depth = r.number("gait.max_reach_depth", 0, 1);
   p.max_step_length = r.number("gait.max_step_length", 0, 2);
+  p.foothold_velocity_gain = r.number("gait.foothold_velocity_gain", 0, 2);
+  p.foothold_feedforward_shift = r.number("gait.foothold_feedforward_shift", -2, 2);
 
   p.vx_max = r.number("limits.vx_max", 0, 10);
   p.vy_max = r.number("limits.vy_max", 0, 10);
@@ -177,6 +179,7 @@ ControllerParams read(const Reader& r) {
   p.sensor_timeout = r.number("safety.sensor_timeout", 1e-4, 1);
   p.max_qp_failures = static_cast<int>(r.number("safety.max_qp_failures", 1, 1000));
   p.joint_limit_margin = r.number("safety.joint_limit_margin", 0, 1);
+  p.torque_limit_time = r.number("safety.torque_limit_time", 0, 10);
   return p;
 }
 

@@ -177,6 +177,7 @@ void Controller::tick(const hal::SensorData& s, const OperatorCommand& cmd,
   std::array<bool, kNFeet> stance_for_height{true, true, true, true};
   if (tel_.mode == Mode::kActive) stance_for_height = wpg_out_.stance;
   updateBaseState(s.imu.W_q_B, s.imu.B_omega, kin_, stance_for_height, base_);
+  updateKinematicVelocity(kin_, s.qd, stance_for_height, base_);
   estimateContacts(dyn_, s.tau, Vec3::UnitZ(), params_.contact_threshold, contacts_);
   tel_.times.estimation = nsSince(t0) - tel_.times.model;
 
@@ -270,6 +271,7 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
   WpgInput wi;
   wi.dt = dt_;
   wi.H_v_des = sc.H_v;
+  wi.H_v_kin = base_.H_v_kin.head<2>();
   wi.yaw_rate_des = sc.wz;
   wi.height_des = sc.height;
   wi.gait = sc.gait;
@@ -319,14 +321,18 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
     tel_.faults |= fault::kOutputNotFinite;
     tau.setZero();
   }
+  // Torques beyond the effort limit are clipped (the drivers would clip them anyway);
+  // clipping that persists for torque_limit_time means the QP asks for the impossible.
   int saturated = 0;
   for (int j = 0; j < kNj; ++j) {
-    if (std::abs(tau[j]) > 2 * rc.tau_max[j]) tel_.faults |= fault::kTorqueLimit;
     if (std::abs(tau[j]) > rc.tau_max[j]) {
       ++saturated;
       tau[j] = std::copysign(rc.tau_max[j], tau[j]);
     }
   }
+  saturated_ticks_ = saturated > 0 ? saturated_ticks_ + 1 : 0;
+  if (Scalar(saturated_ticks_) * dt_ > params_.torque_limit_time)
+    tel_.faults |= fault::kTorqueLimit;
   out.setAll(hal::JointMode::kTorque);
   out.tau_ff = tau;
   tel_.times.torques = nsSince(t0);

@@ -39,7 +39,7 @@ inline constexpr std::uint32_t kSensorStale = 1u << 1;      ///< joint/IMU data 
 inline constexpr std::uint32_t kQpFailure = 1u << 2;  ///< non-optimal QP max_qp_failures times
 inline constexpr std::uint32_t kOutputNotFinite = 1u << 3;  ///< NaN in the torques
 inline constexpr std::uint32_t kJointLimit = 1u << 4;       ///< joint beyond limit + margin
-inline constexpr std::uint32_t kTorqueLimit = 1u << 5;  ///< QP torque far beyond the effort limit
+inline constexpr std::uint32_t kTorqueLimit = 1u << 5;  ///< torques clipped for torque_limit_time
 inline constexpr std::uint32_t kTilt = 1u << 6;         ///< trunk tilt past tilt_limit
 inline constexpr std::uint32_t kCommandTimeout = 1u << 7;  ///< operator silent (stand down)
 inline constexpr std::uint32_t kNotConfigured = 1u << 8;   ///< tick before configure()
@@ -126,6 +126,7 @@ class Controller {
   stand::StandOutput stand_out_{};
   Scalar ramp_t_ = 0;
   int qp_failures_ = 0;
+  int saturated_ticks_ = 0;
   double last_command_stamp_ = -1;
   double silent_since_ = -1;
   bool configured_ = false;

@@ -40,8 +40,9 @@ struct ControllerParams {
   Vec3 kd_orientation = Vec3::Constant(100);   ///< K_D,o [1/s] (§5; capped at 400 on HyQ, §4.4)
   LegGains swing_gains{Vec3::Constant(300), Vec3(8, 12, 5)};       ///< §5 swing
   LegGains stance_gains{Vec3::Constant(500), Vec3::Constant(20)};  ///< §5 stance
-  bool posture_inertia_scaling = false;  ///< pre-multiply posture gains by M_leg^-1 (App. A, §4.1)
-  bool use_s3 = false;                   ///< hard priorities (S3 cascade) instead of S1
+  bool posture_inertia_scaling =
+      false;            ///< swing legs: gains pre-multiplied by M_leg^-1 (App. A, §4.1)
+  bool use_s3 = false;  ///< hard priorities (S3 cascade) instead of S1
 
   Scalar friction_mu = 0.8;   ///< mu of eq. 10 (paper §5: 0.8) [-]
   Scalar f_max_xy = 1000;     ///< |F_x|, |F_y| bound of eq. 11 (Table 2) [N]
@@ -58,6 +59,13 @@ struct ControllerParams {
   Scalar contact_threshold = 50;  ///< normal force for haptic touch-down (§4.3) [N]
   Scalar max_reach_depth = 0.12;  ///< how far below lift-off height a swing may reach (§3.3) [m]
   Scalar max_step_length = 0.3;   ///< bound on L_s of eq. 24 (leg workspace) [m]
+  /// k of the foothold velocity correction k (v_kin - v_des) added to x_f^0 [s]; 0 = the
+  /// paper's planner alone. v_kin comes from the stance legs (encoders + gyro), never from
+  /// a base state estimator. sqrt(h/g) is the capture-point value.
+  Scalar foothold_velocity_gain = 0.2;
+  /// Shift of the virtual foothold against the desired velocity [s]: eq. 19 places the foot
+  /// v_d T_sw ahead; a trot's diagonal support needs less (see gait/README.md). 0 = paper.
+  Scalar foothold_feedforward_shift = 0.0;
 
   // ---- operator command limits ----------------------------------------------------------------
   Scalar vx_max = 0.6;           ///< [m/s]
@@ -83,6 +91,7 @@ struct ControllerParams {
   Scalar command_timeout = 0.5;         ///< operator command age that stops walking [s]
   Scalar sensor_timeout = 0.005;        ///< joint/IMU data age that trips the safe state [s]
   int max_qp_failures = 2;              ///< consecutive non-optimal QP results before damping [-]
+  Scalar torque_limit_time = 0.1;       ///< continuous torque clipping that trips damping [s]
   Scalar joint_limit_margin = 0.05;     ///< beyond the URDF limit by this much trips damping [rad]
 };
 

@@ -31,6 +31,20 @@ void updateBaseState(const Quat& W_q_B_imu, const Vec3& B_omega_gyro, const Mode
   }
 }
 
+void updateKinematicVelocity(const ModelKinematics& kin, const VecJ& qd,
+                             const std::array<bool, kNFeet>& stance, BaseState& s) {
+  Vec3 sum = Vec3::Zero();
+  int n = 0;
+  for (int i = 0; i < kNFeet; ++i) {
+    if (!stance[i]) continue;
+    // A foot at rest in the world: 0 = v_B + omega x p + W_R_B J_leg qd_leg.
+    const Vec3 W_v_rel = s.W_R_B * (kin.B_J_leg[i] * qd.template segment<3>(3 * i));
+    sum -= W_v_rel + s.W_omega_B.cross(kin.W_p_foot[i]);
+    ++n;
+  }
+  if (n > 0) s.H_v_kin = s.W_R_H.transpose() * (sum / Scalar(n));
+}
+
 void estimateContacts(const ModelDynamics& dyn, const VecJ& tau_measured, const Vec3& W_n_terrain,
                       Scalar threshold, ContactEstimate& out) {
   for (int i = 0; i < kNFeet; ++i) {

@@ -24,7 +24,11 @@ struct BaseState {
   Vec3 B_omega_B = Vec3::Zero();        ///< base angular velocity in B (gyro) [rad/s]
   std::array<Vec3, kNFeet> H_p_foot{};  ///< feet in H from the base origin, eq. 16 [m]
   Scalar height = 0;                    ///< base height above the stance feet, eq. 17 [m]
-  bool height_valid = false;            ///< false when no foot was in stance
+  /// Base velocity in H from the stance legs' kinematics, -(W_R_B J_leg qd + omega x p_foot)
+  /// averaged over the stance feet [m/s]. Instantaneous (no integration, no drift); used only
+  /// by the foothold velocity correction, never as a CoM or base-velocity task.
+  Vec3 H_v_kin = Vec3::Zero();
+  bool height_valid = false;  ///< false when no foot was in stance
 };
 
 /// Orientation and angular velocity from the IMU, and the base height of eq. 17
@@ -32,6 +36,10 @@ struct BaseState {
 /// Keeps the previous height when no foot is in stance.
 void updateBaseState(const Quat& W_q_B_imu, const Vec3& B_omega_gyro, const ModelKinematics& kin,
                      const std::array<bool, kNFeet>& stance, BaseState& state);
+
+/// Fills state.H_v_kin from the joint rates `qd` [rad/s] (state and kin as above).
+void updateKinematicVelocity(const ModelKinematics& kin, const VecJ& qd,
+                             const std::array<bool, kNFeet>& stance, BaseState& state);
 
 /// Contact estimation from joint torques (eq. 18) with a threshold along the
 /// terrain normal (§2.4.3, §4.3).

@@ -63,15 +63,20 @@ void GaitScheduler::update(Scalar dt, Gait requested, const std::array<bool, kNu
 
   const Scalar T = cycleTime(gait_);
   const Scalar next = wrap01(phase_ + dt / T);
-  // Would a leg lift off while a leg scheduled to carry the robot is still in the air?
-  bool any_liftoff = false;
+  // Would the clock enter the unloading window of a lift-off while a leg scheduled to
+  // carry the robot after that lift-off is still in the air? Look ahead by the unloading
+  // time: the phase at which the lift-off happens is `ahead`.
+  const Scalar ahead = wrap01(next + unload_time_ / T);
+  bool entering = false;
   bool blocked = false;
   for (int i = 0; i < kNumLegs; ++i) {
     const bool lifts = !scheduledSwing(gait_, i, phase_) && scheduledSwing(gait_, i, next);
-    any_liftoff = any_liftoff || lifts;
-    if (!scheduledSwing(gait_, i, next) && !stance[i]) blocked = true;
+    const bool lifts_soon = !scheduledSwing(gait_, i, wrap01(phase_ + unload_time_ / T)) &&
+                            scheduledSwing(gait_, i, ahead);
+    entering = entering || lifts || lifts_soon;
+    if (!scheduledSwing(gait_, i, ahead) && !stance[i]) blocked = true;
   }
-  if (any_liftoff && blocked) {
+  if (entering && blocked) {
     out.held = true;  // hold the clock (haptic synchronisation)
   } else {
     for (int i = 0; i < kNumLegs; ++i)

@@ -28,9 +28,12 @@ struct GaitSchedulerOutput {
 
 class GaitScheduler {
  public:
-  void configure(const GaitParams& trot, const GaitParams& crawl) {
+  /// `unload_time` [s]: how long before a lift-off the leg starts unloading (§4.2); the
+  /// legs that will carry the robot must be down for that whole time.
+  void configure(const GaitParams& trot, const GaitParams& crawl, Scalar unload_time = 0) {
     trot_ = trot;
     crawl_ = crawl;
+    unload_time_ = unload_time;
   }
   void reset() {
     gait_ = Gait::kStand;
@@ -52,6 +55,7 @@ class GaitScheduler {
 
   GaitParams trot_{};
   GaitParams crawl_{};
+  Scalar unload_time_ = 0;
   Gait gait_ = Gait::kStand;
   Scalar phase_ = 0;
 };

@@ -21,13 +21,23 @@ Scalar clamp(Scalar x, Scalar lo, Scalar hi) { return std::fmin(hi, std::fmax(lo
 void WalkingPatternGenerator::configure(const RobotModel& model, const ControllerParams& params) {
   model_ = &model;
   params_ = &params;
-  scheduler_.configure(params.trot, params.crawl);
-  // Virtual footholds x_f^0: the nominal feet with the base level (Fig. 6).
+  scheduler_.configure(params.trot, params.crawl, params.load_ramp_time);
+  // Virtual footholds x_f^0: the nominal feet with the base level (Fig. 6), shifted so
+  // that their centre lies under the robot's centre of mass at the nominal posture (a
+  // constant of the model, not an estimate). Otherwise every diagonal support line of the
+  // trot misses the CoM by the trunk's CoM offset and the robot tips about it each step.
   ModelInput in;
   in.q = params.q_nominal;
   ModelKinematics k;
-  model.kinematics(in, k);
-  for (int i = 0; i < kNFeet; ++i) H_p_vf_[i] = k.B_p_foot[i].head<2>();
+  ModelDynamics d;
+  model.dynamics(in, k, d);
+  // With v = (W_v_B, W_omega_B, qd) the linear momentum is m (v - c x omega), so the
+  // base block of M holds m [c]x: M(1,5) = m c_x, M(0,5) = -m c_y.
+  const Scalar m = d.M(0, 0);
+  const Vec2 B_c(d.M(1, 5) / m, -d.M(0, 5) / m);
+  Vec2 centre = Vec2::Zero();
+  for (int i = 0; i < kNFeet; ++i) centre += k.B_p_foot[i].head<2>() / Scalar(kNFeet);
+  for (int i = 0; i < kNFeet; ++i) H_p_vf_[i] = k.B_p_foot[i].head<2>() + (B_c - centre);
 }
 
 void WalkingPatternGenerator::reset(const VecJ& q_measured) {
@@ -61,6 +71,9 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
         l.state = LegState::kSwingUp;
         l.t_swing = 0;
         l.H_p_liftoff = base.H_p_foot[i];
+        // The swing starts from where the leg is, not from the stance reference (which
+        // the contact task may have held away from it): no torque step at lift-off.
+        q_des_.segment<3>(3 * i) = q_measured.segment<3>(3 * i);
       }
     } else {
       l.t_swing += in.dt;
@@ -104,9 +117,22 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       W_pd = base.W_R_H * Vec3(H_p_vf_[i].x(), H_p_vf_[i].y(), H_p_ref.z() - dH_z);
     } else {
       // Robo-centric foothold (eq. 19-25), re-planned every tick from the lift-off foot.
+      // Velocity feedback on the foothold (Raibert): k (v - v_des) with v from the stance
+      // legs' kinematics (instantaneous, nothing integrated, so nothing drifts). Without it
+      // a trot's diagonal support is an inverted pendulum that nothing else can stop.
+      // Only across the diagonal support line (LF-RH or RF-LH) that this foot will form:
+      // along the line the postural "elastic linkage" already drives the base towards the
+      // footholds, and feedback there would fight it.
+      const int partner = 3 - i;  // LF<->RH, RF<->LH
+      Vec2 line = H_p_vf_[i] - H_p_vf_[partner];
+      line.normalize();
+      const Vec2 across(-line.y(), line.x());
+      const Vec2 dv = in.H_v_kin - in.H_v_des;
+      const Vec2 H_vf = H_p_vf_[i] + p.foothold_velocity_gain * across.dot(dv) * across -
+                        p.foothold_feedforward_shift * in.H_v_des;
       const Foothold fh =
           planFoothold(in.H_v_des, in.yaw_rate_des, f_sw, base.W_R_H.transpose() * kin.W_p_hip[i],
-                       H_p_vf_[i], l.H_p_liftoff.head<2>(), p.max_step_length);
+                       H_vf, l.H_p_liftoff.head<2>(), p.max_step_length);
       Vec3 S_p, S_v;
       swingPoint(fh.step_length, gp.step_height, f_sw, l.t_swing, p.max_reach_depth, S_p, S_v);
       const Mat3 H_R_S = swingFrameRotation(fh.step_heading, in.terrain_roll, in.terrain_pitch);

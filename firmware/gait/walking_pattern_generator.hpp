@@ -33,6 +33,7 @@ enum class LegState : std::uint8_t {
 struct WpgInput {
   Scalar dt = 0.001;                   ///< control period [s]
   Vec2 H_v_des = Vec2::Zero();         ///< desired base velocity in H (shaped) [m/s]
+  Vec2 H_v_kin = Vec2::Zero();         ///< base velocity from stance-leg kinematics in H [m/s]
   Scalar yaw_rate_des = 0;             ///< desired yaw rate (shaped) [rad/s]
   Scalar height_des = 0.5;             ///< desired base height [m]
   Gait gait = Gait::kStand;            ///< requested gait

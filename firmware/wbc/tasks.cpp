@@ -36,8 +36,9 @@ void buildTasks(const WbcInput& in, const ControllerParams& p, WbcTasks& t) {
     const Vec3 e = in.q_des.template segment<3>(3 * i) - in.q.template segment<3>(3 * i);
     const Vec3 ed = in.qd_des.template segment<3>(3 * i) - in.qd.template segment<3>(3 * i);
     Vec3 a = g.kp.cwiseProduct(e) + g.kd.cwiseProduct(ed);
-    if (p.posture_inertia_scaling) {
-      // App. A (A3): qdd_r = M_leg^-1 tau_r, so the gains act as joint stiffness/damping.
+    if (p.posture_inertia_scaling && !in.stance[i]) {
+      // App. A (A3) for the swing legs (§4.1, §5): qdd_r = M_leg^-1 tau_r, so the swing
+      // gains act as joint stiffness [N m/rad] and damping [N m s/rad].
       const Mat3 M_leg = d.M.template block<3, 3>(6 + 3 * i, 6 + 3 * i);
       a = M_leg.llt().solve(a);
     }

@@ -16,7 +16,7 @@ wbc:
   kd_orientation: [100, 100, 100]      # §5 [1/s]
   posture_swing:  {kp: [300, 300, 300], kd: [8, 12, 5]}     # §5
   posture_stance: {kp: [500, 500, 500], kd: [20, 20, 20]}   # §5
-  posture_inertia_scaling: false       # App. A / §4.1 option
+  posture_inertia_scaling: true        # swing gains as joint stiffness (App. A, §4.1, §5)
   friction_mu: 0.8          # §5
   f_max_xy: 1000            # Table 2 [N]
   f_min_z: 20               # Table 2 [N]
@@ -31,6 +31,8 @@ gait:
   contact_threshold: 30     # ANYmal: 30 N (a third of the HyQ load per leg)
   max_reach_depth: 0.12     # reaching below lift-off height (§3.3) [m]
   max_step_length: 0.22     # ANYmal: smaller leg workspace [m]
+  foothold_velocity_gain: 0.2  # k (v_kin - v_des) on the virtual foothold [s] (0 = paper only)
+  foothold_feedforward_shift: 0.0  # virtual foothold shift -s v_des [s] (0 = eq. 19 alone)
 limits:
   vx_max: 0.6
   vy_max: 0.3
@@ -55,3 +57,4 @@ safety:
   sensor_timeout: 0.005
   max_qp_failures: 2
   joint_limit_margin: 0.05
+  torque_limit_time: 0.1     # continuous torque clipping that trips damping [s]

@@ -1,0 +1,120 @@
+// sim_host — the `wbc` SimController: the whole-body locomotion controller
+// (firmware/controller) in the simulator, through the same hal structs it has on
+// the robot. The scenario plays the operator: its command is fresh every tick and
+// the first tick asks for StandUp (idle -> stand up -> active).
+#include <array>
+#include <string>
+
+#include "app/params_yaml.hpp"
+#include "controller/controller.hpp"
+#include "sim_controller.hpp"
+
+namespace wbc::sim {
+
+namespace {
+
+class WbcSimController final : public SimController {
+ public:
+  bool reset(const ControllerContext& ctx, const hal::SensorData& /*first*/,
+             std::string& error) override {
+    if (ctx.model == nullptr || ctx.model->constants == nullptr) {
+      error = std::string("controller 'wbc': no generated model for robot '") + ctx.robot + "'";
+      return false;
+    }
+    const std::string file = (ctx.params_file != nullptr && ctx.params_file[0] != '\0')
+                                 ? std::string(ctx.params_file)
+                                 : std::string(WBC_ROBOTS_DIR) + "/" + ctx.robot + "/params.yaml";
+    const app::ParamsLoadResult r = app::loadParams(file, params_);
+    if (!r.ok) {
+      error = "controller 'wbc': " + r.error;
+      return false;
+    }
+    const std::string stack = ctx.stack != nullptr ? ctx.stack : "";
+    if (stack == "S3") params_.use_s3 = true;
+    if (stack == "S1") params_.use_s3 = false;
+    if (!ctrl_.configure(*ctx.model, params_, Scalar(ctx.control_period))) {
+      error = "controller 'wbc': configuration rejected (model or control period)";
+      return false;
+    }
+    requested_ = false;
+    return true;
+  }
+
+  void tick(const hal::SensorData& s, const OperatorCommand& command,
+            hal::ActuatorCommand& out) override {
+    OperatorCommand c = command;
+    c.stamp = s.stamp;  // the scenario is a live operator: never stale
+    if (!requested_ && c.mode == ModeRequest::kNone) {
+      c.mode = ModeRequest::kStandUp;
+      requested_ = true;
+    }
+    ctrl_.tick(s, c, out);
+  }
+
+  int telemetryCount() const override { return kCount; }
+  const char* telemetryName(int i) const override { return kNames[static_cast<std::size_t>(i)]; }
+  double telemetryValue(int i) const override {
+    const ControllerTelemetry& t = ctrl_.telemetry();
+    const auto leg = [](int k) { return static_cast<std::size_t>(k); };
+    if (i < 2) return i == 0 ? double(static_cast<int>(t.mode)) : double(t.faults);
+    i -= 2;
+    if (i < 2) return i == 0 ? double(static_cast<int>(t.gait)) : double(t.phase);
+    i -= 2;
+    if (i < 4) return double(static_cast<int>(t.leg_state[leg(i)]));
+    i -= 4;
+    if (i < 4) return t.contact[leg(i)] ? 1.0 : 0.0;
+    i -= 4;
+    if (i < 4) return double(t.normal_force[leg(i)]);
+    i -= 4;
+    if (i < 4) return double(t.W_F_qp[leg(i)].z());
+    i -= 4;
+    if (i < 3) return double(t.rpy_des[i]);
+    i -= 3;
+    if (i < 2) return i == 0 ? double(t.height_des) : double(t.height);
+    i -= 2;
+    if (i < 12) return double(t.W_p_foot_des[leg(i / 3)][i % 3]);
+    i -= 12;
+    if (i < 3)
+      return i == 0 ? double(t.H_v_cmd.x()) : (i == 1 ? double(t.H_v_cmd.y()) : double(t.wz_cmd));
+    i -= 3;
+    switch (i) {
+      case 0:
+        return double(static_cast<int>(t.qp.status));
+      case 1:
+        return double(t.qp.iterations[0] + t.qp.iterations[1] + t.qp.iterations[2]);
+      case 2:
+        return double(t.times.qp_solve) * 1e-3;
+      case 3:
+        return double(t.times.total) * 1e-3;
+      case 4:
+        return double(t.torque_saturations);
+      default:
+        return 0.0;
+    }
+  }
+
+ private:
+  static constexpr int kCount = 2 + 2 + 4 + 4 + 4 + 4 + 3 + 2 + 12 + 3 + 5;
+  static constexpr std::array<const char*, kCount> kNames = {
+      "wbc_mode",       "wbc_faults",     "wbc_gait",      "wbc_phase",      "leg_state_LF",
+      "leg_state_RF",   "leg_state_LH",   "leg_state_RH",  "est_contact_LF", "est_contact_RF",
+      "est_contact_LH", "est_contact_RH", "est_fn_LF",     "est_fn_RF",      "est_fn_LH",
+      "est_fn_RH",      "qp_fz_LF",       "qp_fz_RF",      "qp_fz_LH",       "qp_fz_RH",
+      "ref_roll",       "ref_pitch",      "ref_yaw",       "ref_height",     "est_height",
+      "ref_LF_x",       "ref_LF_y",       "ref_LF_z",      "ref_RF_x",       "ref_RF_y",
+      "ref_RF_z",       "ref_LH_x",       "ref_LH_y",      "ref_LH_z",       "ref_RH_x",
+      "ref_RH_y",       "ref_RH_z",       "cmd_vx_shaped", "cmd_vy_shaped",  "cmd_wz_shaped",
+      "qp_status",      "qp_iterations",  "qp_solve_us",   "tick_us",        "tau_saturations"};
+
+  ControllerParams params_{};
+  Controller ctrl_{};
+  bool requested_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<SimController> makeWbcSimController() {
+  return std::make_unique<WbcSimController>();
+}
+
+}  // namespace wbc::sim
