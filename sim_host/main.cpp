@@ -42,6 +42,7 @@ const char* kUsage =
     "  --control-period S      control period [s], multiple of the timestep (default 0.001)\n"
     "  --pyramidal             pyramidal friction cone (default elliptic)\n"
     "  --noslip N              noslip iterations (default 0)\n"
+    "  --impratio R            friction-to-normal impedance ratio (default 100)\n"
     "  --encoder-bits N, --qd-noise SD, --tau-noise SD, --gyro-noise SD, --gyro-bias X,Y,Z,\n"
     "  --gyro-bias-walk SD, --acc-noise SD, --ori-noise SD   sensor models (all off by default)\n"
     "  --kd-damp KD            damping-mode gain of the drivers [N m s/rad] (default 4)\n"
@@ -197,6 +198,10 @@ int main(int argc, char** argv) {
       if (cfg.hal.control_period <= 0) return bad("--control-period must be > 0");
     } else if (a == "--pyramidal") {
       cfg.world.elliptic_cone = false;
+    } else if (a == "--impratio") {
+      if (!num(cfg.world.impratio)) return 2;
+      if (cfg.world.impratio < 1 || cfg.world.impratio > 1000)
+        return bad("--impratio must be in [1, 1000]");
     } else if (a == "--noslip") {
       if (!num(x)) return 2;
       if (x < 0 || x > 1000 || x != std::floor(x)) return bad("--noslip needs an integer 0..1000");

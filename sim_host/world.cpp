@@ -208,8 +208,8 @@ std::unique_ptr<World> World::create(const WorldConfig& cfg, std::string& error)
                "  <option timestep=\"" + num(cfg.timestep) +
                    "\" integrator=\"Euler\" solver=\"Newton\" iterations=\"" +
                    std::to_string(cfg.solver_iterations) + "\" tolerance=\"1e-10\" cone=\"" +
-                   (cfg.elliptic_cone ? "elliptic" : "pyramidal") +
-                   "\" impratio=\"1\" noslip_iterations=\"" +
+                   (cfg.elliptic_cone ? "elliptic" : "pyramidal") + "\" impratio=\"" +
+                   num(cfg.impratio) + "\" noslip_iterations=\"" +
                    std::to_string(cfg.noslip_iterations) + "\" gravity=\"0 0 -9.81\"/>\n");
   }
   const std::regex size_re(R"(<size[^>]*/>)");

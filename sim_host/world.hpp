@@ -28,9 +28,14 @@
 //    contacts; the best choice for small models per the MuJoCo docs),
 //    iterations 50, tolerance 1e-10.
 //  - cone elliptic: the physical Coulomb cone (the controller uses linearised
-//    friction pyramids, so the plant must not share that approximation),
-//    impratio 1 (MuJoCo default; a stiffer friction response is not needed at
-//    walking speeds), noslip off (it adds cost, and a little slip is honest).
+//    friction pyramids, so the plant must not share that approximation).
+//  - impratio 100: MuJoCo's contacts are soft, and with the default impratio 1
+//    a foot under a steady tangential load creeps (measured: HyQ standing, the
+//    feet slid 17 mm in the first second and kept creeping for 10 s, the base
+//    rose 5 mm). A friction impedance 100x the normal one stops the creep
+//    (0.2 mm) at no measurable cost, without stiffening the normal contact
+//    (the MuJoCo docs' remedy for slip with elliptic cones). noslip stays off
+//    (0 iterations): it gives the same result here for +25% CPU.
 //  - condim 3 for feet and trunk (point contact with sliding friction, no
 //    torsional/rolling friction: a point foot), friction mu = 0.8 (paper).
 //  - robot geoms contype 2 / conaffinity 1, terrain contype 1 / conaffinity 2:
@@ -64,7 +69,8 @@ struct WorldConfig {
   double solref_timeconst = 0.01;  ///< contact time constant [s] (>= 2 timesteps)
   bool elliptic_cone = true;       ///< elliptic (true) or pyramidal (false) friction cone
   int noslip_iterations = 0;       ///< noslip post-solver iterations (0 = off)
-  double spawn_clearance = 0.01;   ///< initial gap between the lowest foot and the terrain [m]
+  double impratio = 100;  ///< friction-to-normal impedance ratio [-] (see the comment above)
+  double spawn_clearance = 0.01;  ///< initial gap between the lowest foot and the terrain [m]
   std::array<double, kSimJoints> q_init{};  ///< initial joint angles [rad]
   bool has_q_init = false;                  ///< q_init given (else zero = legs straight down)
 };

@@ -75,7 +75,8 @@ TEST_P(StandClosedLoop, Stands10sOnFlatGround) {
   ASSERT_EQ(s.exit_code, 0) << err.str() << out.str();
   EXPECT_FALSE(s.fell);
   EXPECT_NEAR(s.sim_time, 10.0, 1e-9);
-  const auto cols = columns(c.log_path, {"t", "gt_height", "gt_tilt"});
+  const auto cols =
+      columns(c.log_path, {"t", "gt_height", "gt_tilt", "gt_x", "gt_y", "gt_LF_x", "gt_LF_y"});
   std::filesystem::remove(c.log_path);
   ASSERT_GT(cols[0].size(), 900u);
   double steady = 0;
@@ -89,6 +90,17 @@ TEST_P(StandClosedLoop, Stands10sOnFlatGround) {
     if (cols[0][i] >= 2.0) max_dev = std::max(max_dev, std::abs(cols[1][i] - steady));
   }
   EXPECT_LT(max_dev, 0.01) << "steady height " << steady;
+  // No creep of the base or of the feet on the ground once standing (soft-contact slip).
+  double drift = 0, foot_drift = 0;
+  std::size_t i2 = 0;
+  while (cols[0][i2] < 2.0) ++i2;
+  for (std::size_t i = i2; i < cols[0].size(); ++i) {
+    drift = std::max(drift, std::hypot(cols[3][i] - cols[3][i2], cols[4][i] - cols[4][i2]));
+    foot_drift =
+        std::max(foot_drift, std::hypot(cols[5][i] - cols[5][i2], cols[6][i] - cols[6][i2]));
+  }
+  EXPECT_LT(drift, 0.005);
+  EXPECT_LT(foot_drift, 0.002);
   EXPECT_LT(max_tilt, 0.02);
   EXPECT_GT(steady, 0.3);  // standing, not crouching on the trunk
   std::printf(
