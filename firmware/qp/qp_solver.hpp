@@ -235,6 +235,11 @@ inline Real dotN(const Real* a, const Real* b, int n) {
   for (; k < n; ++k) s0 += a[k] * b[k];
   return (s0 + s1) + (s2 + s3);
 }
+/// y += a x. Restrict-qualified so the compiler vectorises it (J, z, x all live in the
+/// same workspace struct, which otherwise defeats its alias analysis).
+inline void axpyN(Real* __restrict y, const Real* __restrict x, Real a, int n) {
+  for (int k = 0; k < n; ++k) y[k] += a * x[k];
+}
 inline Real absr(Real v) { return std::fabs(v); }
 inline Real maxr(Real a, Real b) { return a > b ? a : b; }
 
@@ -299,10 +304,11 @@ void residualsImpl(const Problem<N, MaxEq, MaxIneq>& p, Result<N, MaxEq, MaxIneq
       else
         comp = maxr(comp, -y * absr(ax - lo) / (maxr(1.0, -y) * sc));
     }
-    for (int j = 0; j < N; ++j) {
-      g(j) += p.C(i, j) * y;
-      y_scale = maxr(y_scale, absr(p.C(i, j) * y));
-    }
+    if (y != 0)
+      for (int j = 0; j < N; ++j) {
+        g(j) += p.C(i, j) * y;
+        y_scale = maxr(y_scale, absr(p.C(i, j) * y));
+      }
   }
   for (int j = 0; j < N; ++j) {
     const Real lo = p.lb(j), hi = p.ub(j), y = res.y_bound(j), xj = x(j);
@@ -540,7 +546,7 @@ class Engine {
       for (int k = c; k >= 0; --k) {
         const Real xk = J0(k, c) * inv_diag(k);
         J0(k, c) = xk;
-        for (int i = 0; i < k; ++i) J0(i, c) -= xk * U(i, k);
+        axpyN(&J0(0, c), &U(0, k), -xk, k);
       }
     }
     for (int k = nd; k < n; ++k) {
@@ -633,14 +639,10 @@ class Engine {
       const Real beta = 1.0 / (sigma * (sigma + d0));
       auto& wv = w_.t0;
       for (int k = 0; k < n; ++k) wv(k) = w_.z(k) + sigma * J(k, q);
-      {
-        const Real c = beta * (d0 + sigma);
-        for (int k = 0; k < n; ++k) J(k, q) -= c * wv(k);
-      }
+      axpyN(&J(0, q), wv.data(), -beta * (d0 + sigma), n);
       for (int j = q + 1; j < n; ++j) {
         const Real c = beta * d(j);
-        if (c == 0) continue;
-        for (int k = 0; k < n; ++k) J(k, j) -= c * wv(k);
+        if (c != 0) axpyN(&J(0, j), wv.data(), -c, n);
       }
     } else {
       for (int k = 0; k < n; ++k) J(k, q) = -J(k, q);
@@ -722,7 +724,7 @@ class Engine {
       if (!dependent)
         for (int j = q; j < n; ++j) {
           const Real dj = w_.d(j);
-          for (int k = 0; k < n; ++k) w_.z(k) += w_.J(k, j) * dj;
+          axpyN(w_.z.data(), &w_.J(0, j), dj, n);
         }
       for (int i = q - 1; i >= 0; --i) {
         Real v = w_.d(i);
@@ -856,16 +858,16 @@ class Engine {
       for (int a = 0; a < n; ++a) rd(a) = -w_.fr(a);
       for (int b = 0; b < n; ++b) {
         const Real xb = w_.x(b);
-        for (int a = 0; a < n; ++a) rd(a) -= w_.Hr(a, b) * xb;
+        axpyN(rd.data(), &w_.Hr(0, b), -xb, n);
       }
       for (int a = 0; a < n; ++a) g_scale = maxr(g_scale, absr(rd(a)));
       for (int k = 0; k < q; ++k) {
         const int id = w_.act_id[k];
         const Real us = w_.u(k) * w_.act_side[k];
         if (id < ne_) {
-          for (int a = 0; a < n; ++a) rd(a) += w_.ArT(a, id) * us;
+          axpyN(rd.data(), &w_.ArT(0, id), us, n);
         } else if (id < ne_ + ni_) {
-          for (int a = 0; a < n; ++a) rd(a) += w_.CrT(a, id - ne_) * us;
+          axpyN(rd.data(), &w_.CrT(0, id - ne_), us, n);
         } else {
           rd(id - ne_ - ni_) += us;
         }
@@ -892,7 +894,7 @@ class Engine {
       for (int j = q; j < n; ++j) v(j) = w_.d(j);
       for (int j = 0; j < n; ++j) {
         const Real vj = v(j);
-        for (int a = 0; a < n; ++a) w_.x(a) += w_.J(a, j) * vj;
+        axpyN(w_.x.data(), &w_.J(0, j), vj, n);
       }
       // du = R^-1 (v - w1)
       for (int i = q - 1; i >= 0; --i) {
@@ -916,16 +918,9 @@ class Engine {
       return Status::kInfeasible;
     }
     // Unconstrained minimiser x = -H^-1 f = -J0 J0^T f.
-    for (int j = 0; j < n; ++j) {
-      Real v = 0;
-      for (int a = 0; a <= j && a < n; ++a) v += w_.J0(a, j) * w_.fr(a);
-      w_.t0(j) = v;
-    }
-    for (int a = 0; a < n; ++a) {
-      Real v = 0;
-      for (int j = a; j < n; ++j) v += w_.J0(a, j) * w_.t0(j);
-      w_.x(a) = -v;
-    }
+    for (int j = 0; j < n; ++j) w_.t0(j) = dotN(&w_.J0(0, j), w_.fr.data(), j + 1);
+    for (int a = 0; a < n; ++a) w_.x(a) = 0;
+    for (int j = 0; j < n; ++j) axpyN(w_.x.data(), &w_.J0(0, j), -w_.t0(j), j + 1);
     // Equalities first (never dropped afterwards).
     for (int i = 0; i < ne_; ++i) {
       const Real ax = rowDot(i, w_.x);
