@@ -23,6 +23,12 @@
 // velocity, which is zero.
 #include "generate.hpp"
 
+// GCC 12 at -O3 reports a false -Wrestrict inside std::string's operator+
+// (GCC bug 105329) for the "literal" + std::string used to name outputs.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
+
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -159,25 +165,46 @@ Inputs makeInputs(Tracer& t, SymAlgebra& A, bool withVelocity) {
 }
 
 /// Kinematics outputs shared by kinematics() and dynamics().
-void outputKinematics(Tracer& t, SymAlgebra& A, const Inputs& in,
-                      const std::array<LegTrace, 4>& legs, const std::string& kin) {
+void outputRotation(Tracer& t, const Inputs& in, const std::string& kin) {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       t.output(idx((kin + ".W_R_B").c_str(), i, j), SymAlgebra::at(in.R, i, j));
-  for (int l = 0; l < 4; ++l) {
-    const LegTrace& L = legs[static_cast<size_t>(l)];
-    const std::string li = "[" + std::to_string(l) + "]";
-    const SVec3 Wf = A.mul(in.R, L.foot);
-    const SVec3 Wh = A.mul(in.R, L.p[0]);
-    for (int i = 0; i < 3; ++i) {
-      const size_t iu = static_cast<size_t>(i);
-      const std::string ci = "[" + std::to_string(i) + "]";
-      t.output(kin + ".B_p_foot" + li + ci, L.foot[iu]);
-      t.output(kin + ".W_p_foot" + li + ci, Wf[iu]);
-      t.output(kin + ".B_p_hip" + li + ci, L.p[0][iu]);
-      t.output(kin + ".W_p_hip" + li + ci, Wh[iu]);
-      for (int j = 0; j < 3; ++j)
-        t.output(idx((kin + ".B_J_leg" + li).c_str(), i, j), L.Jcol[static_cast<size_t>(j)][iu]);
+}
+
+/// Kinematics outputs of leg l (emitted while the leg's values are fresh).
+void outputLegKinematics(Tracer& t, SymAlgebra& A, const Inputs& in, const LegTrace& L, int l,
+                         const std::string& kin) {
+  const std::string li = "[" + std::to_string(l) + "]";
+  const SVec3 Wf = A.mul(in.R, L.foot);
+  const SVec3 Wh = A.mul(in.R, L.p[0]);
+  for (int i = 0; i < 3; ++i) {
+    const size_t iu = static_cast<size_t>(i);
+    const std::string ci = "[" + std::to_string(i) + "]";
+    t.output(kin + ".B_p_foot" + li + ci, L.foot[iu]);
+    t.output(kin + ".W_p_foot" + li + ci, Wf[iu]);
+    t.output(kin + ".B_p_hip" + li + ci, L.p[0][iu]);
+    t.output(kin + ".W_p_hip" + li + ci, Wh[iu]);
+    for (int j = 0; j < 3; ++j)
+      t.output(idx((kin + ".B_J_leg" + li).c_str(), i, j), L.Jcol[static_cast<size_t>(j)][iu]);
+  }
+}
+
+/// W_J_foot of leg l: [I, -[W_p_foot]x, W_R_B B_J_leg in the leg's columns].
+void outputFootJacobian(Tracer& t, SymAlgebra& A, const Inputs& in, const LegTrace& L, int l) {
+  const Sym zero = Tracer::k(0.0);
+  const SVec3 Wf = A.mul(in.R, L.foot);
+  const std::string Jn = "dyn.W_J_foot[" + std::to_string(l) + "]";
+  std::array<SVec3, 3> WJc;
+  for (size_t j = 0; j < 3; ++j) WJc[j] = A.mul(in.R, L.Jcol[j]);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) t.output(idx(Jn.c_str(), i, j), Tracer::k(i == j ? 1.0 : 0.0));
+    const Sym row[3][3] = {
+        {zero, Wf[2], t.neg(Wf[1])}, {t.neg(Wf[2]), zero, Wf[0]}, {Wf[1], t.neg(Wf[0]), zero}};
+    for (int j = 0; j < 3; ++j) t.output(idx(Jn.c_str(), i, 3 + j), row[i][j]);
+    for (int c = 6; c < 18; ++c) {
+      const int leg = (c - 6) / 3;
+      t.output(idx(Jn.c_str(), i, c),
+               leg == l ? WJc[static_cast<size_t>((c - 6) % 3)][static_cast<size_t>(i)] : zero);
     }
   }
 }
@@ -196,7 +223,8 @@ Traced traceKinematics(const QuadrupedModel& m) {
   for (int l = 0; l < 4; ++l)
     legs[static_cast<size_t>(l)] =
         legForward(A, m, l, &in.c[static_cast<size_t>(3 * l)], &in.s[static_cast<size_t>(3 * l)]);
-  outputKinematics(t, A, in, legs, "out");
+  outputRotation(t, in, "out");
+  for (int l = 0; l < 4; ++l) outputLegKinematics(t, A, in, legs[static_cast<size_t>(l)], l, "out");
   return {t.code("  "), t.liveStatements(), {}};
 }
 
@@ -288,6 +316,8 @@ Traced traceDynamics(const QuadrupedModel& m) {
     const size_t lu = static_cast<size_t>(l);
     LegTrace& L = legs[lu];
     L = legForward(A, m, l, &in.c[3 * lu], &in.s[3 * lu]);
+    outputLegKinematics(t, A, in, L, l, "kin");
+    outputFootJacobian(t, A, in, L, l);
     std::array<JointX, 3> X;
     std::array<SVec3, 3> axis, w, dw, a, F, N;
     std::array<Sym, 3> qd;
@@ -418,30 +448,10 @@ Traced traceDynamics(const QuadrupedModel& m) {
     t.output("dyn.h[" + std::to_string(i) + "]", h[i]);
     t.output("dyn.g[" + std::to_string(i) + "]", g[i]);
   }
-  // Jacobians in W.
-  for (int l = 0; l < 4; ++l) {
-    const LegTrace& L = legs[static_cast<size_t>(l)];
-    const SVec3 Wf = A.mul(in.R, L.foot);
-    const std::string Jn = "dyn.W_J_foot[" + std::to_string(l) + "]";
-    std::array<SVec3, 3> WJc;
-    for (size_t j = 0; j < 3; ++j) WJc[j] = A.mul(in.R, L.Jcol[j]);
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) t.output(idx(Jn.c_str(), i, j), Tracer::k(i == j ? 1.0 : 0.0));
-      // -[W_p_foot]x
-      const Sym row[3][3] = {
-          {zero, Wf[2], t.neg(Wf[1])}, {t.neg(Wf[2]), zero, Wf[0]}, {Wf[1], t.neg(Wf[0]), zero}};
-      for (int j = 0; j < 3; ++j) t.output(idx(Jn.c_str(), i, 3 + j), row[i][j]);
-      for (int c = 6; c < 18; ++c) {
-        const int leg = (c - 6) / 3;
-        t.output(idx(Jn.c_str(), i, c),
-                 leg == l ? WJc[static_cast<size_t>((c - 6) % 3)][static_cast<size_t>(i)] : zero);
-      }
-    }
-  }
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 18; ++j)
       t.output(idx("dyn.W_J_base_ang", i, j), Tracer::k(j == 3 + i ? 1.0 : 0.0));
-  outputKinematics(t, A, in, legs, "kin");
+  outputRotation(t, in, "kin");
   res.code = t.code("  ");
   res.statements = t.liveStatements();
   return res;

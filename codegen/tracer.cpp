@@ -18,20 +18,27 @@ std::string Tracer::literal(double c) {
 }
 
 std::string Tracer::ref(const Sym& s) const {
+  // The unsigned name; callers account for s.neg.
   if (s.isConst()) return literal(s.c);
   std::string r = "t";
   r.append(std::to_string(s.id));
   return r;
 }
 
-Sym Tracer::emit(std::string expr, std::vector<int> deps, double val) {
+Sym Tracer::emit(std::string expr, std::vector<int> deps, double stmt_val, bool negate) {
   // Common-subexpression elimination by exact text: the same expression of the
   // same temporaries is the same value (inputs are read once too).
+  int id;
   const auto hit = cse_.find(expr);
-  if (hit != cse_.end()) return Sym{hit->second, 0.0, val};
-  cse_.emplace(expr, static_cast<int>(stmts_.size()));
-  stmts_.push_back({std::move(expr), std::move(deps)});
-  return Sym{static_cast<int>(stmts_.size()) - 1, 0.0, val};
+  if (hit != cse_.end()) {
+    id = hit->second;
+  } else {
+    id = static_cast<int>(stmts_.size());
+    cse_.emplace(expr, id);
+    stmts_.push_back({std::move(expr), std::move(deps)});
+  }
+  Sym r{id, 0.0, negate ? -stmt_val : stmt_val, negate};
+  return r;
 }
 
 Sym Tracer::input(const std::string& expr, double val) { return emit(expr, {}, val); }
@@ -51,13 +58,9 @@ static std::string call(const char* fn, const std::string& a) {
   return r;
 }
 
-/// Canonical operand order of commutative operations (constants first, then
-/// by temporary index) so that a*b and b*a share one statement.
-static bool order(const Sym& a, const Sym& b) {
-  if (a.isConst() != b.isConst()) return a.isConst();
-  if (a.isConst()) return a.c < b.c;
-  return a.id < b.id;
-}
+/// Canonical operand order of commutative operations (by temporary index) so
+/// that a*b and b*a share one statement.
+static bool order(const Sym& a, const Sym& b) { return a.id < b.id; }
 
 static std::vector<int> depsOf(const Sym& a, const Sym& b) {
   std::vector<int> d;
@@ -66,20 +69,31 @@ static std::vector<int> depsOf(const Sym& a, const Sym& b) {
   return d;
 }
 
+/// |s| as an unsigned temporary (s must not be a constant).
+static Sym mag(Sym s) {
+  s.neg = false;
+  s.val = s.val < 0 ? -s.val : s.val;
+  return s;
+}
+
 Sym Tracer::add(Sym a, Sym b) {
   if (a.isConst() && b.isConst()) return k(a.c + b.c);
   if (a.is(0.0)) return b;
   if (b.is(0.0)) return a;
+  const double v = a.val + b.val;
+  if (b.isConst()) std::swap(a, b);
+  if (a.isConst()) {  // k + (+-t)
+    if (!b.neg) return emit(join(ref(b), " + ", ref(a)), depsOf(a, b), v);
+    return emit(join(ref(a), " - ", ref(b)), depsOf(a, b), v);
+  }
   if (order(b, a)) std::swap(a, b);
-  return emit(join(ref(a), " + ", ref(b)), depsOf(a, b), a.val + b.val);
+  if (!a.neg && !b.neg) return emit(join(ref(a), " + ", ref(b)), depsOf(a, b), v);
+  if (a.neg && b.neg) return emit(join(ref(a), " + ", ref(b)), depsOf(a, b), -v, true);
+  if (b.neg) return emit(join(ref(a), " - ", ref(b)), depsOf(a, b), v);
+  return emit(join(ref(b), " - ", ref(a)), depsOf(a, b), v);
 }
 
-Sym Tracer::sub(Sym a, Sym b) {
-  if (a.isConst() && b.isConst()) return k(a.c - b.c);
-  if (b.is(0.0)) return a;
-  if (a.is(0.0)) return neg(b);
-  return emit(join(ref(a), " - ", ref(b)), depsOf(a, b), a.val - b.val);
-}
+Sym Tracer::sub(Sym a, Sym b) { return add(a, neg(b)); }
 
 Sym Tracer::mul(Sym a, Sym b) {
   if (a.isConst() && b.isConst()) return k(a.c * b.c);
@@ -88,25 +102,43 @@ Sym Tracer::mul(Sym a, Sym b) {
   if (b.is(1.0)) return a;
   if (a.is(-1.0)) return neg(b);
   if (b.is(-1.0)) return neg(a);
+  const double v = a.val * b.val;
+  if (b.isConst()) std::swap(a, b);
+  if (a.isConst()) {
+    // Keep the literal's magnitude, fold both signs into the result's sign.
+    const bool negate = (a.c < 0) != b.neg;
+    const Sym ka = k(a.c < 0 ? -a.c : a.c);
+    return emit(join(ref(ka), " * ", ref(b)), depsOf(ka, b), negate ? -v : v, negate);
+  }
   if (order(b, a)) std::swap(a, b);
-  return emit(join(ref(a), " * ", ref(b)), depsOf(a, b), a.val * b.val);
+  const bool negate = a.neg != b.neg;
+  return emit(join(ref(a), " * ", ref(b)), depsOf(a, b), negate ? -v : v, negate);
 }
 
 Sym Tracer::div(Sym a, Sym b) {
   if (a.isConst() && b.isConst()) return k(a.c / b.c);
   if (a.is(0.0)) return k(0.0);
   if (b.is(1.0)) return a;
-  return emit(join(ref(a), " / ", ref(b)), depsOf(a, b), a.val / b.val);
+  const double v = a.val / b.val;
+  const bool na = a.isConst() ? a.c < 0 : a.neg, nb = b.isConst() ? b.c < 0 : b.neg;
+  const Sym ua = a.isConst() ? k(a.c < 0 ? -a.c : a.c) : mag(a);
+  const Sym ub = b.isConst() ? k(b.c < 0 ? -b.c : b.c) : mag(b);
+  const bool negate = na != nb;
+  return emit(join(ref(ua), " / ", ref(ub)), depsOf(ua, ub), negate ? -v : v, negate);
 }
 
 Sym Tracer::neg(Sym a) {
   if (a.isConst()) return k(-a.c);
-  return emit(join("", "-", ref(a)), {a.id}, -a.val);
+  a.neg = !a.neg;
+  a.val = -a.val;
+  return a;
 }
 
 Sym Tracer::sin(Sym a) {
   if (a.isConst()) return k(std::sin(a.c));
-  return emit(call("std::sin", ref(a)), {a.id}, std::sin(a.val));
+  // sin(-x) = -sin(x)
+  const double v = std::sin(a.val);
+  return emit(call("std::sin", ref(a)), {a.id}, a.neg ? -v : v, a.neg);
 }
 
 Sym Tracer::cos(Sym a) {
@@ -145,7 +177,7 @@ std::string Tracer::code(const std::string& indent) const {
   auto store = [&](size_t o) {
     s.append(indent);
     s.append(outputs_[o].first);
-    s.append(" = ");
+    s.append(outputs_[o].second.neg ? " = -" : " = ");
     s.append(ref(outputs_[o].second));
     s.append(";\n");
   };

@@ -19,11 +19,12 @@ namespace wbc::codegen {
 
 class Tracer;
 
-/// A traced scalar: a compile-time constant (id < 0) or temporary tN.
+/// A traced scalar: a compile-time constant (id < 0), or temporary tN or -tN.
 struct Sym {
   int id = -1;
   double c = 0.0;    ///< the constant (id < 0)
-  double val = 0.0;  ///< numeric value at the evaluation point
+  double val = 0.0;  ///< numeric value at the evaluation point (sign included)
+  bool neg = false;  ///< the value is -tN: negations are folded into the users
   bool isConst() const { return id < 0; }
   bool is(double x) const { return id < 0 && c == x; }
 };
@@ -55,7 +56,8 @@ class Tracer {
     std::string expr;
     std::vector<int> deps;
   };
-  Sym emit(std::string expr, std::vector<int> deps, double val);
+  /// Records `tN = expr` (stmt_val = its value); the result is -tN if negate.
+  Sym emit(std::string expr, std::vector<int> deps, double stmt_val, bool negate = false);
   std::string ref(const Sym& s) const;
   std::vector<bool> live() const;
 
