@@ -4,13 +4,17 @@
 Turns a wbc-sim CSV log into PNG figures in the style of the paper's Figure 9,
 with gnuplot (Debian gnuplot-nox; python3 standard library only):
 
-  base.png      base roll, pitch, yaw [rad] and height [m] (ground truth `gt_*`)
-                against the controller's references `ref_roll`, `ref_pitch`,
-                `ref_yaw`, `ref_height` (telemetry columns) -- or, where a
-                reference column is missing, the operator command `cmd_roll`,
-                `cmd_pitch` (roll/pitch only).
-  feet_LF.png   LF foot X, Y, Z in W [m] (`gt_LF_x` ...) against the swing
-  feet_RH.png   references `ref_LF_x`, `ref_LF_y`, `ref_LF_z` (and RH).
+  base.png      base roll, pitch, yaw [rad] (ground truth `gt_roll`...) against the
+                controller's references `ref_roll`, `ref_pitch`, `ref_yaw`
+                (telemetry columns) -- or, where one is missing, the operator
+                command `cmd_roll`, `cmd_pitch`; base height above the stance
+                feet `gt_height_feet` [m] against `ref_height` (and the
+                controller's estimate `est_height` if logged).
+  feet_LF.png   LF foot X, Y, Z [m] against the swing references `ref_LF_x`,
+  feet_RH.png   `ref_LF_y`, `ref_LF_z` (and RH). The references are in the
+                controller's W (origin at the base origin, inertial axes:
+                DESIGN.md), so the measured curve is the ground-truth foot
+                relative to the base origin, gt_LF_x - gt_x etc.
   joints.png    joint angles `q_*` against the references sent `act_qref_*`.
   forces.png    ground-truth vertical contact forces `gt_*_fz` [N].
 
@@ -48,14 +52,22 @@ def main():
     xr = f"set xrange [{'*' if a.start is None else a.start}:{'*' if a.end is None else a.end}]"
 
     def series(name, title, style):
-        return f"'{data}' every ::1 using {col['t']}:{col[name]} with lines {style} title '{title}'"
+        if "-" in name:  # "a-b": difference of two columns
+            a_, b_ = name.split("-")
+            y = f"(column({col[a_]})-column({col[b_]}))"
+        else:
+            y = str(col[name])
+        return f"'{data}' every ::1 using {col['t']}:{y} with lines {style} title '{title}'"
+
+    def exists(name):
+        return all(n in col for n in name.split("-"))
 
     MEAS = "lw 1.5 lc rgb '#1f4e9c'"
     REF = "lw 1.5 dt 2 lc rgb '#d62728'"
 
     def figure(fname, title, panels):
         """panels: list of (ylabel, [(column, title, style), ...])."""
-        panels = [(yl, [s for s in ser if s[0] in col]) for yl, ser in panels]
+        panels = [(yl, [s for s in ser if exists(s[0])]) for yl, ser in panels]
         panels = [p for p in panels if p[1]]
         if not panels:
             return None
@@ -85,11 +97,13 @@ def main():
         ("roll [rad]", [("gt_roll", "roll", MEAS), (ref_or("ref_roll", "cmd_roll"), "reference", REF)]),
         ("pitch [rad]", [("gt_pitch", "pitch", MEAS), (ref_or("ref_pitch", "cmd_pitch"), "reference", REF)]),
         ("yaw [rad]", [("gt_yaw", "yaw", MEAS), ("ref_yaw", "reference", REF)]),
-        ("height [m]", [("gt_height", "height", MEAS), ("ref_height", "reference", REF)]),
+        ("height [m]", [("gt_height_feet", "height above stance feet", MEAS),
+                        ("ref_height", "reference", REF),
+                        ("est_height", "estimate", "lw 1 lc rgb '#2ca02c'")]),
     ]))
     for leg in ("LF", "RH"):
         figs.append(figure(f"feet_{leg}.png", f"{leg} foot in W", [
-            (f"{ax.upper()} [m]", [(f"gt_{leg}_{ax}", f"{leg} {ax.upper()}", MEAS),
+            (f"{ax.upper()} [m]", [(f"gt_{leg}_{ax}-gt_{ax}", f"{leg} {ax.upper()} (from base)", MEAS),
                                    (f"ref_{leg}_{ax}", "swing reference", REF)])
             for ax in "xyz"]))
     figs.append(figure("joints.png", "Joint angles vs references", [

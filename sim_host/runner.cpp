@@ -143,10 +143,27 @@ RunSummary runSim(const RunConfig& cfg, std::ostream& out, std::ostream& err) {
     return failWith(2, "cannot write log '" + cfg.log_path + "'");
   const int ntel = controller->telemetryCount();
   if (log.isOpen()) {
-    for (const char* n :
-         {"t",     "gt_x",    "gt_y",     "gt_z",      "gt_qw",   "gt_qx",           "gt_qy",
-          "gt_qz", "gt_roll", "gt_pitch", "gt_yaw",    "gt_vx",   "gt_vy",           "gt_vz",
-          "gt_wx", "gt_wy",   "gt_wz",    "gt_height", "gt_tilt", "gt_trunk_contact"})
+    for (const char* n : {"t",
+                          "gt_x",
+                          "gt_y",
+                          "gt_z",
+                          "gt_qw",
+                          "gt_qx",
+                          "gt_qy",
+                          "gt_qz",
+                          "gt_roll",
+                          "gt_pitch",
+                          "gt_yaw",
+                          "gt_vx",
+                          "gt_vy",
+                          "gt_vz",
+                          "gt_wx",
+                          "gt_wy",
+                          "gt_wz",
+                          "gt_height",
+                          "gt_height_feet",
+                          "gt_tilt",
+                          "gt_trunk_contact"})
       log.name(n);
     for (const char* leg : kLegs)
       for (const char* f : {"_x", "_y", "_z", "_fx", "_fy", "_fz", "_contact"})
@@ -194,6 +211,7 @@ RunSummary runSim(const RunConfig& cfg, std::ostream& out, std::ostream& err) {
       for (double v : gt.W_v_base) log.value(v);
       for (double v : gt.W_omega_base) log.value(v);
       log.value(gt.height);
+      log.value(gt.height_feet);
       log.value(gt.tilt);
       log.value(gt.trunk_contact ? 1 : 0);
       for (int f = 0; f < kSimFeet; ++f) {

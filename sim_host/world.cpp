@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -427,6 +428,15 @@ GroundTruth World::groundTruth() const {
     for (int i = 0; i < 3; ++i)
       g.W_p_foot[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)] = f[i];
   }
+  double zf = 0;
+  int nc = 0;
+  for (int k = 0; k < kSimFeet; ++k) {
+    if (foot_contact_[static_cast<std::size_t>(k)]) {
+      zf += g.W_p_foot[static_cast<std::size_t>(k)][2];
+      ++nc;
+    }
+  }
+  g.height_feet = nc > 0 ? p[2] - zf / nc : std::numeric_limits<double>::quiet_NaN();
   g.W_f_foot = foot_force_;
   g.contact = foot_contact_;
   g.trunk_contact = trunk_contact_;

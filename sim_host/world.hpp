@@ -85,7 +85,9 @@ struct GroundTruth {
   std::array<double, 3> W_omega_base{};        ///< base angular velocity in W [rad/s]
   std::array<double, 3> rpy{};                 ///< base roll, pitch, yaw (ZYX) [rad]
   double height = 0;                           ///< base origin above the terrain below it [m]
-  double tilt = 0;                             ///< angle between base z and W z [rad]
+  double height_feet =
+      0;  ///< base origin above the mean of the feet in contact (centres), NaN if none [m]
+  double tilt = 0;                                         ///< angle between base z and W z [rad]
   std::array<std::array<double, 3>, kSimFeet> W_p_foot{};  ///< foot centres in W [m]
   std::array<std::array<double, 3>, kSimFeet> W_f_foot{};  ///< contact force on each foot in W [N]
   std::array<bool, kSimFeet> contact{};                    ///< foot touching the terrain
