@@ -152,7 +152,7 @@ ControllerParams read(const Reader& r) {
   p.max_reach_depth = r.number("gait.max_reach_depth", 0, 1);
   p.max_step_length = r.number("gait.max_step_length", 0, 2);
   p.foothold_velocity_gain = r.number("gait.foothold_velocity_gain", 0, 2);
-  p.foothold_feedforward_shift = r.number("gait.foothold_feedforward_shift", -2, 2);
+  p.stance_centering_gain = r.number("gait.stance_centering_gain", 0, 100);
 
   p.vx_max = r.number("limits.vx_max", 0, 10);
   p.vy_max = r.number("limits.vy_max", 0, 10);

@@ -63,9 +63,9 @@ struct ControllerParams {
   /// paper's planner alone. v_kin comes from the stance legs (encoders + gyro), never from
   /// a base state estimator. sqrt(h/g) is the capture-point value.
   Scalar foothold_velocity_gain = 0.2;
-  /// Shift of the virtual foothold against the desired velocity [s]: eq. 19 places the foot
-  /// v_d T_sw ahead; a trot's diagonal support needs less (see gait/README.md). 0 = paper.
-  Scalar foothold_feedforward_shift = 0.0;
+  /// Pull of the stance references towards the virtual footholds [1/s] (keeps the stance
+  /// centred; the height part of eq. 31 uses clik_gain).
+  Scalar stance_centering_gain = 2.0;
 
   // ---- operator command limits ----------------------------------------------------------------
   Scalar vx_max = 0.6;           ///< [m/s]

@@ -38,6 +38,8 @@ void WalkingPatternGenerator::configure(const RobotModel& model, const Controlle
   Vec2 centre = Vec2::Zero();
   for (int i = 0; i < kNFeet; ++i) centre += k.B_p_foot[i].head<2>() / Scalar(kNFeet);
   for (int i = 0; i < kNFeet; ++i) H_p_vf_[i] = k.B_p_foot[i].head<2>() + (B_c - centre);
+  // Time constant of the linear inverted pendulum at the nominal height, sqrt(h / g) [s].
+  tau_lip_ = std::sqrt(params.nominal_height / model.constants->gravity);
 }
 
 void WalkingPatternGenerator::reset(const VecJ& q_measured) {
@@ -108,28 +110,33 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
     Vec3 W_xd = Vec3::Zero();
     Vec3 W_pd = W_p_ref;
     if (l.state == LegState::kStance) {
-      // eq. 31: stance legs stretch or retract to track the height; the xy part pulls the
-      // reference back to the virtual foothold, so the postural task acts as the "elastic
-      // linkage" that brings the base over the stance feet (§1.2, §2.3).
+      // eq. 31: stance legs stretch or retract to track the height (z). In xy the stance
+      // reference moves backwards under the base at the desired base twist, so the postural
+      // task (the paper's "elastic linkage", §1.2) carries the base at v_d between the feet
+      // rather than pulling it back to where the feet touched down; a weak pull towards the
+      // virtual foothold keeps the stance centred over many steps (it averages to zero over
+      // a stance that is symmetric about x_f^0).
       const Vec3 H_p_ref = base.W_R_H.transpose() * W_p_ref;
-      const Vec3 H_err(H_p_vf_[i].x() - H_p_ref.x(), H_p_vf_[i].y() - H_p_ref.y(), -dH_z);
-      W_xd = base.W_R_H * (p.clik_gain * H_err);
-      W_pd = base.W_R_H * Vec3(H_p_vf_[i].x(), H_p_vf_[i].y(), H_p_ref.z() - dH_z);
+      const Vec2 H_v_feet = -in.H_v_des - in.yaw_rate_des * Vec2(-H_p_ref.y(), H_p_ref.x());
+      const Vec2 centre = p.stance_centering_gain * (H_p_vf_[i] - H_p_ref.head<2>());
+      const Vec3 H_xd(H_v_feet.x() + centre.x(), H_v_feet.y() + centre.y(),
+                      -p.clik_gain * dH_z);  // eq. 31-32
+      W_xd = base.W_R_H * H_xd;
+      W_pd = base.W_R_H * Vec3(H_p_ref.x(), H_p_ref.y(), H_p_ref.z() - dH_z);
     } else {
       // Robo-centric foothold (eq. 19-25), re-planned every tick from the lift-off foot.
-      // Velocity feedback on the foothold (Raibert): k (v - v_des) with v from the stance
-      // legs' kinematics (instantaneous, nothing integrated, so nothing drifts). Without it
-      // a trot's diagonal support is an inverted pendulum that nothing else can stop.
-      // Only across the diagonal support line (LF-RH or RF-LH) that this foot will form:
-      // along the line the postural "elastic linkage" already drives the base towards the
-      // footholds, and feedback there would fight it.
-      const int partner = 3 - i;  // LF<->RH, RF<->LH
-      Vec2 line = H_p_vf_[i] - H_p_vf_[partner];
-      line.normalize();
-      const Vec2 across(-line.y(), line.x());
+      // The virtual foothold x_f^0 gets the neutral-point correction of a trot (Raibert):
+      //  - eq. 19 moves the foot v_d T_sw relative to the base; the symmetric orbit of the
+      //    linear inverted pendulum over a stance T_st has the touch-down at
+      //    x_f^0 + v_d tau tanh(T_st / (2 tau)), tau = sqrt(h/g), so x_f^0 is shifted by
+      //    v_d (tau tanh(T_st / (2 tau)) - T_sw);
+      //  - k (v - v_d), with v from the stance legs' kinematics (instantaneous, nothing
+      //    integrated, nothing drifts): a two-feet support is an inverted pendulum across
+      //    its line and only foot placement can catch it.
+      const Scalar T_st = gp.duty_factor / (f_sw * (1 - gp.duty_factor));
+      const Scalar neutral = tau_lip_ * std::tanh(T_st / (2 * tau_lip_));
       const Vec2 dv = in.H_v_kin - in.H_v_des;
-      const Vec2 H_vf = H_p_vf_[i] + p.foothold_velocity_gain * across.dot(dv) * across -
-                        p.foothold_feedforward_shift * in.H_v_des;
+      const Vec2 H_vf = H_p_vf_[i] + p.foothold_velocity_gain * dv + (neutral - T_sw) * in.H_v_des;
       const Foothold fh =
           planFoothold(in.H_v_des, in.yaw_rate_des, f_sw, base.W_R_H.transpose() * kin.W_p_hip[i],
                        H_vf, l.H_p_liftoff.head<2>(), p.max_step_length);

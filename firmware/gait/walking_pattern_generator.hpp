@@ -78,6 +78,7 @@ class WalkingPatternGenerator {
   GaitScheduler scheduler_{};
   std::array<Leg, kNFeet> legs_{};
   std::array<Vec2, kNFeet> H_p_vf_{};  ///< virtual footholds x_f^0
+  Scalar tau_lip_ = Scalar(0.22);      ///< sqrt(h/g) at the nominal height [s]
   VecJ q_des_ = VecJ::Zero();
   ModelInput ref_in_{};
   ModelKinematics ref_kin_{};

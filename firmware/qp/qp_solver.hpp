@@ -191,11 +191,27 @@ struct Workspace {
   static constexpr int kMaxRows = MaxEq + MaxIneq > 0 ? MaxEq + MaxIneq : 1;
   std::array<int, kMaxRows> nnz{};
   std::array<std::array<int, N>, kMaxRows> nz{};
-  // Factorisation: J0 = L^-T of the reduced H (kept for reuse), J = J0 Q, R.
-  MatN J0 = MatN::Zero();
+  // Factorisation (kept for reuse): reduced H = U^T U, U upper triangular on the dense
+  // block and diagonal after it; J0 = L^-T = U^-1 is applied by triangular solves, never
+  // formed (it is only formed when J has to be materialised). J = J0 Q, R as in GI.
+  MatN U = MatN::Zero();
+  VecN u_inv_diag = VecN::Zero();
   MatN J = MatN::Zero();
   MatN R = MatN::Zero();
   int n_dense = 0;  ///< leading dense block of Hr; the rest is diagonal
+  // J is kept implicitly as J = J0 T_1 ... T_m (T_k a Householder reflector or a 2x2
+  // rotation, all symmetric orthogonal) while that is cheaper than the explicit n x n
+  // matrix; it is materialised into J when m reaches kMaxOps or the cost exceeds n^2.
+  static constexpr int kMaxOps = N;
+  int n_ops = 0;
+  bool j_explicit = false;
+  int impl_cost = 0;  ///< multiply-adds of one implicit J^T v (or J v) product
+  std::array<std::int8_t, kMaxOps> op_kind{};  ///< 0: reflector, 1: rotation
+  std::array<int, kMaxOps> op_index{};
+  std::array<Real, kMaxOps> op_a{};  ///< reflector beta | rotation cos
+  std::array<Real, kMaxOps> op_b{};  ///< rotation sin
+  MatN op_v = MatN::Zero();          ///< reflector k's vector in column k (rows index..n-1)
+  VecN t2 = VecN::Zero();
   bool factor_valid = false;
   std::array<std::uint8_t, N> factor_fixed{};  ///< fixed mask the factorisation was made for
   // Iterate.
@@ -505,7 +521,7 @@ class Engine {
     }
   }
 
-  // ------------------------------ Cholesky of the reduced H and J0 = L^-T
+  // ------------------------------ Cholesky of the reduced H (J0 = L^-T = U^-1 implicit)
   bool factorize() {
     bool same = w_.factor_valid && s_.reuse_factorization;
     if (same)
@@ -518,17 +534,18 @@ class Engine {
     int nd = n;
     while (nd > 0) {
       const int k = nd - 1;
-      bool diag = true;
-      for (int j = 0; j < n && diag; ++j)
-        if (j != k && w_.Hr(k, j) != 0) diag = false;
-      if (!diag) break;
+      // Column k (= row k, H symmetric) off the diagonal, contiguous in memory.
+      const Real* col = &w_.Hr(0, k);
+      bool off = false;
+      for (int j = 0; j < n; ++j) off |= (j != k) & (col[j] != 0);
+      if (off) break;
       --nd;
     }
     w_.n_dense = nd;
     // H_dense = U^T U with U upper (column-oriented: every inner loop runs down a
     // contiguous column); J0 = L^-T = U^-1.
-    auto& U = w_.R;  // scratch
-    auto& inv_diag = w_.t1;
+    auto& U = w_.U;
+    auto& inv_diag = w_.u_inv_diag;
     for (int j = 0; j < nd; ++j) {
       for (int i = 0; i < j; ++i)
         U(i, j) = (w_.Hr(i, j) - dotN(&U(0, i), &U(0, j), i)) * inv_diag(i);
@@ -537,22 +554,11 @@ class Engine {
       U(j, j) = std::sqrt(v);
       inv_diag(j) = 1.0 / U(j, j);
     }
-    auto& J0 = w_.J0;
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) J0(i, j) = 0;
-    for (int c = 0; c < nd; ++c) {
-      // Column c of U^-1 by back substitution in axpy form.
-      J0(c, c) = 1.0;
-      for (int k = c; k >= 0; --k) {
-        const Real xk = J0(k, c) * inv_diag(k);
-        J0(k, c) = xk;
-        axpyN(&J0(0, c), &U(0, k), -xk, k);
-      }
-    }
     for (int k = nd; k < n; ++k) {
       const Real hkk = w_.Hr(k, k);
-      if (!(hkk > 0)) return false;
-      J0(k, k) = 1.0 / std::sqrt(hkk);
+      if (!(hkk > 0) || !finite(hkk)) return false;
+      U(k, k) = std::sqrt(hkk);
+      inv_diag(k) = 1.0 / U(k, k);
     }
     w_.factor_fixed = w_.fixed;
     w_.factor_valid = true;
@@ -600,25 +606,123 @@ class Engine {
   /// d = J^T n for constraint (id, side).
   void computeD(int id, std::int8_t side) {
     const int n = nf_;
-    const auto& J = w_.J;
     if (id >= ne_ + ni_) {
       const int k = id - ne_ - ni_;
-      for (int j = 0; j < n; ++j) w_.d(j) = side * J(k, j);
+      if (w_.j_explicit) {
+        for (int j = 0; j < n; ++j) w_.d(j) = side * w_.J(k, j);
+        return;
+      }
+      for (int j = 0; j < n; ++j) w_.t0(j) = j == k ? Real(side) : 0;
+      jt(w_.t0.data(), w_.d.data());
       return;
     }
     const int cnt = w_.nnz[id];
     const auto& nz = w_.nz[id];
-    for (int c = 0; c < cnt; ++c) w_.t0(c) = side * rowCoef(id, nz[c]);
-    if (2 * cnt > n) {  // dense enough (eq. 4 rows): contiguous column dots
-      const Real* col = id < ne_ ? &w_.ArT(0, id) : &w_.CrT(0, id - ne_);
-      for (int j = 0; j < n; ++j) w_.d(j) = side * dotN(&J(0, j), col, n);
+    if (w_.j_explicit && 2 * cnt <= n) {  // sparse row (eq. 10): gather rows of J
+      for (int c = 0; c < cnt; ++c) w_.t0(c) = side * rowCoef(id, nz[c]);
+      for (int j = 0; j < n; ++j) {
+        Real v = 0;
+        for (int c = 0; c < cnt; ++c) v += w_.J(nz[c], j) * w_.t0(c);
+        w_.d(j) = v;
+      }
       return;
     }
-    for (int j = 0; j < n; ++j) {
-      Real v = 0;
-      for (int c = 0; c < cnt; ++c) v += J(nz[c], j) * w_.t0(c);
-      w_.d(j) = v;
+    const Real* col = id < ne_ ? &w_.ArT(0, id) : &w_.CrT(0, id - ne_);
+    for (int a = 0; a < n; ++a) w_.t0(a) = side * col[a];
+    jt(w_.t0.data(), w_.d.data());
+  }
+
+  // ------------------------------------------------- J products (implicit or explicit)
+  /// out = J0^T in = U^-T in (forward substitution; column dots are contiguous).
+  void j0t(const Real* in, Real* out) const {
+    const int n = nf_, nd = w_.n_dense;
+    for (int j = 0; j < nd; ++j) out[j] = (in[j] - dotN(&w_.U(0, j), out, j)) * w_.u_inv_diag(j);
+    for (int j = nd; j < n; ++j) out[j] = in[j] * w_.u_inv_diag(j);
+  }
+  /// out = J0 y = U^-1 y (back substitution in axpy form).
+  void j0mul(const Real* y, Real* out) const {
+    const int n = nf_, nd = w_.n_dense;
+    for (int i = 0; i < n; ++i) out[i] = y[i];
+    for (int j = nd - 1; j >= 0; --j) {
+      out[j] *= w_.u_inv_diag(j);
+      axpyN(out, &w_.U(0, j), -out[j], j);
     }
+    for (int j = nd; j < n; ++j) out[j] *= w_.u_inv_diag(j);
+  }
+  /// v <- T_k v (every T_k is symmetric, so the same routine serves J^T and J).
+  void applyOp(int k, Real* v) const {
+    const int i = w_.op_index[k];
+    if (w_.op_kind[k] == 0) {
+      const Real* h = &w_.op_v(0, k);
+      const int len = nf_ - i;
+      const Real sc = w_.op_a[k] * dotN(h + i, v + i, len);
+      axpyN(v + i, h + i, -sc, len);
+    } else {
+      const Real a = v[i], b = v[i + 1], cc = w_.op_a[k], ss = w_.op_b[k];
+      v[i] = cc * a + ss * b;
+      v[i + 1] = ss * a - cc * b;
+    }
+  }
+  /// out = J^T in.
+  void jt(const Real* in, Real* out) const {
+    const int n = nf_;
+    if (w_.j_explicit) {
+      for (int j = 0; j < n; ++j) out[j] = dotN(&w_.J(0, j), in, n);
+      return;
+    }
+    j0t(in, out);
+    for (int k = 0; k < w_.n_ops; ++k) applyOp(k, out);
+  }
+  /// out = J y; y is overwritten.
+  void jmul(Real* y, Real* out) const {
+    const int n = nf_;
+    if (w_.j_explicit) {
+      for (int i = 0; i < n; ++i) out[i] = 0;
+      for (int j = 0; j < n; ++j)
+        if (y[j] != 0) axpyN(out, &w_.J(0, j), y[j], n);
+      return;
+    }
+    for (int k = w_.n_ops - 1; k >= 0; --k) applyOp(k, y);
+    j0mul(y, out);
+  }
+  /// Right-multiply the explicit J by T_k (column operation).
+  void applyOpToJ(int k) {
+    const int n = nf_, i = w_.op_index[k];
+    auto& J = w_.J;
+    if (w_.op_kind[k] == 0) {
+      const Real* h = &w_.op_v(0, k);
+      auto& wv = w_.t2;
+      for (int r = 0; r < n; ++r) wv(r) = 0;
+      for (int j = i; j < n; ++j)
+        if (h[j] != 0) axpyN(wv.data(), &J(0, j), h[j], n);
+      for (int j = i; j < n; ++j)
+        if (h[j] != 0) axpyN(&J(0, j), wv.data(), -w_.op_a[k] * h[j], n);
+    } else {
+      const Real cc = w_.op_a[k], ss = w_.op_b[k];
+      for (int r = 0; r < n; ++r) {
+        const Real a = J(r, i), b = J(r, i + 1);
+        J(r, i) = cc * a + ss * b;
+        J(r, i + 1) = ss * a - cc * b;
+      }
+    }
+  }
+  void materializeJ() {
+    const int n = nf_;
+    for (int c = 0; c < n; ++c) {  // J0 = U^-1, column by column
+      for (int i = 0; i < n; ++i) w_.t2(i) = i == c ? 1 : 0;
+      j0mul(w_.t2.data(), &w_.J(0, c));
+    }
+    for (int k = 0; k < w_.n_ops; ++k) applyOpToJ(k);
+    w_.n_ops = 0;
+    w_.j_explicit = true;
+  }
+  /// Room for one more implicit op, else switch to the explicit J.
+  bool implicitHasRoom(int extra_cost) {
+    if (w_.j_explicit) return false;
+    const int n = nf_;
+    if (w_.n_ops < W::kMaxOps && w_.impl_cost + extra_cost <= n * n) return true;
+    materializeJ();
+    return false;
   }
 
   // ------------------------------------------------------ GI factor updates
@@ -635,7 +739,17 @@ class Engine {
     const Real d0 = d(q);
     const Real nrm = std::sqrt(d2n2);
     const Real sigma = d0 >= 0 ? nrm : -nrm;
-    if (q + 1 < n) {
+    if (q + 1 < n && implicitHasRoom(2 * (n - q))) {
+      // Implicit: just record P = I - beta v v^T, v = d2 + sigma e_q.
+      const int k = w_.n_ops++;
+      w_.op_kind[k] = 0;
+      w_.op_index[k] = q;
+      w_.op_a[k] = 1.0 / (sigma * (sigma + d0));
+      Real* h = &w_.op_v(0, k);
+      h[q] = d0 + sigma;
+      for (int j = q + 1; j < n; ++j) h[j] = d(j);
+      w_.impl_cost += 2 * (n - q);
+    } else if (q + 1 < n) {
       const Real beta = 1.0 / (sigma * (sigma + d0));
       auto& wv = w_.t0;
       for (int k = 0; k < n; ++k) wv(k) = w_.z(k) + sigma * J(k, q);
@@ -645,6 +759,8 @@ class Engine {
         if (c != 0) axpyN(&J(0, j), wv.data(), -c, n);
       }
     } else {
+      // 1x1 reflector = sign flip of the last column.
+      if (!w_.j_explicit) materializeJ();
       for (int k = 0; k < n; ++k) J(k, q) = -J(k, q);
     }
     d(q) = -sigma;
@@ -691,6 +807,16 @@ class Engine {
         R(j, k) = na;
         R(j + 1, k) = xny * (a + na) - b;
       }
+      // J <- J [[cc, ss], [ss, -cc]] on columns j, j+1 (the qpgen2 update, in closed form).
+      if (implicitHasRoom(3)) {
+        const int o = w_.n_ops++;
+        w_.op_kind[o] = 1;
+        w_.op_index[o] = j;
+        w_.op_a[o] = cc;
+        w_.op_b[o] = ss;
+        w_.impl_cost += 3;
+        continue;
+      }
       for (int k = 0; k < n; ++k) {
         const Real a = J(k, j), b = J(k, j + 1);
         const Real na = a * cc + b * ss;
@@ -720,12 +846,12 @@ class Engine {
       for (int j = q; j < n; ++j) d2n2 += w_.d(j) * w_.d(j);
       const bool dependent = !(d2n2 > s_.dependency_tol * s_.dependency_tol * dn2) || dn2 == 0;
       // z = J2 d2 (primal step direction), r = R^-1 d1 (dual step direction).
-      for (int k = 0; k < n; ++k) w_.z(k) = 0;
-      if (!dependent)
-        for (int j = q; j < n; ++j) {
-          const Real dj = w_.d(j);
-          axpyN(w_.z.data(), &w_.J(0, j), dj, n);
-        }
+      if (dependent) {
+        for (int k = 0; k < n; ++k) w_.z(k) = 0;
+      } else {
+        for (int k = 0; k < n; ++k) w_.t1(k) = k < q ? 0 : w_.d(k);
+        jmul(w_.t1.data(), w_.z.data());
+      }
       for (int i = q - 1; i >= 0; --i) {
         Real v = w_.d(i);
         for (int k = i + 1; k < q; ++k) v -= w_.R(i, k) * w_.r(k);
@@ -889,13 +1015,12 @@ class Engine {
         v(k) = val / w_.R(k, k);
       }
       // w = J^T r_d into d.
-      for (int j = 0; j < n; ++j) w_.d(j) = dotN(&w_.J(0, j), rd.data(), n);
+      jt(rd.data(), w_.d.data());
       // dx = J [v; w2]
       for (int j = q; j < n; ++j) v(j) = w_.d(j);
-      for (int j = 0; j < n; ++j) {
-        const Real vj = v(j);
-        axpyN(w_.x.data(), &w_.J(0, j), vj, n);
-      }
+      for (int j = 0; j < n; ++j) w_.t2(j) = v(j);
+      jmul(w_.t2.data(), rd.data());  // rd is free now
+      for (int a = 0; a < n; ++a) w_.x(a) += rd(a);
       // du = R^-1 (v - w1)
       for (int i = q - 1; i >= 0; --i) {
         Real val = v(i) - w_.d(i);
@@ -912,15 +1037,18 @@ class Engine {
     for (int i = 0; i < total; ++i) w_.state[i] = kInactive;
     w_.q = 0;
     w_.q_eq = 0;
-    w_.J = w_.J0;  // R needs no clearing: addToFactor writes whole columns
+    // J starts as J0, implicitly (no copy); R needs no clearing: adds write whole columns.
+    w_.n_ops = 0;
+    w_.j_explicit = false;
+    w_.impl_cost = w_.n_dense * (w_.n_dense + 1) / 2 + n;
     if (!constantRowsFeasible()) {
       res_.message = "a constraint row on fixed variables only is violated";
       return Status::kInfeasible;
     }
     // Unconstrained minimiser x = -H^-1 f = -J0 J0^T f.
-    for (int j = 0; j < n; ++j) w_.t0(j) = dotN(&w_.J0(0, j), w_.fr.data(), j + 1);
-    for (int a = 0; a < n; ++a) w_.x(a) = 0;
-    for (int j = 0; j < n; ++j) axpyN(w_.x.data(), &w_.J0(0, j), -w_.t0(j), j + 1);
+    j0t(w_.fr.data(), w_.t0.data());
+    j0mul(w_.t0.data(), w_.x.data());
+    for (int a = 0; a < n; ++a) w_.x(a) = -w_.x(a);
     // Equalities first (never dropped afterwards).
     for (int i = 0; i < ne_; ++i) {
       const Real ax = rowDot(i, w_.x);

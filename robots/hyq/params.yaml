@@ -31,8 +31,8 @@ gait:
   contact_threshold: 50     # §4.3 [N]
   max_reach_depth: 0.12     # reaching below lift-off height (§3.3) [m]
   max_step_length: 0.3      # leg workspace bound on L_s [m]
-  foothold_velocity_gain: 0.35  # k (v_kin - v_des) on the virtual foothold [s] (0 = paper only)
-  foothold_feedforward_shift: 0.15  # virtual foothold shift -s v_des [s] (0 = eq. 19 alone)
+  foothold_velocity_gain: 0.25  # k (v_kin - v_des) on the virtual foothold [s] (0 = paper only)
+  stance_centering_gain: 0.5   # pull of stance references to the virtual footholds [1/s]
 limits:
   vx_max: 0.6
   vy_max: 0.3
