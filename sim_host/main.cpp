@@ -49,6 +49,8 @@ const char* kUsage =
     "  --fall-height M         base height counted as a fall [m] (default half the spawn height)\n"
     "  --fall-tilt RAD         trunk tilt counted as a fall [rad] (default 0.8)\n"
     "  --stats-start S         metrics window start [s] (default 1)\n"
+    "  --spawn nominal|crouch|straight  initial joint posture (default nominal; crouch: legs\n"
+    "                          folded, for the stand-up phase; straight: zero angles)\n"
     "  --save-mjcf FILE        write the compiled world's MJCF and exit\n"
     "exit: 0 completed, 1 fell, 2 bad input, 3 runtime error\n";
 
@@ -234,6 +236,13 @@ int main(int argc, char** argv) {
       if (!num(cfg.fall_tilt)) return 2;
     } else if (a == "--stats-start") {
       if (!num(cfg.stats_start)) return 2;
+    } else if (a == "--spawn") {
+      if (!val(v)) return bad("--spawn needs nominal, crouch or straight");
+      const std::string sp = v;
+      if (sp != "nominal" && sp != "crouch" && sp != "straight")
+        return bad("--spawn needs nominal, crouch or straight, got '" + sp + "'");
+      cfg.spawn_nominal = sp != "straight";
+      cfg.spawn_crouch = sp == "crouch";
     } else if (a == "--save-mjcf") {
       if (!val(v)) return bad("--save-mjcf needs a value");
       save_mjcf = v;

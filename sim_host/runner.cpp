@@ -112,8 +112,15 @@ RunSummary runSim(const RunConfig& cfg, std::ostream& out, std::ostream& err) {
   if (cfg.spawn_nominal && model != nullptr && model->constants != nullptr && !wcfg.has_q_init) {
     stand::StandParams p;
     if (stand::defaultStandParams(*model->constants, p)) {
-      for (int i = 0; i < kSimJoints; ++i)
-        wcfg.q_init[static_cast<std::size_t>(i)] = p.q_nominal[i];
+      for (int i = 0; i < kSimJoints; ++i) {
+        double q = p.q_nominal[i];
+        const auto k = static_cast<std::size_t>(i);
+        if (cfg.spawn_crouch && i % 3 != 0) {
+          q = std::clamp(1.5 * q, static_cast<double>(model->constants->q_min[k]) + 0.05,
+                         static_cast<double>(model->constants->q_max[k]) - 0.05);
+        }
+        wcfg.q_init[k] = q;
+      }
       wcfg.has_q_init = true;
     }
   }

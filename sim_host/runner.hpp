@@ -29,6 +29,8 @@ struct RunConfig {
   bool realtime = false;      ///< pace to wall-clock time (else as fast as possible)
   bool progress = true;       ///< progress lines on stderr for long runs
   bool spawn_nominal = true;  ///< spawn in the stand controller's nominal posture
+  bool spawn_crouch =
+      false;  ///< spawn crouched (HFE, KFE 1.5x nominal, within limits): stand-up test
   double fall_height =
       -1;  ///< base height above terrain counted as a fall [m]; <0: 0.5 x spawn height
   double fall_tilt = 0.8;    ///< trunk tilt counted as a fall [rad]

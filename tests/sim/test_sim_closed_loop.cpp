@@ -121,6 +121,24 @@ TEST_P(StandClosedLoop, FallsWhenTheControllerIsOff) {
   }
 }
 
+/// The stand controller doubles as the stand-up phase: from a crouch it ramps the
+/// robot up to the same steady height it holds when spawned standing.
+TEST_P(StandClosedLoop, StandsUpFromACrouch) {
+  RunConfig c = baseConfig(GetParam(), "stand", 5.0);
+  std::ostringstream out, err;
+  const RunSummary standing = runSim(c, out, err);
+  c.spawn_crouch = true;
+  c.log_path = tempPath(std::string("crouch_") + GetParam() + ".csv");
+  c.log_every = 10;
+  const RunSummary up = runSim(c, out, err);
+  ASSERT_EQ(up.exit_code, 0) << out.str() << err.str();
+  const auto cols = columns(c.log_path, {"gt_height", "gt_tilt"});
+  std::filesystem::remove(c.log_path);
+  EXPECT_LT(cols[0].front(), standing.height_final - 0.08) << "started crouched";
+  EXPECT_NEAR(up.height_final, standing.height_final, 0.005);
+  EXPECT_LT(*std::max_element(cols[1].begin(), cols[1].end()), 0.03);
+}
+
 INSTANTIATE_TEST_SUITE_P(Robots, StandClosedLoop, ::testing::Values("hyq", "anymal"));
 
 /// Same seed -> byte-identical logs (with every sensor model and a random terrain on);

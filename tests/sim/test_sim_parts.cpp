@@ -144,6 +144,7 @@ TEST(World, TerrainGeometryMatchesHeightQuery) {
   dropAndCompare("flat", 0, 0, 0.004);
   dropAndCompare("slope:8", 0.5, 0, 0.006);
   dropAndCompare("heightfield:0.04,0.1,3", 4.3, -2.7, 0.006);
+  dropAndCompare("boxes:0.05,1.0,5", 1.5, -1.5, 0.004);  // all four feet on tile (0, 0)
   dropAndCompare("steps:0.08,1.2", 2.8, 0, 0.004);  // all four feet on tread 1 (x 2.2..3.4, z 0.16)
 }
 
