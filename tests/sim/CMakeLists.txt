@@ -27,3 +27,8 @@ if(WBC_BUILD_BENCHMARKS)
   target_link_libraries(bench_sim PRIVATE wbc_sim benchmark::benchmark)
   wbc_warnings(bench_sim)
 endif()
+
+add_test(NAME sim.plot_smoke
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_smoke.sh $<TARGET_FILE:wbc-sim>
+                 ${PROJECT_SOURCE_DIR}/sim_host/plot_log.py)
+set_tests_properties(sim.plot_smoke PROPERTIES LABELS sim TIMEOUT 60)
