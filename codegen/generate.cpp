@@ -31,6 +31,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <sstream>
 
@@ -44,6 +45,64 @@ namespace wbc::codegen {
 namespace {
 
 constexpr const char* kLegNames[4] = {"LF", "RF", "LH", "RH"};
+
+/// sin/cos for the generated code. In double: Cody-Waite reduction by pi/2
+/// (two-part constant, accurate for |x| < 2^20 rad) and the fdlibm minimax
+/// kernels on [-pi/4, pi/4] (error about 1 ulp), inline and branch-light:
+/// about a third of the cost of a libm sincos call, which was ~15% of the
+/// bundle. The two calls on the same angle share the reduction after
+/// inlining. Float builds use std::sin/std::cos.
+constexpr const char* kSinCos = R"(namespace {
+
+#if defined(WBC_USE_FLOAT) && WBC_USE_FLOAT
+inline Scalar fastSin(Scalar x) { return std::sin(x); }
+inline Scalar fastCos(Scalar x) { return std::cos(x); }
+#else
+struct Reduced {
+  double r;     // x - n pi/2, in [-pi/4, pi/4]
+  unsigned q;   // n mod 4
+};
+inline Reduced reducePio2(double x) {
+  // Round x * 2/pi to the nearest integer with the 1.5 * 2^52 trick (no libm
+  // call, default rounding mode).
+  const double n = (x * 6.36619772367581382433e-01 + 6755399441055744.0) - 6755399441055744.0;
+  const double r = (x - n * 1.57079632673412561417e+00) - n * 6.07710050650619224932e-11;
+  return {r, static_cast<unsigned>(static_cast<long long>(n)) & 3u};
+}
+inline double kernelSin(double r) {
+  const double z = r * r;
+  return r + r * z *
+                 (-1.66666666666666324348e-01 +
+                  z * (8.33333333332248946124e-03 +
+                       z * (-1.98412698298579493134e-04 +
+                            z * (2.75573137070700676789e-06 +
+                                 z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)))));
+}
+inline double kernelCos(double r) {
+  const double z = r * r;
+  return 1.0 - 0.5 * z +
+         z * z *
+             (4.16666666666666019037e-02 +
+              z * (-1.38888888888741095749e-03 +
+                   z * (2.48015872894767294178e-05 +
+                        z * (-2.75573143513906633035e-07 +
+                             z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
+}
+inline double fastSin(double x) {
+  const Reduced a = reducePio2(x);
+  const double s = kernelSin(a.r), c = kernelCos(a.r);
+  return a.q == 0 ? s : a.q == 1 ? c : a.q == 2 ? -s : -c;
+}
+inline double fastCos(double x) {
+  const Reduced a = reducePio2(x);
+  const double s = kernelSin(a.r), c = kernelCos(a.r);
+  return a.q == 0 ? c : a.q == 1 ? -s : a.q == 2 ? -c : s;
+}
+#endif
+
+}  // namespace
+
+)";
 constexpr const char* kJointNames[3] = {"HAA", "HFE", "KFE"};
 
 /// Rotation about a unit axis by the angle with cosine c and sine s. Exact
@@ -196,17 +255,22 @@ void outputFootJacobian(Tracer& t, SymAlgebra& A, const Inputs& in, const LegTra
   const std::string Jn = "dyn.W_J_foot[" + std::to_string(l) + "]";
   std::array<SVec3, 3> WJc;
   for (size_t j = 0; j < 3; ++j) WJc[j] = A.mul(in.R, L.Jcol[j]);
+  std::array<std::array<Sym, 18>, 3> J;
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) t.output(idx(Jn.c_str(), i, j), Tracer::k(i == j ? 1.0 : 0.0));
+    for (int j = 0; j < 3; ++j)
+      J[static_cast<size_t>(i)][static_cast<size_t>(j)] = Tracer::k(i == j ? 1.0 : 0.0);
     const Sym row[3][3] = {
         {zero, Wf[2], t.neg(Wf[1])}, {t.neg(Wf[2]), zero, Wf[0]}, {Wf[1], t.neg(Wf[0]), zero}};
-    for (int j = 0; j < 3; ++j) t.output(idx(Jn.c_str(), i, 3 + j), row[i][j]);
+    for (int j = 0; j < 3; ++j) J[static_cast<size_t>(i)][static_cast<size_t>(3 + j)] = row[i][j];
     for (int c = 6; c < 18; ++c) {
       const int leg = (c - 6) / 3;
-      t.output(idx(Jn.c_str(), i, c),
-               leg == l ? WJc[static_cast<size_t>((c - 6) % 3)][static_cast<size_t>(i)] : zero);
+      J[static_cast<size_t>(i)][static_cast<size_t>(c)] =
+          leg == l ? WJc[static_cast<size_t>((c - 6) % 3)][static_cast<size_t>(i)] : zero;
     }
   }
+  for (int c = 0; c < 18; ++c)  // column-major, as stored
+    for (int i = 0; i < 3; ++i)
+      t.output(idx(Jn.c_str(), i, c), J[static_cast<size_t>(i)][static_cast<size_t>(c)]);
 }
 
 struct Traced {
@@ -287,6 +351,7 @@ Composite addComposite(SymAlgebra& A, const Composite& a, const Composite& b) {
 Traced traceDynamics(const QuadrupedModel& m) {
   Tracer t;
   SymAlgebra A{t};
+  t.phase("inputs");
   const Inputs in = makeInputs(t, A, true);
   Traced res;
   SymMat18 M;
@@ -315,9 +380,13 @@ Traced traceDynamics(const QuadrupedModel& m) {
   for (int l = 0; l < 4; ++l) {
     const size_t lu = static_cast<size_t>(l);
     LegTrace& L = legs[lu];
+    t.phase("fk");
     L = legForward(A, m, l, &in.c[3 * lu], &in.s[3 * lu]);
+    t.phase("kin-out");
     outputLegKinematics(t, A, in, L, l, "kin");
+    t.phase("jac-out");
     outputFootJacobian(t, A, in, L, l);
+    t.phase("rnea-fwd");
     std::array<JointX, 3> X;
     std::array<SVec3, 3> axis, w, dw, a, F, N;
     std::array<Sym, 3> qd;
@@ -346,6 +415,7 @@ Traced traceDynamics(const QuadrupedModel& m) {
     }
     // Foot acceleration (local frame of the KFE body) -> B -> W, minus the
     // -g offset of the RNEA base acceleration: Jdot*v.
+    t.phase("jdv");
     const SVec3 rf = SymAlgebra::k(m.foot_in_body[lu]);
     const SVec3 af = A.add(a[2], A.add(A.cross(dw[2], rf), A.cross(w[2], A.cross(w[2], rf))));
     const SVec3 W_af = A.mul(in.R, A.mul(L.R[2], af));
@@ -353,6 +423,7 @@ Traced traceDynamics(const QuadrupedModel& m) {
       t.output("dyn.W_Jdv_foot[" + std::to_string(l) + "][" + std::to_string(i) + "]",
                i == 2 ? t.sub(W_af[i], grav) : W_af[i]);
     }
+    t.phase("rnea-bwd");
     // Backward pass: subtree force/moment about each body origin, joint torques.
     SVec3 Ft = F[2], Nt = N[2];
     for (int jj = 2; jj >= 0; --jj) {
@@ -372,6 +443,7 @@ Traced traceDynamics(const QuadrupedModel& m) {
     // Gravity alone: axis . (h_c x g) with the composite first moment h_c
     // about each joint and gravity rotated into that frame.
     // CRBA: composites from the foot up, in local frames.
+    t.phase("composites");
     std::array<Composite, 3> Cj;
     Cj[2] = bodyComposite(m.bodies[1 + 3 * lu + 2]);
     for (int jj = 1; jj >= 0; --jj) {
@@ -379,11 +451,13 @@ Traced traceDynamics(const QuadrupedModel& m) {
       Cj[j] = addComposite(A, bodyComposite(m.bodies[1 + 3 * lu + j]),
                            toParent(A, X[j + 1], Cj[j + 1]));
     }
+    t.phase("gravity");
     SVec3 gj = mgB;
     for (size_t j = 0; j < 3; ++j) {
       gj = toChild(A, X[j], gj);
       g[6 + 3 * lu + j] = A.dot(axis[j], A.cross(Cj[j].h, gj));
     }
+    t.phase("crba-cols");
     for (size_t j = 0; j < 3; ++j) {
       // Unit rate of joint j: momenta of composite j about origin j.
       SVec3 Lm = A.cross(axis[j], Cj[j].h);
@@ -407,6 +481,7 @@ Traced traceDynamics(const QuadrupedModel& m) {
     }
     all = addComposite(A, all, toParent(A, X[0], Cj[0]));
   }
+  t.phase("base");
   // Base rows.
   const Sym mtot = Tracer::k(m.totalMass());
   const SVec3 Wh1 = A.mul(in.R, all.h);
@@ -439,8 +514,10 @@ Traced traceDynamics(const QuadrupedModel& m) {
       Mfull(j, i) = v;
     }
   M = Mfull;
-  for (int i = 0; i < 18; ++i)
-    for (int j = 0; j < 18; ++j) {
+  // Column-major (Eigen's storage order), so that runs of constant entries
+  // are adjacent stores the compiler can merge.
+  for (int j = 0; j < 18; ++j)
+    for (int i = 0; i < 18; ++i) {
       t.output(idx("dyn.M", i, j), M(i, j));
       res.M_eval(i, j) = M(i, j).isConst() ? M(i, j).c : M(i, j).val;
     }
@@ -448,12 +525,14 @@ Traced traceDynamics(const QuadrupedModel& m) {
     t.output("dyn.h[" + std::to_string(i) + "]", h[i]);
     t.output("dyn.g[" + std::to_string(i) + "]", g[i]);
   }
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 18; ++j)
+  for (int j = 0; j < 18; ++j)
+    for (int i = 0; i < 3; ++i)
       t.output(idx("dyn.W_J_base_ang", i, j), Tracer::k(j == 3 + i ? 1.0 : 0.0));
   outputRotation(t, in, "kin");
   res.code = t.code("  ");
   res.statements = t.liveStatements();
+  if (std::getenv("WBC_CODEGEN_PROFILE") != nullptr)
+    std::fprintf(stderr, "%s", t.profile().c_str());
   return res;
 }
 
@@ -613,7 +692,7 @@ GeneratedFiles generateModel(const QuadrupedModel& m, const std::string& name) {
     << "// for the algorithms.\n"
     << "#include \"wbc_model_" << name << ".hpp\"\n\n#include <cmath>\n\n"
     << "namespace " << ns << " {\n\n"
-    << "const RobotConstants kConstants = {\n"
+    << kSinCos << "const RobotConstants kConstants = {\n"
     << "    " << quoted(name) << ",\n"
     << "    kJointNames,\n    kFootNames,\n    kQMin,\n    kQMax,\n    kQdMax,\n    kTauMax,\n"
     << "    kTotalMass,\n    kBaseMass,\n    kGravity,\n};\n\n"

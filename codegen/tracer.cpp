@@ -35,7 +35,7 @@ Sym Tracer::emit(std::string expr, std::vector<int> deps, double stmt_val, bool 
   } else {
     id = static_cast<int>(stmts_.size());
     cse_.emplace(expr, id);
-    stmts_.push_back({std::move(expr), std::move(deps)});
+    stmts_.push_back({std::move(expr), std::move(deps), phase_});
   }
   Sym r{id, 0.0, negate ? -stmt_val : stmt_val, negate};
   return r;
@@ -138,12 +138,12 @@ Sym Tracer::sin(Sym a) {
   if (a.isConst()) return k(std::sin(a.c));
   // sin(-x) = -sin(x)
   const double v = std::sin(a.val);
-  return emit(call("std::sin", ref(a)), {a.id}, a.neg ? -v : v, a.neg);
+  return emit(call("fastSin", ref(a)), {a.id}, a.neg ? -v : v, a.neg);
 }
 
 Sym Tracer::cos(Sym a) {
   if (a.isConst()) return k(std::cos(a.c));
-  return emit(call("std::cos", ref(a)), {a.id}, std::cos(a.val));
+  return emit(call("fastCos", ref(a)), {a.id}, std::cos(a.val));
 }
 
 void Tracer::output(const std::string& lhs, Sym v) { outputs_.emplace_back(lhs, v); }
@@ -159,6 +159,20 @@ std::vector<bool> Tracer::live() const {
     for (int d : stmts_[i].deps) alive[static_cast<size_t>(d)] = true;
   }
   return alive;
+}
+
+std::string Tracer::profile() const {
+  const std::vector<bool> alive = live();
+  std::vector<std::pair<std::string, int>> counts;
+  for (size_t i = 0; i < stmts_.size(); ++i) {
+    if (!alive[i]) continue;
+    if (counts.empty() || counts.back().first != stmts_[i].phase)
+      counts.emplace_back(stmts_[i].phase, 0);
+    ++counts.back().second;
+  }
+  std::string s;
+  for (const auto& [name, n] : counts) s += "  " + name + " " + std::to_string(n) + "\n";
+  return s;
 }
 
 int Tracer::liveStatements() const {

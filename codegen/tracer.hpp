@@ -48,6 +48,10 @@ class Tracer {
   std::string code(const std::string& indent) const;
   /// Number of arithmetic statements that survive dead-code elimination.
   int liveStatements() const;
+  /// Tags the statements recorded from now on (for the --profile report).
+  void phase(const std::string& name) { phase_ = name; }
+  /// Live statements per phase, one "name count" per line.
+  std::string profile() const;
 
   static std::string literal(double c);
 
@@ -55,6 +59,7 @@ class Tracer {
   struct Stmt {
     std::string expr;
     std::vector<int> deps;
+    std::string phase;
   };
   /// Records `tN = expr` (stmt_val = its value); the result is -tN if negate.
   Sym emit(std::string expr, std::vector<int> deps, double stmt_val, bool negate = false);
@@ -64,6 +69,7 @@ class Tracer {
   std::vector<Stmt> stmts_;
   std::vector<std::pair<std::string, Sym>> outputs_;
   std::unordered_map<std::string, int> cse_;
+  std::string phase_;
 };
 
 // Small fixed-size algebra on Sym, written out component by component so that
