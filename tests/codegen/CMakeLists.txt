@@ -6,6 +6,7 @@
 #                           no allocation (malloc/new interposer), symmetry
 #   codegen_no_dynamic      generated sources contain no Eigen::Dynamic
 #   codegen_deterministic   generating twice gives byte-identical files
+#   codegen_summary_*       --summary prints the model and writes nothing
 #   codegen_bad_*           one test per rejected input in bad/ (message, exit
 #                           code, no output file)
 #   bench_model             (WBC_BUILD_BENCHMARKS) bundle timing vs MuJoCo, DART
@@ -103,6 +104,15 @@ foreach(r hyq anymal)
                    -DREF=${CMAKE_BINARY_DIR}/generated/${r}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_deterministic.cmake)
 endforeach()
+
+add_test(NAME codegen_summary_hyq
+         COMMAND ${CMAKE_COMMAND} -DGEN=$<TARGET_FILE:wbc-codegen> -DURDF=${_urdf_hyq} -DNAME=hyq
+                 -DMASS=87.200 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/summary_hyq
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.cmake)
+add_test(NAME codegen_summary_anymal
+         COMMAND ${CMAKE_COMMAND} -DGEN=$<TARGET_FILE:wbc-codegen> -DURDF=${_urdf_anymal} -DNAME=anymal
+                 -DMASS=30.400 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/summary_anymal
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.cmake)
 
 # Bad-input corpus: bad/<case>.urdf with the expected stderr text in
 # bad/<case>.expect (one line: a substring of the message).
