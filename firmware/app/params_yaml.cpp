@@ -153,6 +153,9 @@ ControllerParams read(const Reader& r) {
   p.max_step_length = r.number("gait.max_step_length", 0, 2);
   p.foothold_velocity_gain = r.number("gait.foothold_velocity_gain", 0, 2);
   p.stance_centering_gain = r.number("gait.stance_centering_gain", 0, 100);
+  p.min_opposite_load = r.number("gait.min_opposite_load", 0, 0.5);
+  p.crawl_sway = r.number("gait.crawl_sway", 0, 1);
+  p.sway_gain = r.number("gait.sway_gain", 0, 100);
 
   p.vx_max = r.number("limits.vx_max", 0, 10);
   p.vy_max = r.number("limits.vy_max", 0, 10);

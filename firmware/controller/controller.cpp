@@ -294,6 +294,7 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
   wbc_in_.W_omegadot_des.setZero();
   wbc_in_.stance = wpg_out_.stance;
   wbc_in_.load_scale = wpg_out_.load_scale;
+  wbc_in_.min_load = wpg_out_.min_load;
   wbc_in_.W_n_terrain = Vec3::UnitZ();
   wbc_in_.friction_mu = params_.friction_mu;
   buildTasks(wbc_in_, params_, tasks_);

@@ -66,6 +66,13 @@ struct ControllerParams {
   /// Pull of the stance references towards the virtual footholds [1/s] (keeps the stance
   /// centred; the height part of eq. 31 uses clik_gain).
   Scalar stance_centering_gain = 2.0;
+  /// §6 margin: fraction of the robot's weight kept on the leg diagonally opposite a
+  /// swinging leg in a three-legged gait (crawl) [-].
+  Scalar min_opposite_load = 0.0;
+  /// Crawl: fraction of the way the base sways towards the next support triangle's centroid
+  /// through the stance references [-] (0 = none), and the gain of that pull [1/s].
+  Scalar crawl_sway = 0.0;
+  Scalar sway_gain = 5.0;
 
   // ---- operator command limits ----------------------------------------------------------------
   Scalar vx_max = 0.6;           ///< [m/s]

@@ -101,6 +101,34 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   ref_in_.q = q_des_;
   model_->kinematics(ref_in_, ref_kin_);
   const Scalar dH_z = in.height_des - base.height;  // eq. 32
+  // Three-legged gaits (crawl): every support triangle has the nominal CoM on its edge (a
+  // diagonal), so the stance references sway the base towards the centroid of the feet
+  // that stay down for the next swing (fraction crawl_sway of the way). Kinematic only:
+  // no CoM estimate, no trajectory; with crawl_sway = 0 this is the paper's posture.
+  const bool three_legged = gp.duty_factor > Scalar(0.7) && out.schedule.gait != Gait::kStand;
+  Vec2 sway = Vec2::Zero();
+  if (three_legged && p.crawl_sway > 0) {
+    int next = -1;
+    Scalar best = Scalar(1e9);
+    for (int i = 0; i < kNFeet; ++i) {
+      const Scalar ttl = legs_[i].state == LegState::kStance ? out.schedule.time_to_liftoff[i]
+                                                             : Scalar(-2);  // swinging now
+      if (ttl < best && ttl > Scalar(-3)) {
+        best = ttl;
+        next = i;
+      }
+    }
+    if (next >= 0) {
+      Vec2 all = Vec2::Zero(), tri = Vec2::Zero();
+      for (int i = 0; i < kNFeet; ++i) {
+        all += H_p_vf_[i] / Scalar(kNFeet);
+        if (i != next) tri += H_p_vf_[i] / Scalar(kNFeet - 1);
+      }
+      sway = p.crawl_sway * (tri - all);
+    }
+  }
+  const Scalar centre_gain =
+      three_legged ? std::fmax(p.stance_centering_gain, p.sway_gain) : p.stance_centering_gain;
   const Scalar yaw_rate = base.W_omega_B.z();
   VecJ qd_des = VecJ::Zero();
   for (int i = 0; i < kNFeet; ++i) {
@@ -118,7 +146,7 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       // a stance that is symmetric about x_f^0).
       const Vec3 H_p_ref = base.W_R_H.transpose() * W_p_ref;
       const Vec2 H_v_feet = -in.H_v_des - in.yaw_rate_des * Vec2(-H_p_ref.y(), H_p_ref.x());
-      const Vec2 centre = p.stance_centering_gain * (H_p_vf_[i] - H_p_ref.head<2>());
+      const Vec2 centre = centre_gain * (H_p_vf_[i] - sway - H_p_ref.head<2>());
       const Vec3 H_xd(H_v_feet.x() + centre.x(), H_v_feet.y() + centre.y(),
                       -p.clik_gain * dH_z);  // eq. 31-32
       W_xd = base.W_R_H * H_xd;
@@ -172,6 +200,17 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       if (ttl >= 0 && ramp > 0) s = std::fmin(s, clamp(ttl / ramp, 0, 1));
     }
     out.load_scale[i] = s;
+  }
+  // §6: while a leg unloads and swings in a gait with three feet down (crawl), keep a
+  // minimum load on its diagonally opposite leg; the QP must then move the CoM into the
+  // support triangle instead of balancing on its edge.
+  const Scalar weight = rc.total_mass * rc.gravity;
+  for (int i = 0; i < kNFeet; ++i) {
+    const int opposite = 3 - i;  // LF<->RH, RF<->LH
+    const Scalar unloaded = Scalar(1) - out.load_scale[opposite];
+    out.min_load[i] = (three_legged && out.stance[i] && out.schedule.gait != Gait::kStand)
+                          ? unloaded * p.min_opposite_load * weight
+                          : Scalar(0);
   }
   out.q_des = q_des_;
   out.qd_des = qd_des;

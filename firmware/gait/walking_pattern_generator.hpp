@@ -48,6 +48,7 @@ struct WpgOutput {
   std::array<bool, kNFeet> stance{};           ///< contact task active, forces allowed
   std::array<LegState, kNFeet> state{};        ///< leg state machine
   std::array<Scalar, kNFeet> load_scale{};     ///< 0..1 scale of the F_z upper bound (§4.2)
+  std::array<Scalar, kNFeet> min_load{};       ///< §6 minimum load on the swing leg's opposite [N]
   std::array<Vec3, kNFeet> W_p_foot_des{};     ///< swing/stance foot reference in W [m]
   std::array<Vec3, kNFeet> W_v_foot_des{};     ///< its velocity [m/s]
   std::array<bool, kNFeet> blind_touchdown{};  ///< touch-down forced after max reach (flag)

@@ -186,6 +186,9 @@ struct Workspace {
   Eigen::Matrix<Real, MaxIneq, 1> chi = Eigen::Matrix<Real, MaxIneq, 1>::Zero();
   Eigen::Matrix<Real, MaxIneq, 1> c_norm = Eigen::Matrix<Real, MaxIneq, 1>::Zero();
   Eigen::Matrix<Real, MaxEq, 1> a_norm = Eigen::Matrix<Real, MaxEq, 1>::Zero();
+  Eigen::Matrix<Real, MaxEq, 1> a_inf = Eigen::Matrix<Real, MaxEq, 1>::Zero();    ///< max |a_ij|
+  Eigen::Matrix<Real, MaxIneq, 1> c_inf = Eigen::Matrix<Real, MaxIneq, 1>::Zero();  ///< max |c_ij|
+  VecN h_col_inf = VecN::Zero();  ///< max_i |Hr_ij| per column: scale of the H x terms
   /// Nonzero pattern of each reduced row (equalities first, then C rows): friction rows
   /// (eq. 10) touch 2 of 30 variables, so J^T n and C x are computed on the pattern.
   static constexpr int kMaxRows = MaxEq + MaxIneq > 0 ? MaxEq + MaxIneq : 1;
@@ -490,34 +493,44 @@ class Engine {
         w_.fr(a) = fa;
       }
     }
+    for (int b = 0; b < nf_; ++b) {
+      const Real* col = &w_.Hr(0, b);
+      Real m = 0;
+      for (int a = 0; a < nf_; ++a) m = maxr(m, absr(col[a]));
+      w_.h_col_inf(b) = m;
+    }
     for (int i = 0; i < ne_; ++i) {
-      Real b = p_.b_eq(i), nrm = 0;
+      Real b = p_.b_eq(i), nrm = 0, ainf = 0;
       for (int c = 0; c < nfix_; ++c) b -= p_.A_eq(i, fix_[c]) * p_.lb(fix_[c]);
       int cnt = 0;
       for (int a = 0; a < nf_; ++a) {
         const Real v = p_.A_eq(i, w_.free_index[a]);
         w_.ArT(a, i) = v;
         nrm += v * v;
+        ainf = maxr(ainf, absr(v));
         if (v != 0) w_.nz[i][cnt++] = a;
       }
       w_.nnz[i] = cnt;
       w_.br(i) = b;
       w_.a_norm(i) = std::sqrt(nrm);
+      w_.a_inf(i) = ainf;
     }
     for (int i = 0; i < ni_; ++i) {
-      Real shift = 0, nrm = 0;
+      Real shift = 0, nrm = 0, cinf = 0;
       for (int c = 0; c < nfix_; ++c) shift += p_.C(i, fix_[c]) * p_.lb(fix_[c]);
       int cnt = 0;
       for (int a = 0; a < nf_; ++a) {
         const Real v = p_.C(i, w_.free_index[a]);
         w_.CrT(a, i) = v;
         nrm += v * v;
+        cinf = maxr(cinf, absr(v));
         if (v != 0) w_.nz[ne_ + i][cnt++] = a;
       }
       w_.nnz[ne_ + i] = cnt;
       w_.clo(i) = p_.c_lo(i) - shift;  // -inf stays -inf
       w_.chi(i) = p_.c_hi(i) - shift;
       w_.c_norm(i) = std::sqrt(nrm);
+      w_.c_inf(i) = cinf;
     }
   }
 
@@ -986,19 +999,26 @@ class Engine {
         const Real xb = w_.x(b);
         axpyN(rd.data(), &w_.Hr(0, b), -xb, n);
       }
-      for (int a = 0; a < n; ++a) g_scale = maxr(g_scale, absr(rd(a)));
+      // Scale of the terms of H x + f - N u (not of their sum, which cancels at the
+      // optimum): rounding of H x alone is ~1e-16 |H||x| (1e-9 absolute on S1).
+      for (int a = 0; a < n; ++a) g_scale = maxr(g_scale, absr(w_.fr(a)));
+      for (int b = 0; b < n; ++b) g_scale = maxr(g_scale, w_.h_col_inf(b) * absr(w_.x(b)));
       for (int k = 0; k < q; ++k) {
         const int id = w_.act_id[k];
         const Real us = w_.u(k) * w_.act_side[k];
         if (id < ne_) {
           axpyN(rd.data(), &w_.ArT(0, id), us, n);
+          g_scale = maxr(g_scale, absr(us) * w_.a_inf(id));
         } else if (id < ne_ + ni_) {
           axpyN(rd.data(), &w_.CrT(0, id - ne_), us, n);
+          g_scale = maxr(g_scale, absr(us) * w_.c_inf(id - ne_));
         } else {
           rd(id - ne_ - ni_) += us;
+          g_scale = maxr(g_scale, absr(us));
         }
       }
-      // Already at rounding level (the usual case after one step): stop early.
+      // Already 100x inside the tolerance (the usual case): stop. The final check on the
+      // original problem still decides the status.
       Real rd_max = 0, rp_rel = 0;
       for (int a = 0; a < n; ++a) rd_max = maxr(rd_max, absr(rd(a)));
       for (int k = 0; k < q; ++k) {
@@ -1006,7 +1026,7 @@ class Engine {
         rp_rel = maxr(rp_rel,
                       absr(slack(id, w_.act_side[k])) / rowScale(id, rowBound(id, w_.act_side[k])));
       }
-      if (rd_max <= 1e-4 * s_.dual_tol * g_scale && rp_rel <= 1e-4 * s_.primal_tol) break;
+      if (rd_max <= 1e-2 * s_.dual_tol * g_scale && rp_rel <= 1e-2 * s_.primal_tol) break;
       // r_p = b - n^T x for active rows; v = R^-T r_p (forward substitution).
       for (int k = 0; k < q; ++k) {
         const Real rp = -slack(w_.act_id[k], w_.act_side[k]);

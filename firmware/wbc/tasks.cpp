@@ -89,8 +89,10 @@ void buildTasks(const WbcInput& in, const ControllerParams& p, WbcTasks& t) {
     t.ub[c + 0] = fxy;
     t.lb[c + 1] = -fxy;
     t.ub[c + 1] = fxy;
-    t.lb[c + 2] = s * p.f_min_z;
+    // §6: a minimum load kept on a leg whose diagonal partner is swinging drives the CoM
+    // away from the edge of the support triangle (never above the upper bound).
     t.ub[c + 2] = std::fmax(s * p.f_min_z, s * p.f_max_z);
+    t.lb[c + 2] = std::fmin(t.ub[c + 2], std::fmax(s * p.f_min_z, in.min_load[i]));
   }
 }
 

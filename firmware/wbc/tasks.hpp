@@ -36,6 +36,7 @@ struct WbcInput {
   Vec3 W_omegadot_des = Vec3::Zero();       ///< [rad/s^2]
   std::array<bool, kNFeet> stance{};        ///< contact tasks and forces on these feet
   std::array<Scalar, kNFeet> load_scale{};  ///< 0..1 scale of F_z bounds (§4.2)
+  std::array<Scalar, kNFeet> min_load{};    ///< extra lower F_z bound (§6 stability margin) [N]
   Vec3 W_n_terrain = Vec3::UnitZ();         ///< terrain normal for the friction cones
   Scalar friction_mu = 0.8;                 ///< [-]
 };

@@ -33,6 +33,9 @@ gait:
   max_step_length: 0.22     # ANYmal: smaller leg workspace [m]
   foothold_velocity_gain: 0.25  # k (v_kin - v_des) on the virtual foothold [s] (0 = paper only)
   stance_centering_gain: 0.5   # pull of stance references to the virtual footholds [1/s]
+  min_opposite_load: 0.0      # §6: weight fraction kept on the leg opposite a crawl swing [-]
+  crawl_sway: 0.0             # crawl: sway towards the next support triangle [-]
+  sway_gain: 5.0              # pull of that sway [1/s]
 limits:
   vx_max: 0.6
   vy_max: 0.3
