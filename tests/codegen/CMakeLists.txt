@@ -7,6 +7,7 @@
 #   codegen_no_dynamic      generated sources contain no Eigen::Dynamic
 #   codegen_deterministic   generating twice gives byte-identical files
 #   codegen_summary_*       --summary prints the model and writes nothing
+#   wbc_model_*_float_check (build only) generated code compiles with WBC_USE_FLOAT
 #   codegen_bad_*           one test per rejected input in bad/ (message, exit
 #                           code, no output file)
 #   bench_model             (WBC_BUILD_BENCHMARKS) bundle timing vs MuJoCo, DART
@@ -85,6 +86,19 @@ endif()
 
 wbc_codegen_test(test_codegen_model_props test_model_props.cpp)
 add_test(NAME codegen_model_props COMMAND test_codegen_model_props)
+
+# The generated code must compile in a float build (WBC_USE_FLOAT) with the
+# firmware's flags: built here as object libraries, so a break fails the build.
+foreach(r hyq anymal)
+  add_library(wbc_model_${r}_float_check OBJECT ${CMAKE_BINARY_DIR}/generated/${r}/wbc_model_${r}.cpp)
+  target_include_directories(wbc_model_${r}_float_check PRIVATE ${CMAKE_BINARY_DIR}/generated/${r}
+                                                                ${PROJECT_SOURCE_DIR}/firmware)
+  target_link_libraries(wbc_model_${r}_float_check PRIVATE Eigen3::Eigen)
+  target_compile_definitions(wbc_model_${r}_float_check PRIVATE WBC_USE_FLOAT=1)
+  target_compile_options(wbc_model_${r}_float_check PRIVATE -Wdouble-promotion)
+  wbc_embedded(wbc_model_${r}_float_check)
+  add_dependencies(wbc_model_${r}_float_check wbc_model_${r})  # generation runs first
+endforeach()
 
 # Source checks on the generated files.
 set(_gen_files)
