@@ -186,7 +186,7 @@ struct Workspace {
   Eigen::Matrix<Real, MaxIneq, 1> chi = Eigen::Matrix<Real, MaxIneq, 1>::Zero();
   Eigen::Matrix<Real, MaxIneq, 1> c_norm = Eigen::Matrix<Real, MaxIneq, 1>::Zero();
   Eigen::Matrix<Real, MaxEq, 1> a_norm = Eigen::Matrix<Real, MaxEq, 1>::Zero();
-  Eigen::Matrix<Real, MaxEq, 1> a_inf = Eigen::Matrix<Real, MaxEq, 1>::Zero();    ///< max |a_ij|
+  Eigen::Matrix<Real, MaxEq, 1> a_inf = Eigen::Matrix<Real, MaxEq, 1>::Zero();      ///< max |a_ij|
   Eigen::Matrix<Real, MaxIneq, 1> c_inf = Eigen::Matrix<Real, MaxIneq, 1>::Zero();  ///< max |c_ij|
   VecN h_col_inf = VecN::Zero();  ///< max_i |Hr_ij| per column: scale of the H x terms
   /// Nonzero pattern of each reduced row (equalities first, then C rows): friction rows
@@ -493,12 +493,6 @@ class Engine {
         w_.fr(a) = fa;
       }
     }
-    for (int b = 0; b < nf_; ++b) {
-      const Real* col = &w_.Hr(0, b);
-      Real m = 0;
-      for (int a = 0; a < nf_; ++a) m = maxr(m, absr(col[a]));
-      w_.h_col_inf(b) = m;
-    }
     for (int i = 0; i < ne_; ++i) {
       Real b = p_.b_eq(i), nrm = 0, ainf = 0;
       for (int c = 0; c < nfix_; ++c) b -= p_.A_eq(i, fix_[c]) * p_.lb(fix_[c]);
@@ -573,6 +567,7 @@ class Engine {
       U(k, k) = std::sqrt(hkk);
       inv_diag(k) = 1.0 / U(k, k);
     }
+    for (int b = 0; b < n; ++b) w_.h_col_inf(b) = w_.Hr.col(b).head(n).cwiseAbs().maxCoeff();
     w_.factor_fixed = w_.fixed;
     w_.factor_valid = true;
     return true;
