@@ -7,6 +7,12 @@ target_include_directories(wbc_qp_testutil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(wbc_qp_testutil SYSTEM PUBLIC ${WBC_ALGLIB_INCLUDE})
 target_link_libraries(wbc_qp_testutil PUBLIC wbc_qp_io ${WBC_ALGLIB_LIB})
 wbc_warnings(wbc_qp_testutil)
+# S1 instances from the generated HyQ model when it is part of the build (robots/).
+if(TARGET wbc_model_hyq)
+  target_sources(wbc_qp_testutil PRIVATE s1_hyq.cpp)
+  target_link_libraries(wbc_qp_testutil PUBLIC wbc_model_hyq)
+  target_compile_definitions(wbc_qp_testutil PUBLIC WBC_QP_HAVE_HYQ=1)
+endif()
 
 add_executable(qp_tests test_qp_random.cpp test_qp_degenerate.cpp test_qp_alglib.cpp test_qp_s1.cpp
                         test_qp_io.cpp)

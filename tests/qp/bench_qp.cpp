@@ -27,11 +27,16 @@ struct Sequence {
   std::vector<double> objective;  // ours, warm, for the ALGLIB comparison
 };
 
-const Sequence& sequence(bool trot) {
-  static Sequence seq[2];
-  Sequence& s = seq[trot ? 1 : 0];
+// model: 0 = self-contained HyQ-like generator, 1 = generated HyQ model (if built).
+const Sequence& sequence(bool trot, int model = 0) {
+  static Sequence seq[2][2];
+  Sequence& s = seq[model][trot ? 1 : 0];
   if (s.dense.empty()) {
+#ifdef WBC_QP_HAVE_HYQ
+    s.dense = model == 1 ? test::s1SequenceHyq(trot, 1000, 1) : test::s1Sequence(trot, 1000, 1);
+#else
     s.dense = test::s1Sequence(trot, 1000, 1);
+#endif
     s.problems.resize(s.dense.size());
     static S1Workspace ws;
     static S1Result res;
@@ -73,8 +78,8 @@ void report(benchmark::State& st, std::vector<double>& t_us, int max_iter, int n
   st.counters["non_optimal"] = non_optimal;
 }
 
-void BM_Wbcqp(benchmark::State& st, bool trot, bool warm) {
-  const Sequence& seq = sequence(trot);
+void BM_Wbcqp(benchmark::State& st, bool trot, bool warm, int model = 0) {
+  const Sequence& seq = sequence(trot, model);
   static S1Workspace ws;
   static S1Result res;
   resetWorkspace(ws);
@@ -127,8 +132,8 @@ void BM_WbcqpFOnly(benchmark::State& st, bool reuse) {
   report(st, t_us, max_iter, non_optimal, 1000);
 }
 
-void BM_Alglib(benchmark::State& st, bool trot) {
-  const Sequence& seq = sequence(trot);
+void BM_Alglib(benchmark::State& st, bool trot, int model = 0) {
+  const Sequence& seq = sequence(trot, model);
   std::vector<double> t_us;
   int failed = 0;
   double worst_rel = 0;
@@ -183,5 +188,32 @@ BENCHMARK_CAPTURE(BM_Alglib, stand_dense_ipm, false)
     ->UseManualTime()
     ->Iterations(1000)
     ->Unit(benchmark::kMicrosecond);
+
+#ifdef WBC_QP_HAVE_HYQ
+BENCHMARK_CAPTURE(BM_Wbcqp, hyq_trot_warm, true, true, 1)
+    ->UseManualTime()
+    ->Iterations(5000)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Wbcqp, hyq_trot_cold, true, false, 1)
+    ->UseManualTime()
+    ->Iterations(5000)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Wbcqp, hyq_stand_warm, false, true, 1)
+    ->UseManualTime()
+    ->Iterations(5000)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Wbcqp, hyq_stand_cold, false, false, 1)
+    ->UseManualTime()
+    ->Iterations(5000)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Alglib, hyq_trot_dense_ipm, true, 1)
+    ->UseManualTime()
+    ->Iterations(1000)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Alglib, hyq_stand_dense_ipm, false, 1)
+    ->UseManualTime()
+    ->Iterations(1000)
+    ->Unit(benchmark::kMicrosecond);
+#endif
 
 BENCHMARK_MAIN();

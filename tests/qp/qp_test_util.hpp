@@ -3,9 +3,11 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <array>
 #include <cmath>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "qp/io/qp_io.hpp"
 #include "qp/qp_solver.hpp"
@@ -44,6 +46,20 @@ struct S1State {
   std::array<bool, 4> stance{true, true, true, true};
 };
 io::DenseQp s1Qp(std::mt19937_64& rng, const S1State& state, unsigned model_seed = 7);
+/// Contact schedule of the 1 kHz sequences at tick k (trot or four-feet stand).
+S1State s1Schedule(bool trot, int k);
+/// The S1 QP (eq. 4, 7-12, 15) from model quantities: M, h (18), foot Jacobians in W
+/// (3x18 each), base angular Jacobian, Jdot*v per foot.
+io::DenseQp assembleS1(const Eigen::Matrix<double, 18, 18>& M,
+                       const Eigen::Matrix<double, 18, 1>& h,
+                       const std::array<Eigen::Matrix<double, 3, 18>, 4>& Jc,
+                       const Eigen::Matrix<double, 3, 18>& Ja,
+                       const std::array<Eigen::Vector3d, 4>& Jdv, const S1State& s,
+                       std::mt19937_64& rng);
+/// Same, from the generated HyQ model (wbc_model_hyq) at a perturbed nominal state.
+/// Only when WBC_QP_HAVE_HYQ (tests/qp/s1_hyq.cpp).
+io::DenseQp s1QpHyq(std::mt19937_64& rng, const S1State& state);
+std::vector<io::DenseQp> s1SequenceHyq(bool trot, int ticks, unsigned seed = 1);
 /// 1000-tick (1 kHz) sequence; trot alternates diagonal pairs every `period_ticks`,
 /// stand keeps four feet down. Deterministic.
 std::vector<io::DenseQp> s1Sequence(bool trot, int ticks, unsigned seed = 1);

@@ -60,47 +60,15 @@ PointJac legPoint(const Matrix3d& W_R_B, int leg, const Vector3d& q, int link, d
 
 }  // namespace
 
-io::DenseQp s1Qp(std::mt19937_64& rng, const S1State& s, unsigned model_seed) {
-  (void)model_seed;
+io::DenseQp assembleS1(const Eigen::Matrix<double, 18, 18>& M,
+                       const Eigen::Matrix<double, 18, 1>& h,
+                       const std::array<Eigen::Matrix<double, 3, 18>, 4>& Jc,
+                       const Eigen::Matrix<double, 3, 18>& Ja,
+                       const std::array<Eigen::Vector3d, 4>& Jdv, const S1State& s,
+                       std::mt19937_64& rng) {
   std::normal_distribution<double> N01(0, 1);
   const double t = s.t;
   constexpr int kN = 30, kQ = 18;
-  // Smoothly varying state: body sway and leg swing.
-  const Matrix3d W_R_B =
-      rotX(0.05 * std::sin(2 * M_PI * 0.7 * t)) * rotY(0.04 * std::sin(2 * M_PI * 0.5 * t + 0.3));
-  std::array<Vector3d, 4> q;
-  for (int leg = 0; leg < 4; ++leg) {
-    const double ph = 2 * M_PI * 2.0 * t + (leg == 0 || leg == 3 ? 0 : M_PI);
-    const double front = (leg == 0 || leg == 1) ? 1.0 : -1.0;
-    q[leg] = Vector3d(0.05 * std::sin(ph), front * (0.6 + 0.15 * std::sin(ph)),
-                      -front * (1.3 + 0.2 * std::cos(ph)));
-  }
-  // Mass matrix and gravity from point masses + base rigid body.
-  Eigen::Matrix<double, kQ, kQ> M = Eigen::Matrix<double, kQ, kQ>::Zero();
-  Eigen::Matrix<double, kQ, 1> h = Eigen::Matrix<double, kQ, 1>::Zero();
-  const double m_base = 70.0;
-  const Vector3d g_W(0, 0, -9.81);
-  {
-    Mat3x18 Jv = Mat3x18::Zero(), Jw = Mat3x18::Zero();
-    Jv.block<3, 3>(0, 0).setIdentity();
-    Jw.block<3, 3>(0, 3).setIdentity();
-    const Matrix3d I_W = W_R_B * Vector3d(2.0, 6.0, 7.0).asDiagonal() * W_R_B.transpose();
-    M += m_base * Jv.transpose() * Jv + Jw.transpose() * I_W * Jw;
-    h += -m_base * Jv.transpose() * g_W;
-  }
-  std::array<Mat3x18, 4> Jc;
-  for (int leg = 0; leg < 4; ++leg) {
-    const PointJac th = legPoint(W_R_B, leg, q[leg], 0, 0.17);
-    const PointJac sh = legPoint(W_R_B, leg, q[leg], 1, 0.17);
-    const PointJac ft = legPoint(W_R_B, leg, q[leg], 1, 0.35);
-    M += 3.0 * th.J.transpose() * th.J + 1.0 * sh.J.transpose() * sh.J;
-    h += -(3.0 * th.J.transpose() + 1.0 * sh.J.transpose()) * g_W;
-    Jc[leg] = ft.J;
-  }
-  for (int j = 6; j < kQ; ++j) M(j, j) += 0.02;  // link rotational inertia + rotor inertia
-  // Coriolis / centrifugal: small smooth term [N, N m].
-  for (int j = 0; j < kQ; ++j) h(j) += 2.0 * std::sin(3.1 * t + 0.7 * j);
-
   io::DenseQp qp;
   qp.n = kN;
   qp.n_eq = 6;
@@ -110,15 +78,11 @@ io::DenseQp s1Qp(std::mt19937_64& rng, const S1State& s, unsigned model_seed) {
   // Contact tasks (eq. 7): || J_c qdd + Jdot v ||^2, weight 1e6, stance feet only.
   for (int leg = 0; leg < 4; ++leg) {
     if (!s.stance[leg]) continue;
-    Vector3d Jdv(0.3 * std::sin(5 * t + leg), 0.3 * std::cos(4 * t + leg), 0.2 * std::sin(6 * t));
-    Jdv += 0.01 * Vector3d(N01(rng), N01(rng), N01(rng));
     H.topLeftCorner<kQ, kQ>() += 1e6 * Jc[leg].transpose() * Jc[leg];
-    f.head<kQ>() += 1e6 * Jc[leg].transpose() * Jdv;
+    f.head<kQ>() += 1e6 * Jc[leg].transpose() * Jdv[leg];
   }
   // Orientation task (eq. 8): || J_ang qdd - a_ref ||^2, weight 1e3.
   {
-    Mat3x18 Ja = Mat3x18::Zero();
-    Ja.block<3, 3>(0, 3).setIdentity();
     Vector3d a_ref(3.0 * std::sin(2 * M_PI * 0.7 * t), 2.0 * std::cos(2 * M_PI * 0.5 * t), 0.5);
     a_ref += 0.1 * Vector3d(N01(rng), N01(rng), N01(rng));
     H.topLeftCorner<kQ, kQ>() += 1e3 * Ja.transpose() * Ja;
@@ -173,23 +137,79 @@ io::DenseQp s1Qp(std::mt19937_64& rng, const S1State& s, unsigned model_seed) {
   return qp;
 }
 
+io::DenseQp s1Qp(std::mt19937_64& rng, const S1State& s, unsigned model_seed) {
+  (void)model_seed;
+  std::normal_distribution<double> N01(0, 1);
+  const double t = s.t;
+  constexpr int kQ = 18;
+  // Smoothly varying state: body sway and leg swing.
+  const Matrix3d W_R_B =
+      rotX(0.05 * std::sin(2 * M_PI * 0.7 * t)) * rotY(0.04 * std::sin(2 * M_PI * 0.5 * t + 0.3));
+  std::array<Vector3d, 4> q;
+  for (int leg = 0; leg < 4; ++leg) {
+    const double ph = 2 * M_PI * 2.0 * t + (leg == 0 || leg == 3 ? 0 : M_PI);
+    const double front = (leg == 0 || leg == 1) ? 1.0 : -1.0;
+    q[leg] = Vector3d(0.05 * std::sin(ph), front * (0.6 + 0.15 * std::sin(ph)),
+                      -front * (1.3 + 0.2 * std::cos(ph)));
+  }
+  // Mass matrix and gravity from point masses + base rigid body.
+  Eigen::Matrix<double, kQ, kQ> M = Eigen::Matrix<double, kQ, kQ>::Zero();
+  Eigen::Matrix<double, kQ, 1> h = Eigen::Matrix<double, kQ, 1>::Zero();
+  const double m_base = 70.0;
+  const Vector3d g_W(0, 0, -9.81);
+  {
+    Mat3x18 Jv = Mat3x18::Zero(), Jw = Mat3x18::Zero();
+    Jv.block<3, 3>(0, 0).setIdentity();
+    Jw.block<3, 3>(0, 3).setIdentity();
+    const Matrix3d I_W = W_R_B * Vector3d(2.0, 6.0, 7.0).asDiagonal() * W_R_B.transpose();
+    M += m_base * Jv.transpose() * Jv + Jw.transpose() * I_W * Jw;
+    h += -m_base * Jv.transpose() * g_W;
+  }
+  std::array<Mat3x18, 4> Jc;
+  for (int leg = 0; leg < 4; ++leg) {
+    const PointJac th = legPoint(W_R_B, leg, q[leg], 0, 0.17);
+    const PointJac sh = legPoint(W_R_B, leg, q[leg], 1, 0.17);
+    const PointJac ft = legPoint(W_R_B, leg, q[leg], 1, 0.35);
+    M += 3.0 * th.J.transpose() * th.J + 1.0 * sh.J.transpose() * sh.J;
+    h += -(3.0 * th.J.transpose() + 1.0 * sh.J.transpose()) * g_W;
+    Jc[leg] = ft.J;
+  }
+  for (int j = 6; j < kQ; ++j) M(j, j) += 0.02;  // link rotational inertia + rotor inertia
+  // Coriolis / centrifugal: small smooth term [N, N m].
+  for (int j = 0; j < kQ; ++j) h(j) += 2.0 * std::sin(3.1 * t + 0.7 * j);
+
+  std::array<Vector3d, 4> Jdv;
+  for (int leg = 0; leg < 4; ++leg) {
+    Jdv[leg] =
+        Vector3d(0.3 * std::sin(5 * t + leg), 0.3 * std::cos(4 * t + leg), 0.2 * std::sin(6 * t));
+    Jdv[leg] += 0.01 * Vector3d(N01(rng), N01(rng), N01(rng));
+  }
+  Mat3x18 Ja = Mat3x18::Zero();
+  Ja.block<3, 3>(0, 3).setIdentity();
+  return assembleS1(M, h, Jc, Ja, Jdv, s, rng);
+}
+
+S1State s1Schedule(bool trot, int k) {
+  S1State s;
+  s.t = 1e-3 * k;
+  if (trot) {
+    // 2 Hz swing frequency (Table 2): 250 ms per diagonal pair, 20 ms four-feet
+    // double-support at each switch.
+    const int ph = k % 500;
+    if (ph >= 20 && ph < 250)
+      s.stance = {true, false, false, true};  // LF+RH stance
+    else if (ph >= 270)
+      s.stance = {false, true, true, false};  // RF+LH stance
+  }
+  return s;
+}
+
 std::vector<io::DenseQp> s1Sequence(bool trot, int ticks, unsigned seed) {
   std::mt19937_64 rng(seed);
   std::vector<io::DenseQp> seq;
   seq.reserve(ticks);
   for (int k = 0; k < ticks; ++k) {
-    S1State s;
-    s.t = 1e-3 * k;
-    if (trot) {
-      // 2 Hz swing frequency (Table 2): 250 ms per diagonal pair, 20 ms four-feet
-      // double-support at each switch.
-      const int ph = k % 500;
-      if (ph >= 20 && ph < 250)
-        s.stance = {true, false, false, true};  // LF+RH stance
-      else if (ph >= 270)
-        s.stance = {false, true, true, false};  // RF+LH stance
-    }
-    seq.push_back(s1Qp(rng, s));
+    seq.push_back(s1Qp(rng, s1Schedule(trot, k)));
     seq.back().name = std::string(trot ? "trot" : "stand") + "_" + std::to_string(k);
   }
   return seq;

@@ -10,8 +10,7 @@
 namespace wbc::qp::test {
 namespace {
 
-void runSequence(bool trot) {
-  const auto seq = s1Sequence(trot, 1000, 1);
+void runSequence(const std::vector<io::DenseQp>& seq, int min_max_active = 1) {
   Workspace<30, 6, 16> warm, cold;
   Settings cold_st;
   cold_st.warm_start = false;
@@ -33,11 +32,32 @@ void runSequence(bool trot) {
   }
   // The sequence must exercise inequality constraints (friction rows / bounds), else the
   // test says nothing about the active-set logic.
-  EXPECT_GE(max_active, 1);
+  EXPECT_GE(max_active, min_max_active);
 }
 
-TEST(QpS1, TrotSequence1000WithContactSwitches) { runSequence(true); }
-TEST(QpS1, StandSequence1000) { runSequence(false); }
+TEST(QpS1, TrotSequence1000WithContactSwitches) { runSequence(s1Sequence(true, 1000, 1)); }
+TEST(QpS1, StandSequence1000) { runSequence(s1Sequence(false, 1000, 1)); }
+
+#ifdef WBC_QP_HAVE_HYQ
+// Same schedules, M / h / Jacobians / Jdot v from the generated HyQ model.
+TEST(QpS1Hyq, TrotSequence1000WithContactSwitches) { runSequence(s1SequenceHyq(true, 1000, 1)); }
+// Standing HyQ in its nominal posture never touches a friction row or bound (realistic);
+// the sequence still checks accuracy on the real model's conditioning.
+TEST(QpS1Hyq, StandSequence1000) { runSequence(s1SequenceHyq(false, 1000, 1), 0); }
+TEST(QpS1Hyq, AgreesWithAlglib) {
+  for (bool trot : {true, false}) {
+    const auto seq = s1SequenceHyq(trot, 1000, 4);
+    Workspace<30, 6, 16> ws;
+    for (size_t k = 0; k < seq.size(); k += 50) {
+      const auto s = solveDense<30, 6, 16>(seq[k], ws);
+      ASSERT_EQ(s.res.status, Status::kOptimal) << seq[k].name;
+      const AlglibResult ref = solveAlglib(seq[k], "ipm", 1e-10);
+      ASSERT_TRUE(ref.ok) << seq[k].name;
+      EXPECT_NEAR(s.res.objective, ref.objective, 1e-7 * std::fabs(ref.objective)) << seq[k].name;
+    }
+  }
+}
+#endif
 
 TEST(QpS1, IllConditioningIsAsInTheIssue) {
   const auto seq = s1Sequence(false, 1, 1);
