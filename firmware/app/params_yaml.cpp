@@ -152,6 +152,8 @@ ControllerParams read(const Reader& r) {
   p.max_reach_depth = r.number("gait.max_reach_depth", 0, 1);
   p.max_step_length = r.number("gait.max_step_length", 0, 2);
   p.foothold_velocity_gain = r.number("gait.foothold_velocity_gain", 0, 2);
+  p.crawl_velocity_gain = r.number("gait.crawl_velocity_gain", 0, 2);
+  p.crawl_neutral_fraction = r.number("gait.crawl_neutral_fraction", 0, 1);
   p.stance_centering_gain = r.number("gait.stance_centering_gain", 0, 100);
   p.min_opposite_load = r.number("gait.min_opposite_load", 0, 0.5);
   p.crawl_sway = r.number("gait.crawl_sway", 0, 1);

@@ -63,6 +63,10 @@ struct ControllerParams {
   /// paper's planner alone. v_kin comes from the stance legs (encoders + gyro), never from
   /// a base state estimator. sqrt(h/g) is the capture-point value.
   Scalar foothold_velocity_gain = 0.2;
+  /// The same gain in gaits with three feet down (crawl) [s].
+  Scalar crawl_velocity_gain = 0.1;
+  /// Crawl neutral point: touch-down v_d * crawl_neutral_fraction * T_st ahead of x_f^0 [-].
+  Scalar crawl_neutral_fraction = 0.4;
   /// Pull of the stance references towards the virtual footholds [1/s] (keeps the stance
   /// centred; the height part of eq. 31 uses clik_gain).
   Scalar stance_centering_gain = 2.0;

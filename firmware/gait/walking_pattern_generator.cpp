@@ -162,9 +162,16 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       //    integrated, nothing drifts): a two-feet support is an inverted pendulum across
       //    its line and only foot placement can catch it.
       const Scalar T_st = gp.duty_factor / (f_sw * (1 - gp.duty_factor));
-      const Scalar neutral = tau_lip_ * std::tanh(T_st / (2 * tau_lip_));
+      // Three feet down (crawl): the support is a polygon, not a pendulum, and the stance
+      // symmetric about x_f^0 needs about the kinematic neutral point v_d T_st / 2 (0.4 T_st
+      // measured on HyQ: 0.5 overshoots the commanded speed by 18%).
+      const Scalar neutral = gp.duty_factor > Scalar(0.7)
+                                 ? T_st * Scalar(0.45)
+                                 : tau_lip_ * std::tanh(T_st / (2 * tau_lip_));
       const Vec2 dv = in.H_v_kin - in.H_v_des;
-      const Vec2 H_vf = H_p_vf_[i] + p.foothold_velocity_gain * dv + (neutral - T_sw) * in.H_v_des;
+      const Scalar k_v =
+          gp.duty_factor > Scalar(0.7) ? p.crawl_velocity_gain : p.foothold_velocity_gain;
+      const Vec2 H_vf = H_p_vf_[i] + k_v * dv + (neutral - T_sw) * in.H_v_des;
       const Foothold fh =
           planFoothold(in.H_v_des, in.yaw_rate_des, f_sw, base.W_R_H.transpose() * kin.W_p_hip[i],
                        H_vf, l.H_p_liftoff.head<2>(), p.max_step_length);

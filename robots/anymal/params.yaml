@@ -32,6 +32,8 @@ gait:
   max_reach_depth: 0.12     # reaching below lift-off height (§3.3) [m]
   max_step_length: 0.22     # ANYmal: smaller leg workspace [m]
   foothold_velocity_gain: 0.25  # k (v_kin - v_des) on the virtual foothold [s] (0 = paper only)
+  crawl_velocity_gain: 0.25     # the same in the crawl (three feet down) [s]
+  crawl_neutral_fraction: 0.4  # crawl touch-down v_d * 0.4 T_st ahead of x_f^0 [-]
   stance_centering_gain: 0.5   # pull of stance references to the virtual footholds [1/s]
   min_opposite_load: 0.0      # §6: weight fraction kept on the leg opposite a crawl swing [-]
   crawl_sway: 0.0             # crawl: sway towards the next support triangle [-]

@@ -26,12 +26,14 @@ wbc:
   load_ramp_time: 0.05      # smooth (un)loading of F_z bounds (§4.2, §6) [s]
 gait:
   trot:  {swing_frequency: 2.0, duty_factor: 0.5,  liftoff_phase: [0.0, 0.5, 0.5, 0.0],   step_height: 0.1}
-  crawl: {swing_frequency: 2.0, duty_factor: 0.75, liftoff_phase: [0.25, 0.75, 0.0, 0.5], step_height: 0.1}
+  crawl: {swing_frequency: 2.5, duty_factor: 0.75, liftoff_phase: [0.25, 0.75, 0.0, 0.5], step_height: 0.1}
   clik_gain: 10             # Table 2 P [1/s]
   contact_threshold: 50     # §4.3 [N]
   max_reach_depth: 0.12     # reaching below lift-off height (§3.3) [m]
   max_step_length: 0.3      # leg workspace bound on L_s [m]
   foothold_velocity_gain: 0.25  # k (v_kin - v_des) on the virtual foothold [s] (0 = paper only)
+  crawl_velocity_gain: 0.25     # the same in the crawl (three feet down) [s]
+  crawl_neutral_fraction: 0.4  # crawl touch-down v_d * 0.4 T_st ahead of x_f^0 [-]
   stance_centering_gain: 0.5   # pull of stance references to the virtual footholds [1/s]
   min_opposite_load: 0.0      # §6: weight fraction kept on the leg opposite a crawl swing [-]
   crawl_sway: 0.0             # crawl: sway towards the next support triangle [-]
@@ -60,4 +62,4 @@ safety:
   sensor_timeout: 0.005
   max_qp_failures: 2
   joint_limit_margin: 0.05
-  torque_limit_time: 0.1     # continuous torque clipping that trips damping [s]
+  torque_limit_time: 0.5     # continuous torque clipping that trips damping [s]
