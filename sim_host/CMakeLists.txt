@@ -23,3 +23,7 @@ wbc_warnings(wbc-sim)
 configure_file(wbc-plot.in ${CMAKE_BINARY_DIR}/wbc-plot @ONLY
                FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
                                 WORLD_READ WORLD_EXECUTE)
+
+# wbc-table3 LOG.csv: the paper's Table 3 (tracking errors of the Figure 9 experiment).
+add_executable(wbc-table3 tools/wbc_table3.cpp)
+wbc_warnings(wbc-table3)

@@ -3,6 +3,7 @@
 // the robot. The scenario plays the operator: its command is fresh every tick and
 // the first tick asks for StandUp (idle -> stand up -> active).
 #include <array>
+#include <cmath>
 #include <string>
 
 #include "app/params_yaml.hpp"
@@ -68,11 +69,13 @@ class WbcSimController final : public SimController {
     i -= 4;
     if (i < 4) return double(t.W_F_qp[leg(i)].z());
     i -= 4;
-    if (i < 3) return double(t.rpy_des[i]);
+    // References exist only while the whole-body controller is active (NaN: a gap in plots).
+    const bool active = t.mode == Mode::kActive;
+    if (i < 3) return active ? double(t.rpy_des[i]) : NAN;
     i -= 3;
-    if (i < 2) return i == 0 ? double(t.height_des) : double(t.height);
+    if (i < 2) return i == 0 ? (active ? double(t.height_des) : NAN) : double(t.height);
     i -= 2;
-    if (i < 12) return double(t.W_p_foot_des[leg(i / 3)][i % 3]);
+    if (i < 12) return active ? double(t.W_p_foot_des[leg(i / 3)][i % 3]) : NAN;
     i -= 12;
     if (i < 3)
       return i == 0 ? double(t.H_v_cmd.x()) : (i == 1 ? double(t.H_v_cmd.y()) : double(t.wz_cmd));
