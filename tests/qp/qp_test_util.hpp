@@ -40,12 +40,21 @@ struct RandomQpOptions {
 };
 io::DenseQp randomQp(std::mt19937_64& rng, const RandomQpOptions& o);
 
+/// The task data behind an S1 instance, for building the S3 cascade (eq. 13/14).
+struct S1Tasks {
+  std::vector<Eigen::Matrix<double, 18, 1>> contact_rows;  ///< rows of J_c (stance feet)
+  std::vector<double> contact_ref;                         ///< -Jdot v per row
+  Eigen::Matrix<double, 3, 18> Ja = Eigen::Matrix<double, 3, 18>::Zero();
+  Eigen::Vector3d a_ref = Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, 12, 1> posture_ref = Eigen::Matrix<double, 12, 1>::Zero();
+};
 /// S1-shaped (HyQ-like) instance: x = (qdd [18], F [12]). See s1_generator.cpp.
 struct S1State {
   double t = 0;  ///< sequence time [s], drives the smooth variation
   std::array<bool, 4> stance{true, true, true, true};
 };
-io::DenseQp s1Qp(std::mt19937_64& rng, const S1State& state, unsigned model_seed = 7);
+io::DenseQp s1Qp(std::mt19937_64& rng, const S1State& state, unsigned model_seed = 7,
+                 S1Tasks* tasks = nullptr);
 /// Contact schedule of the 1 kHz sequences at tick k (trot or four-feet stand).
 S1State s1Schedule(bool trot, int k);
 /// The S1 QP (eq. 4, 7-12, 15) from model quantities: M, h (18), foot Jacobians in W
@@ -55,10 +64,10 @@ io::DenseQp assembleS1(const Eigen::Matrix<double, 18, 18>& M,
                        const std::array<Eigen::Matrix<double, 3, 18>, 4>& Jc,
                        const Eigen::Matrix<double, 3, 18>& Ja,
                        const std::array<Eigen::Vector3d, 4>& Jdv, const S1State& s,
-                       std::mt19937_64& rng);
+                       std::mt19937_64& rng, S1Tasks* tasks = nullptr);
 /// Same, from the generated HyQ model (wbc_model_hyq) at a perturbed nominal state.
 /// Only when WBC_QP_HAVE_HYQ (tests/qp/s1_hyq.cpp).
-io::DenseQp s1QpHyq(std::mt19937_64& rng, const S1State& state);
+io::DenseQp s1QpHyq(std::mt19937_64& rng, const S1State& state, S1Tasks* tasks = nullptr);
 std::vector<io::DenseQp> s1SequenceHyq(bool trot, int ticks, unsigned seed = 1);
 /// 1000-tick (1 kHz) sequence; trot alternates diagonal pairs every `period_ticks`,
 /// stand keeps four feet down. Deterministic.

@@ -65,8 +65,9 @@ io::DenseQp assembleS1(const Eigen::Matrix<double, 18, 18>& M,
                        const std::array<Eigen::Matrix<double, 3, 18>, 4>& Jc,
                        const Eigen::Matrix<double, 3, 18>& Ja,
                        const std::array<Eigen::Vector3d, 4>& Jdv, const S1State& s,
-                       std::mt19937_64& rng) {
+                       std::mt19937_64& rng, S1Tasks* tasks) {
   std::normal_distribution<double> N01(0, 1);
+  if (tasks) *tasks = S1Tasks{};
   const double t = s.t;
   constexpr int kN = 30, kQ = 18;
   io::DenseQp qp;
@@ -80,6 +81,12 @@ io::DenseQp assembleS1(const Eigen::Matrix<double, 18, 18>& M,
     if (!s.stance[leg]) continue;
     H.topLeftCorner<kQ, kQ>() += 1e6 * Jc[leg].transpose() * Jc[leg];
     f.head<kQ>() += 1e6 * Jc[leg].transpose() * Jdv[leg];
+    if (tasks) {
+      for (int r = 0; r < 3; ++r) {
+        tasks->contact_rows.push_back(Jc[leg].row(r).transpose());
+        tasks->contact_ref.push_back(-Jdv[leg](r));
+      }
+    }
   }
   // Orientation task (eq. 8): || J_ang qdd - a_ref ||^2, weight 1e3.
   {
@@ -87,12 +94,17 @@ io::DenseQp assembleS1(const Eigen::Matrix<double, 18, 18>& M,
     a_ref += 0.1 * Vector3d(N01(rng), N01(rng), N01(rng));
     H.topLeftCorner<kQ, kQ>() += 1e3 * Ja.transpose() * Ja;
     f.head<kQ>() -= 1e3 * Ja.transpose() * a_ref;
+    if (tasks) {
+      tasks->Ja = Ja;
+      tasks->a_ref = a_ref;
+    }
   }
   // Postural task (eq. 9): || qdd_a - qdd_ref ||^2, weight 1.
   for (int j = 0; j < 12; ++j) {
     const double ref = 20.0 * std::sin(2 * M_PI * 2.0 * t + 0.5 * j) + 0.5 * N01(rng);
     H(6 + j, 6 + j) += 1.0;
     f(6 + j) -= ref;
+    if (tasks) tasks->posture_ref(j) = ref;
   }
   H += 1e-6 * Eigen::Matrix<double, kN, kN>::Identity();  // lambda (eq. 13, Table 2)
   qp.H.resize(kN * kN);
@@ -137,7 +149,7 @@ io::DenseQp assembleS1(const Eigen::Matrix<double, 18, 18>& M,
   return qp;
 }
 
-io::DenseQp s1Qp(std::mt19937_64& rng, const S1State& s, unsigned model_seed) {
+io::DenseQp s1Qp(std::mt19937_64& rng, const S1State& s, unsigned model_seed, S1Tasks* tasks) {
   (void)model_seed;
   std::normal_distribution<double> N01(0, 1);
   const double t = s.t;
@@ -186,7 +198,7 @@ io::DenseQp s1Qp(std::mt19937_64& rng, const S1State& s, unsigned model_seed) {
   }
   Mat3x18 Ja = Mat3x18::Zero();
   Ja.block<3, 3>(0, 3).setIdentity();
-  return assembleS1(M, h, Jc, Ja, Jdv, s, rng);
+  return assembleS1(M, h, Jc, Ja, Jdv, s, rng, tasks);
 }
 
 S1State s1Schedule(bool trot, int k) {

@@ -8,7 +8,7 @@
 
 namespace wbc::qp::test {
 
-io::DenseQp s1QpHyq(std::mt19937_64& rng, const S1State& s) {
+io::DenseQp s1QpHyq(std::mt19937_64& rng, const S1State& s, S1Tasks* tasks) {
   std::normal_distribution<double> N01(0, 1);
   const double t = s.t;
   ModelInput in;
@@ -43,7 +43,7 @@ io::DenseQp s1QpHyq(std::mt19937_64& rng, const S1State& s) {
         dyn.W_Jdv_foot[leg].cast<double>() + 0.01 * Eigen::Vector3d(N01(rng), N01(rng), N01(rng));
   }
   const Eigen::Matrix<double, 3, 18> Ja = dyn.W_J_base_ang.cast<double>();
-  return assembleS1(M, h, Jc, Ja, Jdv, s, rng);
+  return assembleS1(M, h, Jc, Ja, Jdv, s, rng, tasks);
 }
 
 std::vector<io::DenseQp> s1SequenceHyq(bool trot, int ticks, unsigned seed) {

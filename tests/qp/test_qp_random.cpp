@@ -42,3 +42,70 @@ TEST(QpRandom, ManyRows20x0x40) { runRandom<20, 1, 40>(500, {20, 0, 40, 0.5, 0.0
 
 }  // namespace
 }  // namespace wbc::qp::test
+
+namespace wbc::qp::test {
+namespace {
+
+// Random QPs whose equality block is rank deficient by construction (the S3 situation):
+// k independent rows plus m - k exact combinations of them, consistent right-hand side.
+TEST(QpRandom, DependentEqualities30x12x16) {
+  std::mt19937_64 rng(16);
+  std::normal_distribution<double> N01(0, 1);
+  std::uniform_int_distribution<int> pick(2, 8);
+  Workspace<30, 12, 16> ws;
+  for (int inst = 0; inst < 500; ++inst) {
+    io::DenseQp qp = randomQp(rng, {30, 0, 16, 0.8, 0.1, 0.5, 6.0});
+    const int n = 30, k = pick(rng), m = 12;
+    // A point satisfying the inequalities: the solution without equalities.
+    Workspace<30, 12, 16> ws0;
+    const auto base = solveDense<30, 12, 16>(qp, ws0);
+    ASSERT_EQ(base.res.status, Status::kOptimal);
+    std::vector<std::vector<double>> rows;
+    for (int r = 0; r < m; ++r) {
+      std::vector<double> a(n, 0.0);
+      if (r < k) {
+        for (int j = 0; j < n; ++j) a[j] = N01(rng);
+      } else {
+        for (int i = 0; i < k; ++i) {
+          const double c = N01(rng);
+          for (int j = 0; j < n; ++j) a[j] += c * rows[i][j];
+        }
+      }
+      rows.push_back(a);
+    }
+    // The rows pass through the feasible point base.x, so the QP stays feasible.
+    qp.n_eq = m;
+    qp.A_eq.clear();
+    qp.b_eq.clear();
+    for (const auto& a : rows) {
+      double b = 0;
+      for (int j = 0; j < n; ++j) b += a[j] * base.res.x(j);
+      qp.A_eq.insert(qp.A_eq.end(), a.begin(), a.end());
+      qp.b_eq.push_back(b);
+    }
+    const auto s = solveDense<30, 12, 16>(qp, ws);
+    ASSERT_EQ(s.res.status, Status::kOptimal) << inst << ": " << s.res.message;
+    EXPECT_EQ(s.res.n_eq_dropped, m - k) << inst;
+    EXPECT_LE(s.kkt.worst(), 1e-8) << inst;
+    // Same problem with only the independent rows: same optimum.
+    io::DenseQp indep = qp;
+    indep.n_eq = k;
+    indep.A_eq.resize(static_cast<size_t>(k) * n);
+    indep.b_eq.resize(k);
+    Workspace<30, 12, 16> ws2;
+    const auto s2 = solveDense<30, 12, 16>(indep, ws2);
+    ASSERT_EQ(s2.res.status, Status::kOptimal);
+    EXPECT_NEAR(s.res.objective, s2.res.objective,
+                1e-9 * std::max(1.0, std::fabs(s2.res.objective)))
+        << inst;
+    // Inconsistent copy: shift the right-hand side of one dependent row.
+    io::DenseQp bad = qp;
+    bad.b_eq[m - 1] += 1e-3 * (1.0 + std::fabs(bad.b_eq[m - 1]));
+    Workspace<30, 12, 16> ws3;
+    const auto sb = solveDense<30, 12, 16>(bad, ws3);
+    EXPECT_EQ(sb.res.status, Status::kInfeasible) << inst;
+  }
+}
+
+}  // namespace
+}  // namespace wbc::qp::test

@@ -59,6 +59,76 @@ TEST(QpS1Hyq, AgreesWithAlglib) {
 }
 #endif
 
+// S3 (eq. 14) as the controller builds it: three QPs sharing eq. 4 / 10-12; level k
+// adds the task rows of the levels above at their optimum as equalities (eq. 13).
+// Level 0's H is J_c'J_c + 1e-6 I (rank deficient but for lambda).
+template <class Make>
+void runCascade(Make make, int ticks) {
+  std::mt19937_64 rng(9);
+  Workspace<30, 21, 16> ws[3];
+  int dropped_total = 0;
+  for (int k = 0; k < ticks; k += 7) {
+    const bool trot = (k / 7) % 2 == 0;
+    S1Tasks tasks;
+    const io::DenseQp s1 = make(rng, s1Schedule(trot, k % 1000), &tasks);
+    io::DenseQp qp = s1;
+    const int n = 30;
+    Eigen::VectorXd x_prev;
+    for (int level = 0; level < 3; ++level) {
+      std::fill(qp.H.begin(), qp.H.end(), 0.0);
+      std::fill(qp.f.begin(), qp.f.end(), 0.0);
+      for (int i = 0; i < n; ++i) qp.H[i * n + i] = 1e-6;
+      if (level == 0) {
+        for (size_t r = 0; r < tasks.contact_rows.size(); ++r) {
+          const auto& a = tasks.contact_rows[r];
+          for (int i = 0; i < 18; ++i) {
+            for (int j = 0; j < 18; ++j) qp.H[i * n + j] += a(i) * a(j);
+            qp.f[i] -= a(i) * tasks.contact_ref[r];
+          }
+        }
+      } else if (level == 1) {
+        for (int i = 0; i < 18; ++i) {
+          for (int j = 0; j < 18; ++j) qp.H[i * n + j] += tasks.Ja.col(i).dot(tasks.Ja.col(j));
+          qp.f[i] -= tasks.Ja.col(i).dot(tasks.a_ref);
+        }
+      } else {
+        for (int j = 0; j < 12; ++j) {
+          qp.H[(6 + j) * n + 6 + j] += 1.0;
+          qp.f[6 + j] -= tasks.posture_ref(j);
+        }
+      }
+      const auto s = solveDense<30, 21, 16>(qp, ws[level]);
+      ASSERT_EQ(s.res.status, Status::kOptimal)
+          << "tick " << k << " level " << level << ": " << s.res.message;
+      EXPECT_LE(s.kkt.worst(), 1e-8) << "tick " << k << " level " << level;
+      dropped_total += s.res.n_eq_dropped;
+      x_prev = s.res.x.head(n);
+      // eq. 13: keep this level's task at its optimum in the next levels.
+      auto addRow = [&](const Eigen::Matrix<double, 18, 1>& a) {
+        for (int j = 0; j < n; ++j) qp.A_eq.push_back(j < 18 ? a(j) : 0.0);
+        qp.b_eq.push_back(a.dot(x_prev.head(18)));
+        ++qp.n_eq;
+      };
+      if (level == 0)
+        for (const auto& a : tasks.contact_rows) addRow(a);
+      if (level == 1)
+        for (int r = 0; r < 3; ++r) addRow(tasks.Ja.row(r).transpose());
+    }
+  }
+  ::testing::Test::RecordProperty("dropped_equalities", std::to_string(dropped_total));
+}
+
+TEST(QpS3, CascadeSynthetic) {
+  runCascade([](std::mt19937_64& r, const S1State& st, S1Tasks* t) { return s1Qp(r, st, 7, t); },
+             1000);
+}
+#ifdef WBC_QP_HAVE_HYQ
+TEST(QpS3, CascadeHyq) {
+  runCascade([](std::mt19937_64& r, const S1State& st, S1Tasks* t) { return s1QpHyq(r, st, t); },
+             1000);
+}
+#endif
+
 TEST(QpS1, IllConditioningIsAsInTheIssue) {
   const auto seq = s1Sequence(false, 1, 1);
   Eigen::MatrixXd H(30, 30);
