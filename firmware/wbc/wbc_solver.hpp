@@ -46,6 +46,12 @@ class WbcStack {
   /// dependency test on the active equality set, never by guessing their rank here.
   void solveS3(const WbcTasks& t, const ControllerParams& p, VecX& x, WbcSolveInfo& info);
 
+  /// Solution of S3 level `k` (0 contact, 1 orientation, 2 posture) of the last solveS3()
+  /// (for tests and telemetry).
+  const Eigen::Matrix<qp::Real, kNx, 1>& s3LevelSolution(int k) const { return s3_res_[k].x; }
+  /// The last S3 problem as solved at its final level (constraints incl. priority rows).
+  const qp::S3Problem& s3Problem() const { return s3_; }
+
  private:
   qp::Settings settings_{};
   qp::S1Problem s1_{};

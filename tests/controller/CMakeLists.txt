@@ -11,3 +11,44 @@ target_link_libraries(test_wbc PRIVATE wbc_wbc wbc_robots wbc_app_params GTest::
 target_compile_definitions(test_wbc PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 wbc_warnings(test_wbc)
 gtest_discover_tests(test_wbc)
+
+# Closed loop in the simulator (issue 5 checks 1-3, 5, 7): needs wbc_sim (MuJoCo).
+if(TARGET wbc_sim AND TARGET wbc_robots)
+  add_executable(test_closed_loop test_closed_loop.cpp)
+  target_link_libraries(test_closed_loop PRIVATE wbc_sim wbc_controller wbc_app_params GTest::gtest_main)
+  target_compile_definitions(test_closed_loop PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  wbc_warnings(test_closed_loop)
+  gtest_discover_tests(test_closed_loop DISCOVERY_TIMEOUT 30 PROPERTIES LABELS closed_loop TIMEOUT 600)
+
+  # Zero heap allocations inside Controller::tick (malloc/new interposed in this binary).
+  add_executable(test_no_alloc test_no_alloc.cpp)
+  target_link_libraries(test_no_alloc PRIVATE wbc_sim wbc_controller wbc_app_params wbc_robots GTest::gtest_main)
+  target_compile_definitions(test_no_alloc PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  wbc_warnings(test_no_alloc)
+  gtest_discover_tests(test_no_alloc DISCOVERY_TIMEOUT 30 PROPERTIES LABELS closed_loop TIMEOUT 600)
+
+  # The controller's output depends on nothing but what the robot measures.
+  add_executable(test_no_ground_truth test_no_ground_truth.cpp)
+  target_link_libraries(test_no_ground_truth PRIVATE wbc_sim wbc_controller wbc_app_params wbc_robots GTest::gtest_main)
+  target_compile_definitions(test_no_ground_truth PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  wbc_warnings(test_no_ground_truth)
+  gtest_discover_tests(test_no_ground_truth DISCOVERY_TIMEOUT 30 PROPERTIES LABELS closed_loop TIMEOUT 600)
+
+  if(WBC_BUILD_BENCHMARKS)
+    # One controller tick on sensor states recorded from a trot (not a test).
+    add_executable(bench_tick bench_tick.cpp)
+    target_link_libraries(bench_tick PRIVATE wbc_sim wbc_controller wbc_app_params wbc_robots benchmark::benchmark)
+    target_compile_definitions(bench_tick PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    wbc_warnings(bench_tick)
+  endif()
+endif()
+
+# S3 against ALGLIB (independent two-level solve); uses the QP tests' ALGLIB helper.
+if(TARGET wbc_qp_testutil)
+  add_executable(test_s3 test_s3.cpp)
+  target_link_libraries(test_s3 PRIVATE wbc_wbc wbc_robots wbc_app_params wbc_qp_testutil
+                                        GTest::gtest_main)
+  target_compile_definitions(test_s3 PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  wbc_warnings(test_s3)
+  gtest_discover_tests(test_s3)
+endif()

@@ -1,0 +1,108 @@
+// Stack S3 (eq. 13-14) against an independent solver: the orientation level of the cascade
+// must be optimal given the contact level, checked by solving that two-level problem
+// (level 2 with level 1's optimum as equalities) with ALGLIB's dense QP.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "app/params_yaml.hpp"
+#include "qp_test_util.hpp"
+#include "registry.hpp"
+#include "wbc/tasks.hpp"
+#include "wbc/wbc_solver.hpp"
+
+namespace wbc {
+namespace {
+
+TEST(S3, OrientationLevelIsOptimalGivenTheContactLevel) {
+  const RobotModel* model = findRobotModel("hyq");
+  ASSERT_NE(model, nullptr);
+  ControllerParams p;
+  ASSERT_TRUE(app::loadParams(std::string(WBC_SOURCE_DIR) + "/robots/hyq/params.yaml", p).ok);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const std::array<std::array<bool, 4>, 2> stances = {
+      {{true, true, true, true}, {true, false, false, true}}};
+  int checked = 0;
+  for (int k = 0; k < 20; ++k) {
+    ModelInput in;
+    in.q = p.q_nominal;
+    for (int j = 0; j < kNj; ++j) in.q[j] += 0.1 * u(rng);
+    for (int j = 0; j < kNj; ++j) in.qd[j] = u(rng);
+    in.W_q_B = Quat(Eigen::AngleAxis<Scalar>(0.1 * u(rng), Vec3(u(rng), u(rng), 1).normalized()));
+    in.W_omega_B = 0.5 * Vec3(u(rng), u(rng), u(rng));
+    ModelKinematics kin;
+    ModelDynamics dyn;
+    model->dynamics(in, kin, dyn);
+    BaseState base;
+    const auto& stance = stances[k % 2];
+    updateBaseState(in.W_q_B, in.W_q_B.conjugate() * in.W_omega_B, kin, stance, base);
+    WbcInput wi;
+    wi.dyn = &dyn;
+    wi.base = &base;
+    wi.q = in.q;
+    wi.qd = in.qd;
+    wi.q_des = p.q_nominal;
+    wi.W_q_B_des = Quat::Identity();
+    wi.stance = stance;
+    wi.load_scale = {1, 1, 1, 1};
+    WbcTasks t;
+    buildTasks(wi, p, t);
+    WbcStack stack;
+    VecX x = VecX::Zero();
+    WbcSolveInfo info;
+    stack.solveS3(t, p, x, info);
+    ASSERT_EQ(info.status, WbcStatus::kOk) << "state " << k;
+
+    // Independent level-2 problem: min ||alpha - b_o||^2 + (lambda / w_o) ||x||^2 subject to
+    // eq. 4, 10-12 and A_c x = A_c x1* (x1* = S3's level-1 solution), solved by ALGLIB.
+    const auto& x1 = stack.s3LevelSolution(0);
+    const int n = kNx;
+    qp::io::DenseQp q = qp::test::emptyQp(n, kNeqDyn + t.n_contact_rows, kNfric);
+    const double lam = p.regularization / p.w_orientation;
+    for (int i = 0; i < n; ++i) q.H[i * n + i] = lam;
+    for (int a = 0; a < 3; ++a) {
+      q.H[(3 + a) * n + 3 + a] += 1.0;
+      q.f[3 + a] = -t.b_orientation[a];
+    }
+    for (int r = 0; r < kNeqDyn; ++r) {
+      for (int c = 0; c < n; ++c) q.A_eq[r * n + c] = t.A_dyn(r, c);
+      q.b_eq[r] = t.b_dyn[r];
+    }
+    for (int r = 0; r < t.n_contact_rows; ++r) {
+      double b = 0;
+      for (int c = 0; c < kNv; ++c) {
+        q.A_eq[(kNeqDyn + r) * n + c] = t.A_contact(r, c);
+        b += t.A_contact(r, c) * x1[c];
+      }
+      q.b_eq[kNeqDyn + r] = b;
+    }
+    for (int r = 0; r < kNfric; ++r) {
+      for (int c = 0; c < n; ++c) q.C[r * n + c] = t.C_fric(r, c);
+      q.c_lo[r] = t.c_lo[r];
+      q.c_hi[r] = t.c_hi[r];
+    }
+    for (int i = 0; i < n; ++i) {
+      q.lb[i] = t.lb[i];
+      q.ub[i] = t.ub[i];
+    }
+    const qp::test::AlglibResult ref = qp::test::solveAlglib(q, "ipm", 1e-12);
+    ASSERT_TRUE(ref.ok) << "ALGLIB failed, termination " << ref.termination;
+    const auto& x2 = stack.s3LevelSolution(1);
+    Eigen::VectorXd x2d(n);
+    for (int i = 0; i < n; ++i) x2d[i] = x2[i];
+    const double f_s3 = qp::test::objectiveOf(q, x2d);
+    const double f_ref = ref.objective;
+    // S3's level 2 is at least as good as the reference optimum (to solver tolerance) ...
+    EXPECT_LE(f_s3, f_ref + 1e-7 * (1 + std::abs(f_ref))) << "state " << k;
+    // ... and its orientation residual matches the reference's.
+    const double r_s3 = (x2d.segment<3>(3) - t.b_orientation.cast<double>()).norm();
+    const double r_ref = (ref.x.segment<3>(3) - t.b_orientation.cast<double>()).norm();
+    EXPECT_NEAR(r_s3, r_ref, 1e-5 * (1 + r_ref)) << "state " << k;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 20);
+}
+
+}  // namespace
+}  // namespace wbc
