@@ -482,9 +482,28 @@ class Engine {
       w_.Hr = p_.H;
       w_.fr = p_.f;
     } else {
+      // Free indices come in a few contiguous runs (the fixed ones are whole swing feet):
+      // copy H(free, jb) run by run instead of element by element through free_index.
+      std::array<int, N> run_start{}, run_len{};
+      int nruns = 0;
+      for (int a = 0; a < nf_; ++a) {
+        const int j = w_.free_index[a];
+        if (nruns > 0 && run_start[nruns - 1] + run_len[nruns - 1] == j) {
+          ++run_len[nruns - 1];
+        } else {
+          run_start[nruns] = j;
+          run_len[nruns] = 1;
+          ++nruns;
+        }
+      }
       for (int b = 0; b < nf_; ++b) {
-        const int jb = w_.free_index[b];
-        for (int a = 0; a < nf_; ++a) w_.Hr(a, b) = p_.H(w_.free_index[a], jb);
+        const Real* src = &p_.H(0, w_.free_index[b]);
+        Real* dst = &w_.Hr(0, b);
+        for (int r = 0; r < nruns; ++r) {
+          const Real* sr = src + run_start[r];
+          for (int t = 0; t < run_len[r]; ++t) dst[t] = sr[t];
+          dst += run_len[r];
+        }
       }
       for (int a = 0; a < nf_; ++a) {
         const int ja = w_.free_index[a];
