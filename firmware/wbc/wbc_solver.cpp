@@ -1,5 +1,7 @@
 #include "wbc/wbc_solver.hpp"
 
+#include <chrono>
+
 namespace wbc {
 
 namespace {
@@ -64,7 +66,11 @@ void WbcStack::solveS1(const WbcTasks& t, const ControllerParams& p, VecX& x, Wb
   addPosture(t, p.w_posture, Hqq, fq);          // eq. 9
   setCost(Hqq, fq, p.regularization, s1_);      // + lambda ||x||^2 (eq. 13)
   setConstraints(t, s1_);
+  const auto t0 = std::chrono::steady_clock::now();
   const qp::Status st = qp::solve(s1_, settings_, s1_ws_, s1_res_);
+  info.solve_ns[0] =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0)
+          .count();
   info.levels = 1;
   info.qp_status[0] = st;
   info.iterations[0] = s1_res_.iterations;
@@ -101,7 +107,11 @@ void WbcStack::solveS3(const WbcTasks& t, const ControllerParams& p, VecX& x, Wb
     const Scalar w = level == 0 ? p.w_contact : (level == 1 ? p.w_orientation : p.w_posture);
     setCost(Hqq, fq, p.regularization / w, qp);
     qp.n_eq = n_eq;
+    const auto t0 = std::chrono::steady_clock::now();
     const qp::Status st = qp::solve(qp, settings_, s3_ws_[level], s3_res_[level]);
+    info.solve_ns[level] =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0)
+            .count();
     const auto& res = s3_res_[level];
     info.levels = level + 1;
     info.qp_status[level] = st;

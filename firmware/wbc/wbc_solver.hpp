@@ -28,6 +28,7 @@ struct WbcSolveInfo {
                              qp::Status::kInvalidInput};  ///< per level (S1: level 0)
   int iterations[3] = {0, 0, 0};                          ///< per level
   int levels = 0;                                         ///< QPs solved this tick
+  std::int64_t solve_ns[3] = {0, 0, 0};                   ///< wall time of each level's solve [ns]
   int eq_dropped[3] = {0, 0, 0};  ///< dependent priority rows removed per level (S3)
   Scalar primal_residual = 0;     ///< worst relative constraint violation over levels
   Scalar objective = 0;           ///< of the last level solved
