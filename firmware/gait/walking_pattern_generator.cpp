@@ -150,7 +150,7 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       const Vec3 H_xd(H_v_feet.x() + centre.x(), H_v_feet.y() + centre.y(),
                       -p.clik_gain * dH_z);  // eq. 31-32
       W_xd = base.W_R_H * H_xd;
-      W_pd = base.W_R_H * Vec3(H_p_ref.x(), H_p_ref.y(), H_p_ref.z() - dH_z);
+      W_pd = W_p_ref;  // the stance reference is the posture reference itself
     } else {
       // Robo-centric foothold (eq. 19-25), re-planned every tick from the lift-off foot.
       // The virtual foothold x_f^0 gets the neutral-point correction of a trot (Raibert):
