@@ -1,6 +1,10 @@
 # tests/qp: QP solver tests (issue 3). ALGLIB (Debian libalglib-dev) is the reference.
-find_library(WBC_ALGLIB_LIB NAMES alglib REQUIRED)
-find_path(WBC_ALGLIB_INCLUDE libalglib/optimization.h REQUIRED)
+find_library(WBC_ALGLIB_LIB NAMES alglib)
+find_path(WBC_ALGLIB_INCLUDE libalglib/optimization.h)
+if(NOT WBC_ALGLIB_LIB OR NOT WBC_ALGLIB_INCLUDE)
+  message(WARNING "tests/qp: ALGLIB (libalglib-dev) not found, QP tests and benchmark skipped")
+  return()
+endif()
 
 add_library(wbc_qp_testutil STATIC qp_test_util.cpp s1_generator.cpp)
 target_include_directories(wbc_qp_testutil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
