@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages a command needs, idempotently: packages that
 # are already installed are skipped, apt-get runs only when something is missing.
-# Usage: scripts/deps.sh main|test
+# Usage: scripts/deps.sh main|test|cross
 set -euo pipefail
 what=${1:-test}
+if [ "$what" = cross ]; then
+  exec "$(dirname "$0")/../toolchain/cross-deps.sh"
+fi
 pkgs=(build-essential cmake ninja-build pkg-config libeigen3-dev liburdfdom-dev
       libyaml-cpp-dev libmujoco-dev gnuplot-nox)
 if [ "$what" = test ]; then

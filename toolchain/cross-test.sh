@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Cross-builds the firmware, the HAL and their unit tests for aarch64 Linux and runs
+# the tests under qemu-user (CMAKE_CROSSCOMPILING_EMULATOR, so plain CTest runs them).
+#
+#   toolchain/cross-test.sh            # from anywhere; build dirs in the repo root
+#
+#  1. host code generator: build-host-gen/ (only the wbc-codegen target)
+#  2. cross configure + build: build-cross/ (toolchain/aarch64-linux-gnu.cmake,
+#     WBC_HOST_TOOLS=OFF: no MuJoCo, no urdfdom, no DART; benchmarks off)
+#  3. ctest in build-cross/: every test binary runs under qemu-aarch64; the test
+#     cross.elf_machine reads the ELF headers and fails unless they are aarch64
+#  4. float build (WBC_USE_FLOAT=ON) on the host: build-float/, firmware unit tests
+#
+# Environment: WBC_CROSS_JOBS (build/test parallelism, default nproc),
+# WBC_CROSS_SKIP_FLOAT=1 (steps 1-3 only), WBC_CROSS_DEPS_DIR (see cross-deps.sh).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+jobs=${WBC_CROSS_JOBS:-$(nproc)}
+t_start=$(date +%s)
+
+scripts/deps.sh main
+scripts/deps.sh cross
+command -v qemu-aarch64 >/dev/null || { echo "cross-test: qemu-aarch64 missing" >&2; exit 1; }
+
+echo "== cross-test: host code generator (build-host-gen)"
+cmake -S . -B build-host-gen -G Ninja -DCMAKE_BUILD_TYPE=Release -DWBC_BUILD_TESTS=OFF >/dev/null
+cmake --build build-host-gen --target wbc-codegen -j "$jobs"
+gen=$PWD/build-host-gen/codegen/wbc-codegen
+
+echo "== cross-test: aarch64 cross build (build-cross)"
+cmake -S . -B build-cross -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_TOOLCHAIN_FILE=toolchain/aarch64-linux-gnu.cmake \
+  -DWBC_CODEGEN_EXECUTABLE="$gen" -DWBC_HOST_TOOLS=OFF -DWBC_BUILD_BENCHMARKS=OFF >/dev/null
+cmake --build build-cross -j "$jobs"
+
+# Belt and braces beside the CTest ELF check: `file` on every test binary.
+bad=0
+while IFS= read -r -d '' exe; do
+  if ! file -b "$exe" | grep -q 'ELF 64-bit LSB .*ARM aarch64'; then
+    echo "cross-test: not an aarch64 binary: $exe ($(file -b "$exe"))" >&2
+    bad=1
+  fi
+done < <(find build-cross/tests -type f -perm -u+x ! -name '*.sh' -print0)
+[ $bad = 0 ] || exit 1
+
+echo "== cross-test: unit tests under qemu-aarch64"
+ctest --test-dir build-cross --output-on-failure -j "$jobs" --timeout 600
+
+if [ "${WBC_CROSS_SKIP_FLOAT:-0}" != 1 ]; then
+  echo "== cross-test: float firmware build (build-float, WBC_USE_FLOAT=ON)"
+  cmake -S . -B build-float -G Ninja -DCMAKE_BUILD_TYPE=Release -DWBC_USE_FLOAT=ON \
+    -DWBC_CODEGEN_EXECUTABLE="$gen" -DWBC_HOST_TOOLS=OFF -DWBC_BUILD_BENCHMARKS=OFF >/dev/null
+  cmake --build build-float -j "$jobs"
+  ctest --test-dir build-float --output-on-failure -j "$jobs" --timeout 600
+fi
+echo "cross-test: done in $(( $(date +%s) - t_start )) s"
