@@ -24,8 +24,8 @@
 //    is linearly dependent on the active ones with no droppable inequality (GI 1983,
 //    Step 2(c)), so an infeasible QP terminates in at most |active| + 1 steps.
 //  * It works on the factorisation J = L^-T Q, R (L L^T = H, L^-1 N_A = Q [R; 0]) updated
-//    by Givens rotations (Powell 1985 numerically stable variant, the one in quadprog /
-//    eiquadprog), i.e. orthogonal updates only; the ill-conditioning of H (cond ~ 1e12
+//    by orthogonal transformations only (Powell 1985 numerically stable variant, the
+//    structure of quadprog / eiquadprog); the ill-conditioning of H (cond ~ 1e12
 //    from the 1e-6 force regulariser) enters once, through L, and is not squared as in
 //    the Schur complement A H^-1 A^T of range-space dual methods (DAQP forms M = A R^-1
 //    for *all* rows each time H changes — 80 % of its time on this problem, issue 3).
@@ -35,10 +35,17 @@
 //    factorising: trot S1 has 24 free variables, not 30. Rows left with no free
 //    variables are checked once and dropped.
 //  * The trailing diagonal block of H (the force block carries only lambda * I) is
-//    detected; Cholesky and L^-T are dense only on the leading block.
-//  * Simple bounds are bounds: J^T e_k is a row of J (O(n) instead of O(n^2)).
+//    detected; the Cholesky factor U (H = U^T U) is dense only on the leading 18 x 18.
+//  * J is never built while it does not pay: J0 = L^-T = U^-1 is applied by triangular
+//    solves, and J = J0 T_1 ... T_m is kept as the list of transformations — one
+//    Householder reflector per added constraint (instead of qpgen2's n - q Givens
+//    rotations) and 2 x 2 rotations per drop. J^T v and J v then cost ~n_dense^2 / 2 +
+//    sum 2 (n - i) instead of n^2 each, and adding a constraint needs no n x n update;
+//    J is materialised only when the list gets costlier than the explicit matrix.
+//  * Simple bounds are bounds (J^T e_k: a row of J once J is explicit).
+//  * Sparse rows (friction pyramids, eq. 10: 2 of 30 entries) use their pattern.
 //  * Two-sided rows are one constraint with a side; at most one side is active.
-//  * The factorisation L^-T of the reduced H is kept in the workspace and reused when the
+//  * The Cholesky factor of the reduced H is kept in the workspace and reused when the
 //    caller says H is unchanged (Settings::reuse_factorization) and the fixed set is the same.
 //  * Warm start (default on): the previous active set is tried first as the order in
 //    which violated constraints enter. This keeps GI's invariants (every step is a
@@ -47,7 +54,8 @@
 //    the span of the active ones (||J2^T n|| <= dependency_tol ||J^T n||) is dropped if
 //    it is satisfied to tolerance, else the problem is reported kInfeasible.
 // Never silently wrong: after the active set is found, the KKT system of that set is
-// iteratively refined with the same factors (two steps, O(n^2) each), inactive rows are
+// iteratively refined with the same factors (until the residual is 100x inside the
+// tolerance, at most Settings::refinement_steps, O(n^2) each), inactive rows are
 // re-checked (the loop resumes if one is violated), and residuals are recomputed from
 // the returned (x, y) on the ORIGINAL problem. kOptimal only if
 //   primal residual <= primal_tol (relative to each row's scale),
