@@ -80,18 +80,19 @@ struct SimRun {
 
 /// Runs the `wbc` controller on `robot` with `scenario` for `duration` s and reads back
 /// the log columns `cols` (every `log_every` ticks).
-SimRun runWbc(const std::string& robot, const Scenario& scenario, double duration,
-              const std::vector<std::string>& cols, int log_every = 10) {
+SimRun runWbc(const std::string& robot, const std::string& stack, const Scenario& scenario,
+              double duration, const std::vector<std::string>& cols, int log_every = 10) {
   RunConfig c;
   c.world.robot = robot;
   c.controller = "wbc";
+  c.stack = stack;
   c.scenario = scenario;
   c.duration = duration;
   c.progress = false;
   c.stats_start = kStatsStart;
   std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
   std::replace(name.begin(), name.end(), '/', '_');  // "Check/robot"
-  c.log_path = tempPath(robot + "_" + name + ".csv");
+  c.log_path = tempPath(robot + "_" + stack + "_" + name + ".csv");
   c.log_every = log_every;
   std::ostringstream out, err;
   SimRun r;
@@ -172,7 +173,15 @@ void expectVelocityTracking(const RunSummary& s, double vx, double vy, double wz
 
 class ClosedLoop : public ::testing::TestWithParam<const char*> {
  protected:
-  std::string robot() const { return GetParam(); }
+  // Parameter "robot_stack", e.g. "hyq_S1": every check runs with S1 (eq. 15) and S3 (eq. 14).
+  std::string robot() const {
+    const std::string p = GetParam();
+    return p.substr(0, p.find('_'));
+  }
+  std::string stack() const {
+    const std::string p = GetParam();
+    return p.substr(p.find('_') + 1);
+  }
   void print(const SimRun& r, const char* what) const {
     std::printf(
         "[ %s %s ] vx %.3f vy %.3f m/s wz %.3f rad/s (cmd %.3f %.3f %.3f), fell %d, height "
@@ -182,7 +191,7 @@ class ClosedLoop : public ::testing::TestWithParam<const char*> {
   }
   void trot(double vx, double vy, double wz, const char* what) {
     const double duration = kWalkStart + kWalkTime;
-    const SimRun r = runWbc(robot(), walk(Gait::kTrot, vx, vy, wz), duration, {}, 50);
+    const SimRun r = runWbc(robot(), stack(), walk(Gait::kTrot, vx, vy, wz), duration, {}, 50);
     print(r, what);
     if (!expectUprightAndActive(r, duration)) return;
     expectVelocityTracking(r.s, vx, vy, wz);
@@ -214,7 +223,7 @@ TEST_P(ClosedLoop, Stand10sActive) {
   Scenario s;
   s.events.push_back(CommandEvent{});
   const SimRun r =
-      runWbc(robot(), s, duration, {"gt_x", "gt_y", "gt_height_feet", "ref_height"}, 10);
+      runWbc(robot(), stack(), s, duration, {"gt_x", "gt_y", "gt_height_feet", "ref_height"}, 10);
   if (!expectUprightAndActive(r, duration)) return;
   const auto& t = r.log.at("t");
   const auto& x = r.log.at("gt_x");
@@ -262,7 +271,7 @@ TEST_P(ClosedLoop, TrotCombined) { trot(0.2, 0.1, 0.2, "trot combined"); }
 /// Item 3a: crawl on flat ground at 0.1 m/s for 20 s: within 15%, no fall.
 TEST_P(ClosedLoop, Crawl) {
   const double duration = kWalkStart + kWalkTime;
-  const SimRun r = runWbc(robot(), walk(Gait::kCrawl, 0.1, 0, 0), duration, {}, 50);
+  const SimRun r = runWbc(robot(), stack(), walk(Gait::kCrawl, 0.1, 0, 0), duration, {}, 50);
   print(r, "crawl");
   if (!expectUprightAndActive(r, duration)) return;
   expectVelocityTracking(r.s, 0.1, 0, 0);
@@ -286,7 +295,7 @@ TEST_P(ClosedLoop, CrawlToTrotSwitch) {
   e2.cmd.gait = Gait::kTrot;
   e2.cmd.vx = 0.2;
   s.events.push_back(e2);
-  const SimRun r = runWbc(robot(), s, duration, {"gt_x"}, 20);
+  const SimRun r = runWbc(robot(), stack(), s, duration, {"gt_x"}, 20);
   print(r, "crawl->trot");
   if (!expectUprightAndActive(r, duration)) return;
   const auto& t = r.log.at("t");
@@ -310,7 +319,8 @@ TEST_P(ClosedLoop, CrawlToTrotSwitch) {
               GetParam(), t_crawl, t_trot, x.back() - x_switch);
 }
 
-INSTANTIATE_TEST_SUITE_P(Robots, ClosedLoop, ::testing::Values("hyq", "anymal"),
+INSTANTIATE_TEST_SUITE_P(Robots, ClosedLoop,
+                         ::testing::Values("hyq_S1", "anymal_S1", "hyq_S3", "anymal_S3"),
                          [](const ::testing::TestParamInfo<const char*>& tp) {
                            return std::string(tp.param);
                          });
