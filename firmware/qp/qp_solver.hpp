@@ -423,6 +423,7 @@ class Engine {
   W& w_;
   Res& res_;
   int ne_ = 0, ni_ = 0, nf_ = 0, nfix_ = 0;
+  bool assembled_ = false;  ///< res_ holds x, y and residuals of the current iterate
   std::array<int, N> fix_{};
 
   int idIneq(int i) const { return ne_ + i; }
@@ -1147,7 +1148,14 @@ class Engine {
         if (st == Step::kLimit) return limit();
         if (st == Step::kInfeasible) return infeasible();
       }
+      if (pass == 0) {
+        // GI's own accuracy is usually enough: run the final check on the original
+        // problem (needed for the result anyway) and refine only if it fails.
+        assemble();
+        if (withinTolerance()) return Status::kOptimal;
+      }
       refine();
+      assembled_ = false;
       if (!mostViolated(id, side)) return Status::kOptimal;  // re-check after refinement
     }
     return Status::kOptimal;  // final KKT check decides
@@ -1171,7 +1179,16 @@ class Engine {
     w_.factor_valid = false;
   }
 
-  void finish(Status st) {
+  bool withinTolerance() const {
+    return res_.primal_residual <= s_.primal_tol && res_.dual_residual <= s_.dual_tol &&
+           res_.complementarity <= s_.dual_tol;
+  }
+
+  /// Result x, multipliers and residuals (on the original problem) from the iterate.
+  void assemble() {
+    res_.y_eq.setZero();
+    res_.y_ineq.setZero();
+    res_.y_bound.setZero();
     // Primal: free from the iterate, fixed from lb.
     for (int j = 0; j < N; ++j) {
       const int k = w_.reduced_index[j];
@@ -1204,10 +1221,13 @@ class Engine {
       res_.y_bound(j) = -g;
     }
     residualsImpl(p_, res_);
+    assembled_ = true;
+  }
+
+  void finish(Status st) {
+    if (!assembled_) assemble();
     if (st == Status::kOptimal) {
-      const bool ok = res_.primal_residual <= s_.primal_tol && res_.dual_residual <= s_.dual_tol &&
-                      res_.complementarity <= s_.dual_tol;
-      if (!ok) {
+      if (!withinTolerance()) {
         st = Status::kNumericalFailure;
         res_.message = "refined solution misses the KKT tolerance";
       }
