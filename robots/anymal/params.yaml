@@ -4,7 +4,12 @@ robot: anymal
 posture:
   # Nominal posture (paper Fig. 2; DESIGN.md "Facts the paper's text lacks"),
   # in this project's joint convention (robots/README.md): LF, RF, LH, RH x HAA, HFE, KFE.
-  q_nominal: [-0.1, 0.7, -1.0,  0.1, 0.7, -1.0,  -0.1, -0.7, 1.0,  0.1, -0.7, 1.0]
+  # ANYmal: HAA 0.05 outwards (was -0.1 inwards, the published stance). Feet do not slide
+  # during stand-up, so this mainly widens the virtual footholds x_f^0 (y +-0.20 -> ~+-0.27 m
+  # once stepped): the narrow 0.40 m track made each trot diagonal a 28 deg line and the
+  # robot trotted at 0.66-0.72 of v_d forward, with 2000+ clipped ticks; +-0.1 outwards loses
+  # lateral speed (0.63 of v_d), +-0.2 trips HAA clipping.
+  q_nominal: [0.05, 0.7, -1.0,  -0.05, 0.7, -1.0,  0.05, -0.7, 1.0,  -0.05, -0.7, 1.0]
   nominal_height: 0.48      # ANYmal: base above the foot centres at q_nominal [m]
 wbc:
   stack: S1                 # S1 (eq. 15) or S3 (eq. 14)
@@ -14,7 +19,7 @@ wbc:
   regularization: 1.0e-6    # Table 2 Hessian regularisation
   kp_orientation: [1000, 1000, 1000]   # §5 [1/s^2]
   kd_orientation: [100, 100, 100]      # §5 [1/s]
-  posture_swing:  {kp: [300, 300, 300], kd: [8, 12, 5]}     # §5
+  posture_swing:  {kp: [75, 75, 75], kd: [2, 3, 1.25]}     # ANYmal: HyQ's /4 (legs ~4x lighter; N m/rad with inertia scaling); 300 clips swing joints
   posture_stance: {kp: [500, 500, 500], kd: [20, 20, 20]}   # §5
   posture_inertia_scaling: true        # swing gains as joint stiffness (App. A, §4.1, §5)
   friction_mu: 0.8          # §5
@@ -23,26 +28,28 @@ wbc:
   f_max_z: 1000             # Table 2 [N]
   qdd_max: 500              # Table 2 [rad/s^2]
   base_acc_max: 500         # same bound on the base [m/s^2, rad/s^2]
-  load_ramp_time: 0.05      # smooth (un)loading of F_z bounds (§4.2, §6) [s]
+  load_ramp_time: 0.1       # ANYmal: 0.1 s (was 0.05): softer touch-down loading, no HFE clipping at impact [s]
 gait:
-  trot:  {swing_frequency: 2.0, duty_factor: 0.5,  liftoff_phase: [0.0, 0.5, 0.5, 0.0],   step_height: 0.08}
-  crawl: {swing_frequency: 2.0, duty_factor: 0.75, liftoff_phase: [0.25, 0.75, 0.0, 0.5], step_height: 0.08}
+  trot:  {swing_frequency: 2.0, duty_factor: 0.5,  liftoff_phase: [0.0, 0.5, 0.5, 0.0],   step_height: 0.06}  # ANYmal: 6 cm, slower touch-down (pi f h)
+  # ANYmal: crawl 2.5 Hz swings and duty 0.8 (was 2.0 / 0.75): with duty 0.75 there is no
+  # four-feet phase to sway in, the CoM sits on the diagonal edge and falls (~3 s).
+  crawl: {swing_frequency: 2.5, duty_factor: 0.8,  liftoff_phase: [0.25, 0.75, 0.0, 0.5], step_height: 0.06}
   clik_gain: 10             # Table 2 P [1/s]
   contact_threshold: 30     # ANYmal: 30 N (a third of the HyQ load per leg)
   max_reach_depth: 0.12     # reaching below lift-off height (§3.3) [m]
-  max_step_length: 0.22     # ANYmal: smaller leg workspace [m]
-  foothold_velocity_gain: 0.25  # k (v_kin - v_des) on the virtual foothold [s] (0 = paper only)
-  crawl_velocity_gain: 0.25     # the same in the crawl (three feet down) [s]
+  max_step_length: 0.3      # ANYmal: 0.3 m (was 0.22) so the crawl step v_d 0.9 T_st is not clipped [m]
+  foothold_velocity_gain: 0.3   # ANYmal: 0.3 (was 0.25): catches the crawl->trot switch at 0.1->0.2 m/s [s]
+  crawl_velocity_gain: 0.1      # ANYmal: 0.1 (was 0.25): v_kin in the crawl is mostly sway, not progress [s]
   crawl_neutral_fraction: 0.4  # crawl touch-down v_d * 0.4 T_st ahead of x_f^0 [-]
-  stance_centering_gain: 0.5   # pull of stance references to the virtual footholds [1/s]
+  stance_centering_gain: 0.2   # ANYmal: 0.2 (was 0.5): less pull-back of stance feet that land behind x_f^0 [1/s]
   min_opposite_load: 0.0      # §6: weight fraction kept on the leg opposite a crawl swing [-]
-  crawl_sway: 0.0             # crawl: sway towards the next support triangle [-]
+  crawl_sway: 0.2             # ANYmal: 0.2 (was 0): CoM into the support triangle (0.15 slow, 0.4 falls) [-]
   sway_gain: 5.0              # pull of that sway [1/s]
 limits:
   vx_max: 0.6
   vy_max: 0.3
   wz_max: 0.6
-  lin_acc_max: 0.5
+  lin_acc_max: 0.25         # ANYmal: 0.25 m/s^2 (was 0.5): gentler speed change at a gait switch
   yaw_acc_max: 1.0
   roll_max: 0.2
   pitch_max: 0.2
