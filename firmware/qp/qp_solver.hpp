@@ -53,11 +53,12 @@
 //  * Dependent equality rows (S3 cascade, eq. 13 / 14): an equality whose normal is in
 //    the span of the active ones (||J2^T n|| <= dependency_tol ||J^T n||) is dropped if
 //    it is satisfied to tolerance, else the problem is reported kInfeasible.
-// Never silently wrong: after the active set is found, the KKT system of that set is
-// iteratively refined with the same factors (until the residual is 100x inside the
+// Never silently wrong: once no constraint is violated, residuals are computed from the
+// returned (x, y) on the ORIGINAL problem. If they miss the tolerance, the KKT system of
+// the active set is iteratively refined with the same factors (until 100x inside the
 // tolerance, at most Settings::refinement_steps, O(n^2) each), inactive rows are
-// re-checked (the loop resumes if one is violated), and residuals are recomputed from
-// the returned (x, y) on the ORIGINAL problem. kOptimal only if
+// re-checked (the loop resumes if one is violated) and the check is repeated.
+// kOptimal only if
 //   primal residual <= primal_tol (relative to each row's scale),
 //   dual residual (stationarity + multiplier signs) <= dual_tol,
 //   complementarity <= dual_tol;
