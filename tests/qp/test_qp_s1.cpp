@@ -129,6 +129,31 @@ TEST(QpS3, CascadeHyq) {
 }
 #endif
 
+// The refinement path: at a tolerance near rounding (1e-14) GI's own iterate misses it on
+// part of the sequence (without refinement those must be numerical_failure, never
+// optimal); with refinement every instance is certified.
+TEST(QpS1, RefinementReachesTightTolerance) {
+  const auto seq = s1Sequence(true, 1000, 1);
+  Settings tight;
+  tight.primal_tol = tight.dual_tol = 1e-14;
+  Settings no_refine = tight;
+  no_refine.refinement_steps = 0;
+  Workspace<30, 6, 16> ws_a, ws_b;
+  int failures_without = 0;
+  for (const auto& qp : seq) {
+    const auto a = solveDense<30, 6, 16>(qp, ws_a, tight);
+    ASSERT_EQ(a.res.status, Status::kOptimal) << qp.name << ": " << a.res.message;
+    EXPECT_LE(a.kkt.primal, 1e-13) << qp.name;
+    EXPECT_LE(a.kkt.stationarity, 1e-13) << qp.name;
+    const auto b = solveDense<30, 6, 16>(qp, ws_b, no_refine);
+    if (b.res.status != Status::kOptimal) {
+      EXPECT_EQ(b.res.status, Status::kNumericalFailure) << qp.name;
+      ++failures_without;
+    }
+  }
+  EXPECT_GT(failures_without, 0);  // else this test would not exercise the refinement
+}
+
 TEST(QpS1, IllConditioningIsAsInTheIssue) {
   const auto seq = s1Sequence(false, 1, 1);
   Eigen::MatrixXd H(30, 30);
