@@ -46,6 +46,7 @@ void WalkingPatternGenerator::reset(const VecJ& q_measured) {
   scheduler_.reset();
   for (auto& l : legs_) l = Leg{};
   q_des_ = q_measured;
+  switch_wait_ = 0;
 }
 
 void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
@@ -57,7 +58,18 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   // ---- gait scheduler (§3.1) ----
   std::array<bool, kNFeet> in_stance{};
   for (int i = 0; i < kNFeet; ++i) in_stance[i] = legs_[i].state == LegState::kStance;
-  scheduler_.update(in.dt, in.gait, in_stance, out.schedule);
+  // With a crawl sway, a switch between two walking gaits waits one swing period first,
+  // the sway released, so the first trot stance does not inherit the sway velocity.
+  Gait request = in.gait;
+  const Gait current = scheduler_.gait();
+  if (request != current && request != Gait::kStand && current != Gait::kStand &&
+      p.crawl_sway > 0) {
+    switch_wait_ += in.dt;
+    if (switch_wait_ < Scalar(1) / scheduler_.params(current).swing_frequency) request = current;
+  } else {
+    switch_wait_ = 0;
+  }
+  scheduler_.update(in.dt, request, in_stance, out.schedule);
   const GaitParams& gp =
       scheduler_.params(out.schedule.gait == Gait::kStand ? in.gait : out.schedule.gait);
   const Scalar f_sw = gp.swing_frequency;
@@ -107,7 +119,7 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   // no CoM estimate, no trajectory; with crawl_sway = 0 this is the paper's posture.
   const bool three_legged = gp.duty_factor > Scalar(0.7) && out.schedule.gait != Gait::kStand;
   Vec2 sway = Vec2::Zero();
-  if (three_legged && p.crawl_sway > 0) {
+  if (three_legged && p.crawl_sway > 0 && switch_wait_ == 0) {
     int next = -1;
     Scalar best = Scalar(1e9);
     for (int i = 0; i < kNFeet; ++i) {
@@ -166,7 +178,7 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       // symmetric about x_f^0 needs about the kinematic neutral point v_d T_st / 2 (0.4 T_st
       // measured on HyQ: 0.5 overshoots the commanded speed by 18%).
       const Scalar neutral = gp.duty_factor > Scalar(0.7)
-                                 ? T_st * Scalar(0.45)
+                                 ? T_st * p.crawl_neutral_fraction
                                  : tau_lip_ * std::tanh(T_st / (2 * tau_lip_));
       const Vec2 dv = in.H_v_kin - in.H_v_des;
       const Scalar k_v =

@@ -80,6 +80,7 @@ class WalkingPatternGenerator {
   std::array<Leg, kNFeet> legs_{};
   std::array<Vec2, kNFeet> H_p_vf_{};  ///< virtual footholds x_f^0
   Scalar tau_lip_ = Scalar(0.22);      ///< sqrt(h/g) at the nominal height [s]
+  Scalar switch_wait_ = 0;             ///< time a walking-gait switch has been pending [s]
   VecJ q_des_ = VecJ::Zero();
   ModelInput ref_in_{};
   ModelKinematics ref_kin_{};
