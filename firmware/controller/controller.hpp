@@ -92,6 +92,8 @@ class Controller {
   Mode mode() const { return tel_.mode; }
   std::uint32_t faults() const { return tel_.faults; }
   const ControllerTelemetry& telemetry() const { return tel_; }
+  /// The whole-body stack (its last QP problems, for recording and replay).
+  const WbcStack& stack() const { return stack_; }
   /// Switch the stack at run time (S1 <-> S3); the next QP warm-starts from scratch.
   void setStack(bool use_s3);
 

@@ -50,6 +50,8 @@ class WbcStack {
   /// Solution of S3 level `k` (0 contact, 1 orientation, 2 posture) of the last solveS3()
   /// (for tests and telemetry).
   const Eigen::Matrix<qp::Real, kNx, 1>& s3LevelSolution(int k) const { return s3_res_[k].x; }
+  /// The last S1 problem (for recording instances, wbc-qp replays them).
+  const qp::S1Problem& s1Problem() const { return s1_; }
   /// The last S3 problem as solved at its final level (constraints incl. priority rows).
   const qp::S3Problem& s3Problem() const { return s3_; }
 

@@ -52,3 +52,13 @@ if(TARGET wbc_qp_testutil)
   wbc_warnings(test_s3)
   gtest_discover_tests(test_s3)
 endif()
+
+# Host program (not a test): records S1 instances of a simulated HyQ trot into tests/data/qp
+# (`record_qp tests/data/qp`); the QP tests replay every file there.
+if(TARGET wbc_sim AND TARGET wbc_qp_testutil)
+  add_executable(record_qp record_qp.cpp)
+  target_link_libraries(record_qp PRIVATE wbc_sim wbc_controller wbc_app_params wbc_robots
+                                          wbc_qp_testutil)
+  target_compile_definitions(record_qp PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  wbc_warnings(record_qp)
+endif()
