@@ -113,6 +113,11 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   ref_in_.q = q_des_;
   model_->kinematics(ref_in_, ref_kin_);
   const Scalar dH_z = in.height_des - base.height;  // eq. 32
+  // Standing still: a velocity command moves nothing until the gait steps (otherwise the
+  // stance references would slide under a robot that does not step).
+  const bool stepping = out.schedule.gait != Gait::kStand;
+  const Vec2 v_des = stepping ? in.H_v_des : Vec2::Zero();
+  const Scalar yaw_rate_des = stepping ? in.yaw_rate_des : Scalar(0);
   // Three-legged gaits (crawl): every support triangle has the nominal CoM on its edge (a
   // diagonal), so the stance references sway the base towards the centroid of the feet
   // that stay down for the next swing (fraction crawl_sway of the way). Kinematic only:
@@ -157,7 +162,7 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       // virtual foothold keeps the stance centred over many steps (it averages to zero over
       // a stance that is symmetric about x_f^0).
       const Vec3 H_p_ref = base.W_R_H.transpose() * W_p_ref;
-      const Vec2 H_v_feet = -in.H_v_des - in.yaw_rate_des * Vec2(-H_p_ref.y(), H_p_ref.x());
+      const Vec2 H_v_feet = -v_des - yaw_rate_des * Vec2(-H_p_ref.y(), H_p_ref.x());
       const Vec2 centre = centre_gain * (H_p_vf_[i] - sway - H_p_ref.head<2>());
       const Vec3 H_xd(H_v_feet.x() + centre.x(), H_v_feet.y() + centre.y(),
                       -p.clik_gain * dH_z);  // eq. 31-32
@@ -180,13 +185,13 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       const Scalar neutral = gp.duty_factor > Scalar(0.7)
                                  ? T_st * p.crawl_neutral_fraction
                                  : tau_lip_ * std::tanh(T_st / (2 * tau_lip_));
-      const Vec2 dv = in.H_v_kin - in.H_v_des;
+      const Vec2 dv = in.H_v_kin - v_des;
       const Scalar k_v =
           gp.duty_factor > Scalar(0.7) ? p.crawl_velocity_gain : p.foothold_velocity_gain;
-      const Vec2 H_vf = H_p_vf_[i] + k_v * dv + (neutral - T_sw) * in.H_v_des;
+      const Vec2 H_vf = H_p_vf_[i] + k_v * dv + (neutral - T_sw) * v_des;
       const Foothold fh =
-          planFoothold(in.H_v_des, in.yaw_rate_des, f_sw, base.W_R_H.transpose() * kin.W_p_hip[i],
-                       H_vf, l.H_p_liftoff.head<2>(), p.max_step_length);
+          planFoothold(v_des, yaw_rate_des, f_sw, base.W_R_H.transpose() * kin.W_p_hip[i], H_vf,
+                       l.H_p_liftoff.head<2>(), p.max_step_length);
       Vec3 S_p, S_v;
       swingPoint(fh.step_length, gp.step_height, f_sw, l.t_swing, p.max_reach_depth, S_p, S_v);
       const Mat3 H_R_S = swingFrameRotation(fh.step_heading, in.terrain_roll, in.terrain_pitch);

@@ -62,3 +62,10 @@ if(TARGET wbc_sim AND TARGET wbc_qp_testutil)
   target_compile_definitions(record_qp PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   wbc_warnings(record_qp)
 endif()
+
+# Mode machine and faults on synthetic sensor data (no simulator).
+add_executable(test_safety test_safety.cpp)
+target_link_libraries(test_safety PRIVATE wbc_controller wbc_robots wbc_app_params GTest::gtest_main)
+target_compile_definitions(test_safety PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+wbc_warnings(test_safety)
+gtest_discover_tests(test_safety)
