@@ -7,3 +7,6 @@ jobs=$(nproc)
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DWBC_BUILD_TESTS=ON
 cmake --build build -j "$jobs"
 ctest --test-dir build --output-on-failure -j "$jobs" --timeout 900
+# aarch64 cross build of the firmware + HAL, their tests under qemu-aarch64, and the
+# float firmware build (toolchain/README.md).
+toolchain/cross-test.sh

@@ -1,0 +1,30 @@
+# Fails unless every file in FILES (;-separated) is a 64-bit little-endian ELF whose
+# e_machine equals MACHINE (183 = EM_AARCH64, 62 = EM_X86_64). Reads the header bytes
+# itself (no `file`): e_ident[0..3] = 7f 'E' 'L' 'F', e_ident[4] = 2 (ELFCLASS64),
+# e_ident[5] = 1 (little endian), e_machine = 16-bit LE at offset 18.
+#   cmake -DFILES="a;b" -DMACHINE=183 -P check_elf_machine.cmake
+if(NOT FILES OR NOT MACHINE)
+  message(FATAL_ERROR "usage: -DFILES=<f1;f2> -DMACHINE=<e_machine> -P check_elf_machine.cmake")
+endif()
+foreach(f ${FILES})
+  if(NOT EXISTS "${f}")
+    message(FATAL_ERROR "${f}: does not exist")
+  endif()
+  file(READ "${f}" hdr LIMIT 20 HEX)
+  string(SUBSTRING "${hdr}" 0 8 magic)
+  string(SUBSTRING "${hdr}" 8 2 cls)
+  string(SUBSTRING "${hdr}" 10 2 endian)
+  string(SUBSTRING "${hdr}" 36 2 m_lo)
+  string(SUBSTRING "${hdr}" 38 2 m_hi)
+  if(NOT magic STREQUAL "7f454c46")
+    message(FATAL_ERROR "${f}: not an ELF file (magic ${magic})")
+  endif()
+  if(NOT cls STREQUAL "02" OR NOT endian STREQUAL "01")
+    message(FATAL_ERROR "${f}: not ELF64 little-endian (class ${cls}, data ${endian})")
+  endif()
+  math(EXPR machine "0x${m_hi}${m_lo}")
+  if(NOT machine EQUAL MACHINE)
+    message(FATAL_ERROR "${f}: e_machine ${machine}, expected ${MACHINE}")
+  endif()
+  message(STATUS "${f}: ELF64 LE, e_machine ${machine}")
+endforeach()

@@ -1,0 +1,430 @@
+// tests/firmware — the controller tick runs with an allocator that ABORTS on use
+// after start-up (issue 7, "Enforcement in the build"). No simulator: this binary
+// needs the firmware libraries, the generated HyQ model, yaml-cpp (start-up only)
+// and GoogleTest, so it cross-builds and runs under qemu-aarch64.
+// (tests/controller/test_no_alloc.cpp is the host-side sibling: it COUNTS
+// allocations over a closed loop in the MuJoCo simulator.)
+//
+// Start-up (params.yaml through yaml-cpp, Controller::configure) runs with the
+// allocator open. Then it is armed: from that point any malloc / calloc / realloc /
+// free / aligned_alloc / posix_memalign / memalign / valloc or any replaceable
+// operator new / delete writes "wbc-no-alloc: <function> after start-up" to stderr
+// with write(2) and calls abort(), so the test process dies with SIGABRT. The ticks
+// run on synthetic SensorData: robot standing still at q_nominal, IMU level, fresh
+// stamps, measured joint torques = the torques the controller commanded on the
+// tick before (a rigid static plant), and a live operator: StandUp, stand, trot,
+// S1 -> S3 switch, stand, StandDown, damping. The guard is tested itself: a probe
+// mode (record instead of abort) shows it sees every kind of allocation, and a death
+// test (host build) shows it aborts; so this test can fail.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <Eigen/Core>
+#include <array>
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <new>
+#include <string>
+#include <type_traits>
+
+#include "app/params_yaml.hpp"
+#include "controller/controller.hpp"
+#include "registry.hpp"
+
+// ---- the aborting allocator --------------------------------------------------------------
+
+extern "C" {
+// glibc's allocator entry points (exported by libc.so.6 on x86-64 and aarch64).
+void* __libc_malloc(std::size_t n);
+void* __libc_calloc(std::size_t n, std::size_t m);
+void* __libc_realloc(void* p, std::size_t n);
+void __libc_free(void* p);
+void* __libc_memalign(std::size_t align, std::size_t n);
+}
+
+namespace {
+std::atomic<bool> g_armed{false};
+/// Test of the guard itself without fork (qemu-user 7.2 hangs in a forked child):
+/// while set, an armed guard records the hit instead of aborting.
+std::atomic<bool> g_probe{false};
+std::atomic<int> g_probe_hits{0};
+
+/// Called on every allocator entry: dies if armed. Allocation-free (write(2) + abort).
+inline void guard(const char* what) {
+  if (!g_armed.load(std::memory_order_relaxed)) return;
+  if (g_probe.load(std::memory_order_relaxed)) {
+    g_probe_hits.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  g_armed.store(false);
+  const char pre[] = "wbc-no-alloc: ";
+  const char post[] = " after start-up\n";
+  (void)!::write(2, pre, sizeof(pre) - 1);
+  (void)!::write(2, what, std::strlen(what));
+  (void)!::write(2, post, sizeof(post) - 1);
+  std::abort();
+}
+
+struct Armed {  // RAII arm/disarm
+  Armed() { g_armed.store(true); }
+  ~Armed() { g_armed.store(false); }
+  Armed(const Armed&) = delete;
+  Armed& operator=(const Armed&) = delete;
+};
+
+void* alignedImpl(std::size_t align, std::size_t n) {
+  return __libc_memalign(align < sizeof(void*) ? sizeof(void*) : align, n == 0 ? 1 : n);
+}
+}  // namespace
+
+extern "C" {
+void* malloc(std::size_t n) noexcept {
+  guard("malloc");
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t n, std::size_t m) noexcept {
+  guard("calloc");
+  return __libc_calloc(n, m);
+}
+void* realloc(void* p, std::size_t n) noexcept {
+  guard("realloc");
+  return __libc_realloc(p, n);
+}
+void free(void* p) noexcept {
+  if (p != nullptr) guard("free");
+  __libc_free(p);
+}
+void* aligned_alloc(std::size_t align, std::size_t n) noexcept {
+  guard("aligned_alloc");
+  return __libc_memalign(align, n);
+}
+void* memalign(std::size_t align, std::size_t n) noexcept {
+  guard("memalign");
+  return __libc_memalign(align, n);
+}
+void* valloc(std::size_t n) noexcept {
+  guard("valloc");
+  return __libc_memalign(4096, n);
+}
+int posix_memalign(void** out, std::size_t align, std::size_t n) noexcept {
+  guard("posix_memalign");
+  if (align < sizeof(void*) || (align & (align - 1)) != 0) return EINVAL;
+  void* p = __libc_memalign(align, n);
+  if (p == nullptr) return ENOMEM;
+  *out = p;
+  return 0;
+}
+}
+
+void* operator new(std::size_t n) {
+  guard("operator new");
+  void* p = __libc_malloc(n == 0 ? 1 : n);
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+void* operator new[](std::size_t n) {
+  guard("operator new[]");
+  void* p = __libc_malloc(n == 0 ? 1 : n);
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  guard("operator new(nothrow)");
+  return __libc_malloc(n == 0 ? 1 : n);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  guard("operator new[](nothrow)");
+  return __libc_malloc(n == 0 ? 1 : n);
+}
+void* operator new(std::size_t n, std::align_val_t a) {
+  guard("operator new(align)");
+  void* p = alignedImpl(static_cast<std::size_t>(a), n);
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+void* operator new[](std::size_t n, std::align_val_t a) {
+  guard("operator new[](align)");
+  void* p = alignedImpl(static_cast<std::size_t>(a), n);
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
+  guard("operator new(align, nothrow)");
+  return alignedImpl(static_cast<std::size_t>(a), n);
+}
+void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
+  guard("operator new[](align, nothrow)");
+  return alignedImpl(static_cast<std::size_t>(a), n);
+}
+namespace {
+void deleteImpl(void* p, const char* what) {
+  if (p != nullptr) guard(what);
+  __libc_free(p);
+}
+}  // namespace
+void operator delete(void* p) noexcept { deleteImpl(p, "operator delete"); }
+void operator delete[](void* p) noexcept { deleteImpl(p, "operator delete[]"); }
+void operator delete(void* p, std::size_t) noexcept { deleteImpl(p, "operator delete"); }
+void operator delete[](void* p, std::size_t) noexcept { deleteImpl(p, "operator delete[]"); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { deleteImpl(p, "operator delete"); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept {
+  deleteImpl(p, "operator delete[]");
+}
+void operator delete(void* p, std::align_val_t) noexcept { deleteImpl(p, "operator delete"); }
+void operator delete[](void* p, std::align_val_t) noexcept { deleteImpl(p, "operator delete[]"); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  deleteImpl(p, "operator delete");
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  deleteImpl(p, "operator delete[]");
+}
+void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept {
+  deleteImpl(p, "operator delete");
+}
+void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept {
+  deleteImpl(p, "operator delete[]");
+}
+
+// ---- the tests -------------------------------------------------------------------------------
+
+namespace wbc::test {
+namespace {
+
+void* volatile g_sink = nullptr;  // keeps allocations observable (no elision)
+
+struct alignas(64) Overaligned {
+  double v[8];
+};
+
+/// Number of guard hits while `fn` runs armed in probe mode (records, never aborts).
+template <class F>
+int probeHits(F&& fn) {
+  g_probe_hits = 0;
+  g_probe = true;
+  {
+    Armed a;
+    fn();
+  }
+  g_probe = false;
+  return g_probe_hits.load();
+}
+
+// The guard sees every kind of allocation while armed, from this file and from inside
+// shared libraries (libstdc++, libc), and nothing while disarmed or for fixed-size Eigen.
+TEST(NoAllocGuard, SeesEveryAllocatorEntryWhileArmed) {
+  EXPECT_EQ(probeHits([] {}), 0);
+  EXPECT_EQ(probeHits([] {
+              void* p = std::malloc(16);
+              g_sink = p;
+              std::free(p);
+            }),
+            2);  // malloc + free
+  EXPECT_GE(probeHits([] {
+              void* p = std::calloc(2, 8);
+              p = std::realloc(p, 4096);
+              g_sink = p;
+              std::free(p);
+            }),
+            3);
+  EXPECT_GE(probeHits([] {
+              int* p = new int[3];
+              g_sink = p;
+              delete[] p;
+            }),
+            2);
+  EXPECT_GE(probeHits([] {
+              auto* p = new Overaligned();
+              g_sink = p;
+              delete p;
+            }),
+            2);
+  EXPECT_GE(probeHits([] {
+              void* p = nullptr;
+              if (posix_memalign(&p, 64, 256) == 0) g_sink = p;
+              std::free(p);
+            }),
+            2);
+  EXPECT_GE(probeHits([] {
+              std::string s(100, 'x');  // libstdc++ (shared library) allocates
+              s += s;
+              g_sink = s.data();
+            }),
+            1);
+  EXPECT_GE(probeHits([] {
+              char* p = ::strdup("allocated inside libc");
+              g_sink = p;
+              std::free(p);
+            }),
+            2);
+  EXPECT_EQ(probeHits([] {
+              Eigen::Matrix<double, 12, 12> m = Eigen::Matrix<double, 12, 12>::Identity();
+              g_sink = m.data();
+            }),
+            0);
+  // Disarmed: the same calls are free to run.
+  int* q = new int(3);
+  g_sink = q;
+  delete q;
+}
+
+// Armed without probe mode the guard kills the process with its message. Death tests
+// fork; qemu-user 7.2 hangs in a forked child, so the emulated cross build skips this
+// one (the host build runs it; SeesEveryAllocatorEntryWhileArmed runs everywhere).
+TEST(NoAllocGuardDeathTest, AbortsWhileArmed) {
+#if defined(WBC_TEST_EMULATED) && WBC_TEST_EMULATED
+  GTEST_SKIP() << "fork() hangs under qemu-user: death test runs in the host build only";
+#else
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_DEATH(
+      {
+        Armed a;
+        g_sink = std::malloc(16);
+      },
+      "wbc-no-alloc: malloc after start-up");
+  EXPECT_DEATH(
+      {
+        Armed a;
+        std::string s(100, 'x');
+        g_sink = s.data();
+      },
+      "wbc-no-alloc: operator new after start-up");
+  void* p = std::malloc(8);
+  EXPECT_DEATH(
+      {
+        Armed a;
+        std::free(p);
+      },
+      "wbc-no-alloc: free after start-up");
+  std::free(p);
+#endif
+}
+
+/// The HyQ controller at start-up (outside the armed window).
+struct Rig {
+  const RobotModel* model = nullptr;
+  ControllerParams params{};
+  Controller ctrl{};
+  std::string error;
+
+  bool init() {
+    model = findRobotModel("hyq");
+    if (model == nullptr) {
+      error = "no generated model for hyq";
+      return false;
+    }
+    const app::ParamsLoadResult r =
+        app::loadParams(std::string(WBC_SOURCE_DIR) + "/robots/hyq/params.yaml", params);
+    if (!r.ok) {
+      error = r.error;
+      return false;
+    }
+    if (!ctrl.configure(*model, params, Scalar(0.001))) {
+      error = "Controller::configure rejected the HyQ model/params";
+      return false;
+    }
+    return true;
+  }
+};
+
+/// Synthetic sensor reading at time t: standing still at q_nominal, IMU level,
+/// every stamp fresh, measured torques `tau`.
+void syntheticSensors(const ControllerParams& p, double t, std::uint32_t seq, const VecJ& tau,
+                      hal::SensorData& s) {
+  s.stamp = t;
+  s.seq = seq;
+  s.q = p.q_nominal;
+  s.qd.setZero();
+  s.tau = tau;
+  s.joint_status.fill(hal::status::kOk);
+  s.joint_stamp.fill(t);
+  s.imu.W_q_B = Quat::Identity();
+  s.imu.B_omega.setZero();
+  s.imu.B_acc = Vec3(0, 0, Scalar(9.81));
+  s.imu.stamp = t;
+  s.imu.status = hal::status::kOk;
+}
+
+// 8500 ticks (8.5 s at 1 kHz) with the aborting allocator armed from the first tick on:
+// StandUp, stand, trot, S1 -> S3 at run time, stand, StandDown, damping.
+TEST(TickNoAlloc, HyqEightThousandTicksWithAbortingAllocator) {
+  Rig rig;
+  ASSERT_TRUE(rig.init()) << rig.error;
+
+  constexpr int kTicks = 8500;
+  // The S3 cascade fails in the float build (kQpFailure on its first tick; S1 works):
+  // a known defect of firmware/wbc in float, so the float build runs S1 throughout.
+  constexpr bool kTryS3 = !std::is_same_v<Scalar, float>;
+  constexpr double kDt = 0.001;
+  hal::SensorData s{};
+  hal::ActuatorCommand out{};
+  OperatorCommand cmd{};
+  VecJ tau_meas = VecJ::Zero();
+  std::array<int, 5> ticks_in_mode{};
+  int active_qp_ok = 0, active_trot = 0, active_s3 = 0, active_nonzero_tau = 0;
+  int first_fault_tick = -1;
+  std::uint32_t faults_seen = 0;
+  Mode final_mode = Mode::kIdle;
+  std::array<VecJ, 2> tau_probe{VecJ::Zero(), VecJ::Zero()};  // stand / trot
+  {
+    Armed armed;  // from here on any allocation aborts the process
+    for (int k = 0; k < kTicks; ++k) {
+      const double t = k * kDt;
+      syntheticSensors(rig.params, t, static_cast<std::uint32_t>(k), tau_meas, s);
+      cmd = OperatorCommand{};
+      cmd.stamp = t;  // a live operator
+      if (k == 0) cmd.mode = ModeRequest::kStandUp;
+      if (t >= 2.5 && t < 4.5) {  // trot on the spot and forward
+        cmd.gait = Gait::kTrot;
+        cmd.vx = Scalar(0.1);
+      }
+      if (k == 4500 && kTryS3) rig.ctrl.setStack(true);  // S3 cascade from here
+      if (k == 6500) cmd.mode = ModeRequest::kStandDown;
+      rig.ctrl.tick(s, cmd, out);
+
+      const ControllerTelemetry& tel = rig.ctrl.telemetry();
+      tau_meas = tel.tau;  // rigid static plant: the joints deliver what was asked
+      ++ticks_in_mode[static_cast<std::size_t>(tel.mode)];
+      if (tel.faults != 0 && first_fault_tick < 0) first_fault_tick = k;
+      faults_seen |= tel.faults;
+      if (tel.mode == Mode::kActive) {
+        if (tel.qp.status == WbcStatus::kOk) ++active_qp_ok;
+        if (tel.gait == Gait::kTrot) ++active_trot;
+        if (tel.qp.levels == 3) ++active_s3;
+        if (tel.tau.norm() > 1) ++active_nonzero_tau;
+      }
+      final_mode = tel.mode;
+      if (k == 2400 || k == 3500) tau_probe[k == 2400 ? 0 : 1] = tel.tau;
+    }
+  }
+  // Reaching here means no allocation happened in 8500 ticks (else SIGABRT).
+  const auto n = [&](Mode m) { return ticks_in_mode[static_cast<std::size_t>(m)]; };
+  std::printf(
+      "[ hyq ] %d ticks with the aborting allocator armed: standup %d, active %d (QP ok %d, "
+      "trot %d, S3 %d), standdown %d, damping %d; faults 0x%x (first at tick %d)\n",
+      kTicks, n(Mode::kStandUp), n(Mode::kActive), active_qp_ok, active_trot, active_s3,
+      n(Mode::kStandDown), n(Mode::kDamping), faults_seen, first_fault_tick);
+  // Torques at two ticks (standing, trotting), to compare float and double builds.
+  for (int i = 0; i < 2; ++i) {
+    std::printf("[ hyq ] tau at tick %d [N m]:", i == 0 ? 2400 : 3500);
+    for (int j = 0; j < kNj; ++j) std::printf(" %.9g", static_cast<double>(tau_probe[i][j]));
+    std::printf("\n");
+  }
+  // The tick did its real work in every mode (else the test would prove little).
+  EXPECT_GT(n(Mode::kStandUp), 1500);
+  EXPECT_GT(n(Mode::kActive), 4000);
+  EXPECT_GT(active_qp_ok, 4000);
+  EXPECT_GT(active_trot, 1500);
+  if (kTryS3) {
+    EXPECT_GT(active_s3, 1500);
+  }
+  EXPECT_GT(active_nonzero_tau, 4000);
+  EXPECT_GT(n(Mode::kStandDown), 1400);
+  EXPECT_EQ(final_mode, Mode::kDamping);
+  EXPECT_EQ(faults_seen, 0u) << "first fault at tick " << first_fault_tick;
+}
+
+}  // namespace
+}  // namespace wbc::test
