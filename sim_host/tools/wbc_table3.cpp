@@ -54,9 +54,11 @@ double wrap(double a) {
 }
 
 int usage() {
-  std::cerr << "usage: wbc-table3 LOG.csv [--from T] [--json FILE]\n"
+  std::cerr << "usage: wbc-table3 LOG.csv [--from T] [--json FILE] [--check [--allow ROW=MAX]...]\n"
                "  Table 3 of the paper (tracking errors, mean and std) from a wbc-sim log of\n"
-               "  the whole-body controller (--controller wbc), next to the paper's values.\n";
+               "  the whole-body controller (--controller wbc), next to the paper's values.\n"
+               "  --check: exit 1 unless every row's mean is at or below the paper's mean, or\n"
+               "  below the allowance given for it with --allow (e.g. --allow LF-Z=0.012).\n";
   return 2;
 }
 
@@ -65,11 +67,26 @@ int usage() {
 int main(int argc, char** argv) {
   std::string path, json;
   double t_from = 0;
+  bool check = false;
+  std::map<std::string, double> allow;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") return usage(), 0;
     if (a == "--from" && i + 1 < argc) {
       t_from = std::atof(argv[++i]);
+    } else if (a == "--check") {
+      check = true;
+    } else if (a == "--allow" && i + 1 < argc) {
+      const std::string kv = argv[++i];
+      const auto eq = kv.find('=');
+      bool known = false;
+      for (const Row& r : kRows) known = known || kv.substr(0, eq) == r.name;
+      if (eq == std::string::npos || !known) {
+        std::cerr << "wbc-table3: --allow '" << kv
+                  << "': expected ROW=VALUE with ROW a Table 3 row\n";
+        return 2;
+      }
+      allow[kv.substr(0, eq)] = std::atof(kv.c_str() + eq + 1);
     } else if (a == "--json" && i + 1 < argc) {
       json = argv[++i];
     } else if (!a.empty() && a[0] != '-' && path.empty()) {
@@ -154,6 +171,18 @@ int main(int argc, char** argv) {
                 kRows[r].unit, kRows[r].paper_std, kRows[r].unit, ok ? "yes" : "no");
   }
   std::printf("rows at or below the paper's mean: %d of %d\n", at_or_below, kNRows);
+  int failed = 0;
+  if (check) {
+    for (int r = 0; r < kNRows; ++r) {
+      double limit = kRows[r].paper_mean;
+      if (allow.count(kRows[r].name)) limit = std::fmax(limit, allow[kRows[r].name]);
+      if (!(acc[r].mean() <= limit)) {
+        std::printf("check FAILED: %s mean %.4f above %.4f\n", kRows[r].name, acc[r].mean(), limit);
+        ++failed;
+      }
+    }
+    std::printf("check: %s\n", failed == 0 ? "ok" : "FAILED");
+  }
   if (!json.empty()) {
     const std::string tmp = json + ".partial";
     std::ofstream o(tmp);
@@ -175,5 +204,5 @@ int main(int argc, char** argv) {
       return 3;
     }
   }
-  return 0;
+  return failed == 0 ? 0 : 1;
 }
