@@ -80,3 +80,12 @@ if(TARGET wbc-sim AND TARGET wbc-table3)
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(fig9_table3 PROPERTIES LABELS closed_loop TIMEOUT 600)
 endif()
+
+# Issue 6: S1 <-> S3 switch at run time without a torque jump (simulated trot).
+if(TARGET wbc_sim AND TARGET wbc_robots)
+  add_executable(test_stack_switch test_stack_switch.cpp)
+  target_link_libraries(test_stack_switch PRIVATE wbc_sim wbc_controller wbc_app_params wbc_robots GTest::gtest_main)
+  target_compile_definitions(test_stack_switch PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  wbc_warnings(test_stack_switch)
+  gtest_discover_tests(test_stack_switch DISCOVERY_TIMEOUT 30 PROPERTIES LABELS closed_loop TIMEOUT 600)
+endif()
