@@ -7,6 +7,8 @@
 #   cross.elf_machine          the test binaries are ELF64 LE of the target machine
 #                              (aarch64: e_machine 183; host x86-64: 62), header read
 #                              directly; cross.elf_machine_rejects_foreign must fail
+#   firmware.embedded_flags    every firmware-core / HAL translation unit is compiled
+#                              with -fno-exceptions -fno-rtti (compile_commands.json)
 add_executable(test_tick_no_alloc test_tick_no_alloc.cpp)
 target_link_libraries(test_tick_no_alloc PRIVATE wbc_controller wbc_robots wbc_app_params
                                                  GTest::gtest_main)
@@ -47,3 +49,18 @@ if(DEFINED _em)
   set_tests_properties(cross.elf_machine_rejects_foreign PROPERTIES WILL_FAIL TRUE)
   set_tests_properties(cross.elf_machine cross.elf_machine_rejects_foreign PROPERTIES LABELS cross)
 endif()
+
+# -fno-exceptions -fno-rtti on every firmware-core / HAL translation unit, read from
+# this build's compile_commands.json; the _rejects_ test proves the check can fail.
+add_test(NAME firmware.embedded_flags
+         COMMAND ${CMAKE_COMMAND} -DDB=${CMAKE_BINARY_DIR}/compile_commands.json
+                 -DSRC=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_embedded_flags.cmake)
+set(SRC ${PROJECT_SOURCE_DIR})
+configure_file(bad_compile_commands.json ${CMAKE_CURRENT_BINARY_DIR}/bad_compile_commands.json @ONLY)
+add_test(NAME firmware.embedded_flags_rejects_missing_flags
+         COMMAND ${CMAKE_COMMAND} -DDB=${CMAKE_CURRENT_BINARY_DIR}/bad_compile_commands.json
+                 -DSRC=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_embedded_flags.cmake)
+set_tests_properties(firmware.embedded_flags_rejects_missing_flags PROPERTIES
+                     PASS_REGULAR_EXPRESSION "hal/b\\.cpp" FAIL_REGULAR_EXPRESSION "app/c\\.cpp")
+set_tests_properties(firmware.embedded_flags firmware.embedded_flags_rejects_missing_flags
+                     PROPERTIES LABELS firmware)
