@@ -52,17 +52,14 @@ ctest --test-dir build-cross --output-on-failure -j "$jobs" --timeout 600 \
 
 if [ "${WBC_CROSS_SKIP_FLOAT:-0}" != 1 ]; then
   echo "== cross-test: float firmware build (build-float, WBC_USE_FLOAT=ON)"
-  # -Wno-array-bounds: GCC 12 false positive in Eigen's float packet loop on a
-  # dynamic-length head() of a 12-vector (firmware/wbc/tasks.cpp taskResiduals).
   cmake -S . -B build-float -G Ninja -DCMAKE_BUILD_TYPE=Release -DWBC_USE_FLOAT=ON \
-    -DCMAKE_CXX_FLAGS=-Wno-array-bounds \
     -DWBC_CODEGEN_EXECUTABLE="$gen" -DWBC_HOST_TOOLS=OFF -DWBC_BUILD_BENCHMARKS=OFF >/dev/null
   cmake --build build-float -j "$jobs"
   # Run what makes sense in float. Excluded: tests written to double tolerances
   # (1e-12 rotation / foothold / swing checks, exact equality of parsed params with
-  # double literals), and the S3 cascade, which fails in float (kQpFailure; S1 works:
-  # a firmware/wbc defect, see README "Cross build and deployment").
+  # double literals). The S3 cascade runs in float too: its cost is accumulated in the
+  # solver's double precision (firmware/wbc/wbc_solver.cpp).
   ctest --test-dir build-float --output-on-failure -j "$jobs" --timeout 600 \
-    -E '^(Rotation\.|Foothold\.|Swing\.|Params\.ShippedFiles|S3\.|Robots/WbcStatic\.S3)'
+    -E '^(Rotation\.|Foothold\.|Swing\.|Params\.ShippedFiles)'
 fi
 echo "cross-test: done in $(( $(date +%s) - t_start )) s"

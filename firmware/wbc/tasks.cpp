@@ -109,8 +109,10 @@ TaskResiduals taskResiduals(const WbcTasks& t, const VecX& x) {
   TaskResiduals r;
   const auto qdd = x.template head<kNv>();
   if (t.n_contact_rows > 0) {
-    Eigen::Matrix<Scalar, 3 * kNFeet, 1> e = t.A_contact * qdd - t.b_contact;
-    r.contact = e.head(t.n_contact_rows).norm();
+    const Eigen::Matrix<Scalar, 3 * kNFeet, 1> e = t.A_contact * qdd - t.b_contact;
+    Scalar sq = 0;
+    for (int k = 0; k < t.n_contact_rows; ++k) sq += e[k] * e[k];
+    r.contact = std::sqrt(sq);
   }
   r.orientation = (qdd.template segment<3>(3) - t.b_orientation).norm();
   r.posture = (qdd.template segment<kNj>(6) - t.b_posture).norm();

@@ -6,7 +6,11 @@ namespace wbc {
 
 namespace {
 
-using HessQ = Eigen::Matrix<Scalar, kNv, kNv>;
+// The cost is accumulated in the solver's precision (double) even in a float build:
+// J^T J formed in float is indefinite at the 1e-7 level, far above the 1e-12 regulariser
+// of S3's first level, and the QP would (rightly) reject H as not positive definite.
+using HessQ = Eigen::Matrix<qp::Real, kNv, kNv>;
+using GradQ = Eigen::Matrix<qp::Real, kNv, 1>;
 
 /// Common constraint block of every level: eq. 4 (first rows), eq. 10, eq. 11-12.
 template <class Problem>
@@ -23,32 +27,34 @@ void setConstraints(const WbcTasks& t, Problem& qp) {
 }
 
 /// Accumulates w * ||A qdd - b||^2 of the contact rows into (Hqq, fq) (halved form).
-void addContact(const WbcTasks& t, Scalar w, HessQ& Hqq, VecV& fq) {
+void addContact(const WbcTasks& t, qp::Real w, HessQ& Hqq, GradQ& fq) {
   for (int r = 0; r < t.n_contact_rows; r += 3) {
-    const Mat3V J = t.A_contact.template block<3, kNv>(r, 0);
+    const Eigen::Matrix<qp::Real, 3, kNv> J =
+        t.A_contact.template block<3, kNv>(r, 0).template cast<qp::Real>();
     Hqq.noalias() += w * J.transpose() * J;
-    fq.noalias() -= w * J.transpose() * t.b_contact.template segment<3>(r);
+    fq.noalias() -=
+        w * J.transpose() * t.b_contact.template segment<3>(r).template cast<qp::Real>();
   }
 }
 
-void addOrientation(const WbcTasks& t, Scalar w, HessQ& Hqq, VecV& fq) {
+void addOrientation(const WbcTasks& t, qp::Real w, HessQ& Hqq, GradQ& fq) {
   for (int k = 0; k < 3; ++k) Hqq(3 + k, 3 + k) += w;
-  fq.template segment<3>(3) -= w * t.b_orientation;
+  fq.template segment<3>(3) -= w * t.b_orientation.template cast<qp::Real>();
 }
 
-void addPosture(const WbcTasks& t, Scalar w, HessQ& Hqq, VecV& fq) {
+void addPosture(const WbcTasks& t, qp::Real w, HessQ& Hqq, GradQ& fq) {
   for (int k = 0; k < kNj; ++k) Hqq(6 + k, 6 + k) += w;
-  fq.template segment<kNj>(6) -= w * t.b_posture;
+  fq.template segment<kNj>(6) -= w * t.b_posture.template cast<qp::Real>();
 }
 
 /// H = blkdiag(Hqq + lambda I, lambda I) (forces carry only the regulariser), f = [fq; 0].
 template <class Problem>
-void setCost(const HessQ& Hqq, const VecV& fq, Scalar lambda, Problem& qp) {
+void setCost(const HessQ& Hqq, const GradQ& fq, qp::Real lambda, Problem& qp) {
   qp.H.setZero();
-  qp.H.template topLeftCorner<kNv, kNv>() = Hqq.template cast<qp::Real>();
+  qp.H.template topLeftCorner<kNv, kNv>() = Hqq;
   for (int k = 0; k < kNx; ++k) qp.H(k, k) += lambda;
   qp.f.setZero();
-  qp.f.template head<kNv>() = fq.template cast<qp::Real>();
+  qp.f.template head<kNv>() = fq;
 }
 
 }  // namespace
@@ -60,11 +66,11 @@ void WbcStack::reset() {
 
 void WbcStack::solveS1(const WbcTasks& t, const ControllerParams& p, VecX& x, WbcSolveInfo& info) {
   HessQ Hqq = HessQ::Zero();
-  VecV fq = VecV::Zero();
-  addContact(t, p.w_contact, Hqq, fq);          // eq. 7, weight w_c
-  addOrientation(t, p.w_orientation, Hqq, fq);  // eq. 8, weight w_bl
-  addPosture(t, p.w_posture, Hqq, fq);          // eq. 9
-  setCost(Hqq, fq, p.regularization, s1_);      // + lambda ||x||^2 (eq. 13)
+  GradQ fq = GradQ::Zero();
+  addContact(t, p.w_contact, Hqq, fq);                // eq. 7, weight w_c
+  addOrientation(t, p.w_orientation, Hqq, fq);        // eq. 8, weight w_bl
+  addPosture(t, p.w_posture, Hqq, fq);                // eq. 9
+  setCost(Hqq, fq, qp::Real(p.regularization), s1_);  // + lambda ||x||^2 (eq. 13)
   setConstraints(t, s1_);
   const auto t0 = std::chrono::steady_clock::now();
   const qp::Status st = qp::solve(s1_, settings_, s1_ws_, s1_res_);
@@ -97,15 +103,15 @@ void WbcStack::solveS3(const WbcTasks& t, const ControllerParams& p, VecX& x, Wb
 
   for (int level = 0; level < 3; ++level) {
     HessQ Hqq = HessQ::Zero();
-    VecV fq = VecV::Zero();
-    if (level == 0) addContact(t, Scalar(1), Hqq, fq);
-    if (level == 1) addOrientation(t, Scalar(1), Hqq, fq);
-    if (level == 2) addPosture(t, Scalar(1), Hqq, fq);
+    GradQ fq = GradQ::Zero();
+    if (level == 0) addContact(t, 1.0, Hqq, fq);
+    if (level == 1) addOrientation(t, 1.0, Hqq, fq);
+    if (level == 2) addPosture(t, 1.0, Hqq, fq);
     // eq. 13's lambda, divided by the level's S1 weight: each task is then regularised
     // exactly as much, relative to itself, as in S1, so S1 and S3 are comparable and the
     // upper levels are not traded against a regulariser 1e6 times stronger than in S1.
-    const Scalar w = level == 0 ? p.w_contact : (level == 1 ? p.w_orientation : p.w_posture);
-    setCost(Hqq, fq, p.regularization / w, qp);
+    const qp::Real w = level == 0 ? p.w_contact : (level == 1 ? p.w_orientation : p.w_posture);
+    setCost(Hqq, fq, qp::Real(p.regularization) / w, qp);
     qp.n_eq = n_eq;
     const auto t0 = std::chrono::steady_clock::now();
     const qp::Status st = qp::solve(qp, settings_, s3_ws_[level], s3_res_[level]);
