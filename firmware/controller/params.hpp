@@ -43,6 +43,9 @@ struct ControllerParams {
   bool posture_inertia_scaling =
       false;            ///< swing legs: gains pre-multiplied by M_leg^-1 (App. A, §4.1)
   bool use_s3 = false;  ///< hard priorities (S3 cascade) instead of S1
+  /// S3: try the contact rows as exact equalities first (skips the level-1 QP when the
+  /// contacts are exactly achievable, which they normally are) [-].
+  bool s3_exact_contact = true;
 
   Scalar friction_mu = 0.8;   ///< mu of eq. 10 (paper §5: 0.8) [-]
   Scalar f_max_xy = 1000;     ///< |F_x|, |F_y| bound of eq. 11 (Table 2) [N]

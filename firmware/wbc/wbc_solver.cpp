@@ -95,13 +95,19 @@ void WbcStack::solveS3(const WbcTasks& t, const ControllerParams& p, VecX& x, Wb
   info.levels = 0;
   info.primal_residual = 0;
   info.status = WbcStatus::kFailed;
+  info.contact_exact = false;
+  for (int k = 0; k < 3; ++k) {
+    info.iterations[k] = 0;
+    info.solve_ns[k] = 0;
+    info.eq_dropped[k] = 0;
+  }
   qp::S3Problem& qp = s3_;
   setConstraints(t, qp);
-  int n_eq = kNeqDyn;
-  bool have = false;
   Eigen::Matrix<qp::Real, kNx, 1> x_prev = Eigen::Matrix<qp::Real, kNx, 1>::Zero();
+  bool have = false;
 
-  for (int level = 0; level < 3; ++level) {
+  // Solves level `level` with the first `n_eq` equality rows; false if not optimal.
+  const auto solveLevel = [&](int level, int n_eq) {
     HessQ Hqq = HessQ::Zero();
     GradQ fq = GradQ::Zero();
     if (level == 0) addContact(t, 1.0, Hqq, fq);
@@ -115,42 +121,70 @@ void WbcStack::solveS3(const WbcTasks& t, const ControllerParams& p, VecX& x, Wb
     qp.n_eq = n_eq;
     const auto t0 = std::chrono::steady_clock::now();
     const qp::Status st = qp::solve(qp, settings_, s3_ws_[level], s3_res_[level]);
-    info.solve_ns[level] =
+    info.solve_ns[level] +=
         std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0)
             .count();
     const auto& res = s3_res_[level];
-    info.levels = level + 1;
+    ++info.levels;
     info.qp_status[level] = st;
-    info.iterations[level] = res.iterations;
+    info.iterations[level] += res.iterations;
     info.eq_dropped[level] = res.n_eq_dropped;
-    if (st != qp::Status::kOptimal) {
-      // A failed lower level falls back to the solution of the level above (flagged).
-      if (have) {
-        x = x_prev.template cast<Scalar>();
-        info.status = WbcStatus::kFallback;
-      }
-      return;
-    }
+    if (st != qp::Status::kOptimal) return false;
     x_prev = res.x;
     have = true;
     info.primal_residual = std::fmax(info.primal_residual, Scalar(res.primal_residual));
     info.objective = Scalar(res.objective);
-    // eq. 13: the next levels keep this level's optimum, A_k x = A_k x_k*.
-    if (level == 0) {
-      for (int r = 0; r < t.n_contact_rows; ++r) {
-        qp.A_eq.row(n_eq).setZero();
-        qp.A_eq.row(n_eq).template head<kNv>() = t.A_contact.row(r).template cast<qp::Real>();
-        qp.b_eq[n_eq] = qp.A_eq.row(n_eq).dot(res.x);
-        ++n_eq;
-      }
-    } else if (level == 1) {
-      for (int k = 0; k < 3; ++k) {
-        qp.A_eq.row(n_eq).setZero();
-        qp.A_eq(n_eq, 3 + k) = 1;
-        qp.b_eq[n_eq] = res.x[3 + k];
-        ++n_eq;
-      }
+    return true;
+  };
+  // eq. 13: the contact rows as equalities A_c x = b (b = A_c x_1* after level 1).
+  const auto addContactRows = [&](int n_eq, const qp::Real* x1) {
+    for (int r = 0; r < t.n_contact_rows; ++r) {
+      qp.A_eq.row(n_eq).setZero();
+      qp.A_eq.row(n_eq).template head<kNv>() = t.A_contact.row(r).template cast<qp::Real>();
+      qp.b_eq[n_eq] = x1 != nullptr ? qp::Real(qp.A_eq.row(n_eq).head<kNv>().dot(
+                                          Eigen::Map<const Eigen::Matrix<qp::Real, kNv, 1>>(x1)))
+                                    : qp::Real(t.b_contact[r]);
+      ++n_eq;
     }
+    return n_eq;
+  };
+
+  int n_eq = kNeqDyn;
+  // Level 1 (contacts). The contact task is normally achievable exactly (zero foot
+  // acceleration within the friction cones), and then its optimal set is exactly
+  // {A_c x = b_c}: try level 2 with those equalities first and skip the level-1 QP. Only
+  // if that is infeasible is level 1 solved as the least-squares QP of eq. 13.
+  bool level2_done = false;
+  if (p.s3_exact_contact && t.n_contact_rows > 0) {
+    const int n = addContactRows(n_eq, nullptr);
+    if (solveLevel(1, n)) {
+      n_eq = n;
+      level2_done = true;
+      info.contact_exact = true;
+    } else if (info.qp_status[1] != qp::Status::kInfeasible) {
+      return;  // a genuine failure (not "contacts not exactly achievable"): no solution
+    }
+  }
+  if (!level2_done) {
+    if (!solveLevel(0, n_eq)) return;  // the first level failed: no usable solution
+    n_eq = addContactRows(n_eq, s3_res_[0].x.data());
+    if (!solveLevel(1, n_eq)) {
+      x = x_prev.template cast<Scalar>();  // fall back to the level above, flagged
+      info.status = WbcStatus::kFallback;
+      return;
+    }
+  }
+  // eq. 13: level 3 keeps level 2's optimum of the orientation rows.
+  for (int k = 0; k < 3; ++k) {
+    qp.A_eq.row(n_eq).setZero();
+    qp.A_eq(n_eq, 3 + k) = 1;
+    qp.b_eq[n_eq] = x_prev[3 + k];
+    ++n_eq;
+  }
+  if (!solveLevel(2, n_eq)) {
+    x = x_prev.template cast<Scalar>();
+    info.status = have ? WbcStatus::kFallback : WbcStatus::kFailed;
+    return;
   }
   x = x_prev.template cast<Scalar>();
   info.status = WbcStatus::kOk;

@@ -29,6 +29,7 @@ struct WbcSolveInfo {
   int iterations[3] = {0, 0, 0};                          ///< per level
   int levels = 0;                                         ///< QPs solved this tick
   std::int64_t solve_ns[3] = {0, 0, 0};                   ///< wall time of each level's solve [ns]
+  bool contact_exact = false;     ///< S3: contacts met exactly, the level-1 QP was not needed
   int eq_dropped[3] = {0, 0, 0};  ///< dependent priority rows removed per level (S3)
   Scalar primal_residual = 0;     ///< worst relative constraint violation over levels
   Scalar objective = 0;           ///< of the last level solved

@@ -23,7 +23,7 @@ TEST(S3, OrientationLevelIsOptimalGivenTheContactLevel) {
   std::uniform_real_distribution<double> u(-1, 1);
   const std::array<std::array<bool, 4>, 2> stances = {
       {{true, true, true, true}, {true, false, false, true}}};
-  int checked = 0;
+  int checked = 0, exact = 0;
   for (int k = 0; k < 20; ++k) {
     ModelInput in;
     in.q = p.q_nominal;
@@ -69,13 +69,15 @@ TEST(S3, OrientationLevelIsOptimalGivenTheContactLevel) {
       for (int c = 0; c < n; ++c) q.A_eq[r * n + c] = t.A_dyn(r, c);
       q.b_eq[r] = t.b_dyn[r];
     }
+    // Level 1's optimal set: A_c x = b_c when the contacts are met exactly (the cascade
+    // then skips the level-1 QP), else A_c x = A_c x1*.
     for (int r = 0; r < t.n_contact_rows; ++r) {
       double b = 0;
       for (int c = 0; c < kNv; ++c) {
         q.A_eq[(kNeqDyn + r) * n + c] = t.A_contact(r, c);
         b += t.A_contact(r, c) * x1[c];
       }
-      q.b_eq[kNeqDyn + r] = b;
+      q.b_eq[kNeqDyn + r] = info.contact_exact ? double(t.b_contact[r]) : b;
     }
     for (int r = 0; r < kNfric; ++r) {
       for (int c = 0; c < n; ++c) q.C[r * n + c] = t.C_fric(r, c);
@@ -100,8 +102,62 @@ TEST(S3, OrientationLevelIsOptimalGivenTheContactLevel) {
     const double r_ref = (ref.x.segment<3>(3) - t.b_orientation.cast<double>()).norm();
     EXPECT_NEAR(r_s3, r_ref, 1e-5 * (1 + r_ref)) << "state " << k;
     ++checked;
+    exact += info.contact_exact ? 1 : 0;
   }
   EXPECT_EQ(checked, 20);
+  std::printf("contacts met exactly (level-1 QP skipped) in %d of %d states\n", exact, checked);
+}
+
+/// Skipping the level-1 QP when the contacts are met exactly changes nothing but the
+/// cost: the three-QP cascade (s3_exact_contact off) reaches the same contact residual
+/// (zero up to its regulariser) and the same orientation residual.
+TEST(S3, ExactContactShortcutMatchesTheFullCascade) {
+  const RobotModel* model = findRobotModel("anymal");
+  ASSERT_NE(model, nullptr);
+  ControllerParams p;
+  ASSERT_TRUE(app::loadParams(std::string(WBC_SOURCE_DIR) + "/robots/anymal/params.yaml", p).ok);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int k = 0; k < 20; ++k) {
+    ModelInput in;
+    in.q = p.q_nominal;
+    for (int j = 0; j < kNj; ++j) in.q[j] += 0.1 * u(rng);
+    for (int j = 0; j < kNj; ++j) in.qd[j] = u(rng);
+    ModelKinematics kin;
+    ModelDynamics dyn;
+    model->dynamics(in, kin, dyn);
+    BaseState base;
+    const std::array<bool, 4> stance = {true, k % 2 == 0, k % 2 == 0, true};
+    updateBaseState(in.W_q_B, Vec3::Zero(), kin, stance, base);
+    WbcInput wi;
+    wi.dyn = &dyn;
+    wi.base = &base;
+    wi.q = in.q;
+    wi.qd = in.qd;
+    wi.q_des = p.q_nominal;
+    wi.W_q_B_des = Quat(Eigen::AngleAxis<Scalar>(0.1, Vec3::UnitX()));
+    wi.stance = stance;
+    wi.load_scale = {1, 1, 1, 1};
+    WbcTasks t;
+    buildTasks(wi, p, t);
+    WbcStack fast, full;
+    ControllerParams pf = p;
+    pf.s3_exact_contact = false;
+    VecX xa = VecX::Zero(), xb = VecX::Zero();
+    WbcSolveInfo ia, ib;
+    fast.solveS3(t, p, xa, ia);
+    full.solveS3(t, pf, xb, ib);
+    ASSERT_EQ(ia.status, WbcStatus::kOk);
+    ASSERT_EQ(ib.status, WbcStatus::kOk);
+    EXPECT_TRUE(ia.contact_exact);
+    EXPECT_FALSE(ib.contact_exact);
+    EXPECT_EQ(ib.levels, 3);
+    EXPECT_EQ(ia.levels, 2);
+    const TaskResiduals ra = taskResiduals(t, xa), rb = taskResiduals(t, xb);
+    EXPECT_LE(ra.contact, 1e-6);
+    EXPECT_NEAR(ra.contact, rb.contact, 1e-4);
+    EXPECT_NEAR(ra.orientation, rb.orientation, 1e-3 * (1 + rb.orientation));
+  }
 }
 
 }  // namespace
