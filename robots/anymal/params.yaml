@@ -13,6 +13,7 @@ posture:
   nominal_height: 0.48      # ANYmal: base above the foot centres at q_nominal [m]
 wbc:
   stack: S1                 # S1 (eq. 15) or S3 (eq. 14)
+  s3_exact_contact: true    # S3: contact rows as exact equalities first, level-1 QP only if infeasible
   w_contact: 1.0e6          # eq. 7 weight; levels differ by >= 1e3 (§2.3)
   w_orientation: 1.0e3      # eq. 8 weight
   w_posture: 1.0            # eq. 9 weight
