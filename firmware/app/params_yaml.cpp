@@ -124,7 +124,7 @@ ControllerParams read(const Reader& r) {
   const std::string stack = r.text("wbc.stack");
   if (stack != "S1" && stack != "S3")
     throw ParamError{"wbc.stack", "expected S1 or S3, got '" + stack + "'"};
-    p.use_s3 = stack == "S3";
+  p.use_s3 = stack == "S3";
   p.s3_exact_contact = r.boolean("wbc.s3_exact_contact");
   p.w_contact = r.number("wbc.w_contact", 0, kBig);
   p.w_orientation = r.number("wbc.w_orientation", 0, kBig);
