@@ -155,20 +155,21 @@ void WbcStack::solveS3(const WbcTasks& t, const ControllerParams& p, VecX& x, Wb
   // {A_c x = b_c}: try level 2 with those equalities first and skip the level-1 QP. Only
   // if that is infeasible is level 1 solved as the least-squares QP of eq. 13.
   bool level2_done = false;
+  bool level2_broken = false;  // failed for a reason other than inexact contacts
   if (p.s3_exact_contact && t.n_contact_rows > 0) {
     const int n = addContactRows(n_eq, nullptr);
     if (solveLevel(1, n)) {
       n_eq = n;
       level2_done = true;
       info.contact_exact = true;
-    } else if (info.qp_status[1] != qp::Status::kInfeasible) {
-      return;  // a genuine failure (not "contacts not exactly achievable"): no solution
+    } else {
+      level2_broken = info.qp_status[1] != qp::Status::kInfeasible;
     }
   }
   if (!level2_done) {
     if (!solveLevel(0, n_eq)) return;  // the first level failed: no usable solution
     n_eq = addContactRows(n_eq, s3_res_[0].x.data());
-    if (!solveLevel(1, n_eq)) {
+    if (level2_broken || !solveLevel(1, n_eq)) {
       x = x_prev.template cast<Scalar>();  // fall back to the level above, flagged
       info.status = WbcStatus::kFallback;
       return;

@@ -3,6 +3,7 @@
 // (level 2 with level 1's optimum as equalities) with ALGLIB's dense QP.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "app/params_yaml.hpp"
@@ -157,6 +158,57 @@ TEST(S3, ExactContactShortcutMatchesTheFullCascade) {
     EXPECT_LE(ra.contact, 1e-6);
     EXPECT_NEAR(ra.contact, rb.contact, 1e-4);
     EXPECT_NEAR(ra.orientation, rb.orientation, 1e-3 * (1 + rb.orientation));
+  }
+}
+
+/// A level that fails falls back to the solution of the level above, flagged: NaN in the
+/// posture reference (level 3) -> the orientation level's solution; NaN in the
+/// orientation reference (level 2) -> the contact level's solution. Never garbage.
+TEST(S3, FailedLevelFallsBackToTheLevelAbove) {
+  const RobotModel* model = findRobotModel("hyq");
+  ASSERT_NE(model, nullptr);
+  ControllerParams p;
+  ASSERT_TRUE(app::loadParams(std::string(WBC_SOURCE_DIR) + "/robots/hyq/params.yaml", p).ok);
+  ModelInput in;
+  in.q = p.q_nominal;
+  ModelKinematics kin;
+  ModelDynamics dyn;
+  model->dynamics(in, kin, dyn);
+  BaseState base;
+  updateBaseState(in.W_q_B, Vec3::Zero(), kin, {true, true, true, true}, base);
+  WbcInput wi;
+  wi.dyn = &dyn;
+  wi.base = &base;
+  wi.q = in.q;
+  wi.q_des = p.q_nominal;
+  wi.stance = {true, true, true, true};
+  wi.load_scale = {1, 1, 1, 1};
+  WbcTasks t;
+  buildTasks(wi, p, t);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  {
+    WbcTasks bad = t;
+    bad.b_posture[4] = Scalar(nan);
+    WbcStack stack;
+    VecX x = VecX::Zero();
+    WbcSolveInfo info;
+    stack.solveS3(bad, p, x, info);
+    EXPECT_EQ(info.status, WbcStatus::kFallback);
+    EXPECT_EQ(info.qp_status[2], qp::Status::kInvalidInput);
+    EXPECT_TRUE(x.allFinite());
+    for (int i = 0; i < kNx; ++i) EXPECT_EQ(x[i], Scalar(stack.s3LevelSolution(1)[i]));
+  }
+  {
+    WbcTasks bad = t;
+    bad.b_orientation[1] = Scalar(nan);
+    WbcStack stack;
+    VecX x = VecX::Zero();
+    WbcSolveInfo info;
+    stack.solveS3(bad, p, x, info);
+    EXPECT_EQ(info.status, WbcStatus::kFallback);
+    EXPECT_EQ(info.qp_status[0], qp::Status::kOptimal);
+    EXPECT_TRUE(x.allFinite());
+    for (int i = 0; i < kNx; ++i) EXPECT_EQ(x[i], Scalar(stack.s3LevelSolution(0)[i]));
   }
 }
 
