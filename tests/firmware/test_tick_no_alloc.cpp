@@ -392,7 +392,7 @@ TEST(TickNoAlloc, HyqEightThousandTicksWithAbortingAllocator) {
       if (tel.mode == Mode::kActive) {
         if (tel.qp.status == WbcStatus::kOk) ++active_qp_ok;
         if (tel.gait == Gait::kTrot) ++active_trot;
-        if (tel.qp.levels == 3) ++active_s3;
+        if (tel.qp.levels >= 2) ++active_s3;  // S1 solves one QP; S3 two or three
         if (tel.tau.norm() > 1) ++active_nonzero_tau;
       }
       final_mode = tel.mode;
