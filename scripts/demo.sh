@@ -11,7 +11,7 @@ scripts/deps.sh main
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DWBC_BUILD_TESTS=OFF
 cmake --build build -j "$(nproc)"
 for robot in hyq anymal; do
-  build/codegen/wbc-codegen --urdf robots/$robot/$robot.urdf --name $robot --summary | head -3
+  build/codegen/wbc-codegen --urdf robots/$robot/$robot.urdf --name $robot --summary
 done
 mkdir -p out/fig9
 build/sim_host/wbc-sim --robot hyq --controller wbc --stack S1 \
