@@ -155,7 +155,9 @@ TEST(S3, ExactContactShortcutMatchesTheFullCascade) {
     EXPECT_EQ(ib.levels, 3);
     EXPECT_EQ(ia.levels, 2);
     const TaskResiduals ra = taskResiduals(t, xa), rb = taskResiduals(t, xb);
-    EXPECT_LE(ra.contact, 1e-6);
+    // Exact up to the arithmetic of the residual itself (float builds: ~1e-6).
+    const double tol = sizeof(Scalar) == 4 ? 1e-4 : 1e-6;
+    EXPECT_LE(ra.contact, tol);
     EXPECT_NEAR(ra.contact, rb.contact, 1e-4);
     EXPECT_NEAR(ra.orientation, rb.orientation, 1e-3 * (1 + rb.orientation));
   }
