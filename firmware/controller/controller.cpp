@@ -76,8 +76,6 @@ void Controller::reset() {
   qp_failures_ = 0;
   ramp_t_ = 0;
   x_.setZero();
-  last_command_stamp_ = -1;
-  silent_since_ = -1;
 }
 
 void Controller::setStack(bool use_s3) {
@@ -182,9 +180,6 @@ void Controller::tick(const hal::SensorData& s, const OperatorCommand& cmd,
   tel_.times.estimation = nsSince(t0) - tel_.times.model;
 
   // ---- operator mode requests and the command watchdog ----
-  if (cmd.stamp != last_command_stamp_) {
-    last_command_stamp_ = cmd.stamp;
-  }
   const double age = s.stamp - cmd.stamp;
   const bool cmd_timeout = age > params_.command_timeout;
   if (cmd.mode == ModeRequest::kDamp) tel_.mode = Mode::kDamping;

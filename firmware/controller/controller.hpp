@@ -129,8 +129,6 @@ class Controller {
   Scalar ramp_t_ = 0;
   int qp_failures_ = 0;
   int saturated_ticks_ = 0;
-  double last_command_stamp_ = -1;
-  double silent_since_ = -1;
   bool configured_ = false;
 };
 
