@@ -1,0 +1,21 @@
+# tests/hal/can: MIT codec, joint map / bus load, CAN Hal (label `can`).
+add_executable(test_mit_codec test_mit_codec.cpp)
+target_link_libraries(test_mit_codec PRIVATE wbc_hal_can_fw GTest::gtest_main)
+wbc_warnings(test_mit_codec)
+gtest_discover_tests(test_mit_codec DISCOVERY_TIMEOUT 30 PROPERTIES LABELS "can;hal")
+
+# The same tests with the codec compiled under ASan + UBSan (abort on the first report).
+add_executable(test_mit_codec_ubsan test_mit_codec.cpp ${PROJECT_SOURCE_DIR}/hal/can/mit_codec.cpp)
+target_include_directories(test_mit_codec_ubsan PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(test_mit_codec_ubsan PRIVATE wbc_model_api GTest::gtest_main)
+target_compile_options(test_mit_codec_ubsan PRIVATE -fsanitize=address,undefined
+                       -fno-sanitize-recover=all -fno-omit-frame-pointer)
+target_link_options(test_mit_codec_ubsan PRIVATE -fsanitize=address,undefined)
+wbc_warnings(test_mit_codec_ubsan)
+add_test(NAME can.mit_codec_ubsan COMMAND test_mit_codec_ubsan)
+set_tests_properties(can.mit_codec_ubsan PROPERTIES LABELS "can;hal")
+
+add_executable(test_can_hal test_can_hal.cpp test_joint_map.cpp)
+target_link_libraries(test_can_hal PRIVATE wbc_hal_can_fw GTest::gtest_main)
+wbc_warnings(test_can_hal)
+gtest_discover_tests(test_can_hal DISCOVERY_TIMEOUT 30 PROPERTIES LABELS "can;hal")
