@@ -5,3 +5,12 @@ add_library(wbc_app_params STATIC params_yaml.cpp)
 target_include_directories(wbc_app_params PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(wbc_app_params PUBLIC wbc_model_api PRIVATE yaml-cpp)
 wbc_warnings(wbc_app_params)
+
+# firmware/app/rt: real-time set-up (mlockall, SCHED_FIFO, affinity, absolute-deadline
+# periodic sleep) shared by wbc-timing and the deployment binary. Built like the
+# firmware core (the periodic wait is on the loop path).
+find_package(Threads REQUIRED)
+add_library(wbc_rt STATIC rt/rt.cpp)
+target_include_directories(wbc_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(wbc_rt PUBLIC Threads::Threads)
+wbc_embedded(wbc_rt)
