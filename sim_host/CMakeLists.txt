@@ -27,3 +27,8 @@ configure_file(wbc-plot.in ${CMAKE_BINARY_DIR}/wbc-plot @ONLY
 # wbc-table3 LOG.csv: the paper's Table 3 (tracking errors of the Figure 9 experiment).
 add_executable(wbc-table3 tools/wbc_table3.cpp)
 wbc_warnings(wbc-table3)
+
+# The joint-driver emulator (issue 9): MuJoCo robot behind MIT-mode CAN drivers.
+if(TARGET wbc_can AND TARGET wbc_app_hardware)
+  add_subdirectory(can_emulator)
+endif()

@@ -14,3 +14,18 @@ add_library(wbc_rt STATIC rt/rt.cpp)
 target_include_directories(wbc_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(wbc_rt PUBLIC Threads::Threads)
 wbc_embedded(wbc_rt)
+
+# firmware/app/hardware_yaml: robots/<name>/hardware.yaml -> CanHalConfig (start-up only).
+add_library(wbc_app_hardware STATIC hardware_yaml.cpp)
+target_include_directories(wbc_app_hardware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(wbc_app_hardware PUBLIC wbc_hal_can_fw wbc_model_api PRIVATE yaml-cpp)
+wbc_warnings(wbc_app_hardware)
+
+# wbc-firmware: the deployment binary (controller on the CAN Hal at 1 kHz).
+if(TARGET wbc_can)
+  add_executable(wbc-firmware wbc_firmware.cpp)
+  target_link_libraries(wbc-firmware PRIVATE wbc_controller wbc_app_params wbc_app_hardware
+                        wbc_hal_can_fw wbc_can wbc_rt wbc_robots Threads::Threads)
+  target_compile_definitions(wbc-firmware PRIVATE WBC_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/robots")
+  wbc_warnings(wbc-firmware)
+endif()

@@ -206,6 +206,10 @@ void CanHal::drain(double now) {
         handleFrame(b, f, now);
         continue;
       }
+      if (r == CanResult::kInvalidFrame) {  // consumed and counted by the transport
+        ++stats_.bad_flags;
+        continue;
+      }
       if (r == CanResult::kBusOff) markBusOff(b);
       break;
     }
@@ -215,6 +219,10 @@ void CanHal::drain(double now) {
 
 HalResult CanHal::onActivate() {
   resetState();
+  // The explicit recovery path (deactivate, configure, activate) also clears a transport's
+  // latched bus-off; a bus still bus-off after that fails the start-up below.
+  for (int b = 0; b < cfg_.n_buses; ++b)
+    if (bus_[u(b)]->stats().bus_off) (void)bus_[u(b)]->recover();
   const double t0 = clock_();
   MotorCommand zero;  // kp = kd = t_ff = 0: no torque, whatever mode the driver is in
   // Start-up step 1: read every position with the drivers in their rest mode.
