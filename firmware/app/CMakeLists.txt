@@ -6,6 +6,10 @@ target_include_directories(wbc_app_params PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(wbc_app_params PUBLIC wbc_model_api PRIVATE yaml-cpp)
 wbc_warnings(wbc_app_params)
 
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/operator/CMakeLists.txt)
+  add_subdirectory(operator)
+endif()
+
 # firmware/app/rt: real-time set-up (mlockall, SCHED_FIFO, affinity, absolute-deadline
 # periodic sleep) shared by wbc-timing and the deployment binary. Built like the
 # firmware core (the periodic wait is on the loop path).
@@ -25,7 +29,7 @@ wbc_warnings(wbc_app_hardware)
 if(TARGET wbc_can)
   add_executable(wbc-firmware wbc_firmware.cpp)
   target_link_libraries(wbc-firmware PRIVATE wbc_controller wbc_app_params wbc_app_hardware
-                        wbc_hal_can_fw wbc_can wbc_rt wbc_robots Threads::Threads)
+                        wbc_hal_can_fw wbc_can wbc_rt wbc_operator wbc_robots Threads::Threads)
   target_compile_definitions(wbc-firmware PRIVATE WBC_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/robots")
   wbc_warnings(wbc-firmware)
 endif()

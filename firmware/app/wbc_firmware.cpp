@@ -9,7 +9,16 @@
 //
 //   wbc-firmware --robot hyq [--params FILE] [--hardware FILE]
 //                [--transport socketcan | unix:DIR]  [--duration S] [--log FILE]
+//                [--udp-address A] [--udp-port N] [--joystick /dev/input/jsN]
 //                [--script "T:ACTION;..."] [--no-rt] [--rt-priority N] [--cpu N]
+//
+// Operator (firmware/app/operator, wbc_operator): the UDP command socket (bound to
+// 127.0.0.1:9870 by default, every packet validated; `wbc-command` sends them) and, with
+// --joystick, a Linux joystick. Each tick both are polled; the command of the source
+// that was heard from last is used, and a mode request from either is honoured (the
+// safest of the two). No valid packet/joystick event for command_timeout stops the
+// robot walking (the controller's watchdog on the command's stamp). --script replaces
+// both by a timed list of commands (bench use without an operator).
 //
 // Transport: socketcan opens each bus's `device` of the hardware file; unix:DIR connects
 // bus b to DIR/<bus name>.sock (the joint-driver emulator, sim_host/can_emulator).
@@ -45,6 +54,8 @@
 #include "hal/can/can_hal.hpp"
 #include "hal/can/socketcan.hpp"
 #include "hal/can/userspace_can.hpp"
+#include "operator/joystick.hpp"
+#include "operator/udp_command.hpp"
 #include "registry.hpp"
 
 namespace {
@@ -176,7 +187,8 @@ int usage(const char* msg) {
   std::fprintf(stderr,
                "wbc-firmware: %s\nusage: wbc-firmware --robot NAME [--params FILE] "
                "[--hardware FILE] [--transport socketcan|unix:DIR] [--duration S] [--log FILE] "
-               "[--script \"T:ACTION;...\"] [--no-rt] [--rt-priority N] [--cpu N]\n"
+               "[--udp-address A] [--udp-port N] [--joystick DEV] [--script \"T:ACTION;...\"] "
+               "[--no-rt] [--rt-priority N] [--cpu N]\n"
                "  ACTION: standup | standdown | damp | stand | trot,VX,VY,WZ | crawl,VX,VY,WZ\n",
                msg);
   return 2;
@@ -185,8 +197,9 @@ int usage(const char* msg) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string robot = "hyq", params_path, hw_path, transport = "socketcan", log_path,
-              script = "0:standup";
+  std::string robot = "hyq", params_path, hw_path, transport = "socketcan", log_path, script,
+              udp_address = "127.0.0.1", joystick_path;
+  int udp_port = 9870;
   double duration = 0;
   bool use_rt = true;
   int rt_priority = 80, cpu = -1;
@@ -206,7 +219,14 @@ int main(int argc, char** argv) {
       log_path = v;
     else if (a == "--script" && (v = val()))
       script = v;
-    else if (a == "--duration" && (v = val())) {
+    else if (a == "--udp-address" && (v = val()))
+      udp_address = v;
+    else if (a == "--joystick" && (v = val()))
+      joystick_path = v;
+    else if (a == "--udp-port" && (v = val())) {
+      udp_port = std::atoi(v);
+      if (udp_port < 1 || udp_port > 65535) return usage("--udp-port wants 1..65535");
+    } else if (a == "--duration" && (v = val())) {
       char* end = nullptr;
       duration = std::strtod(v, &end);
       if (*end != '\0' || !(duration >= 0)) return usage("--duration wants seconds >= 0");
@@ -228,7 +248,7 @@ int main(int argc, char** argv) {
   if (hw_path.empty()) hw_path = robot_dir + "/hardware.yaml";
   std::vector<ScriptEvent> events;
   std::string err;
-  if (!parseScript(script, events, err)) return usage(err.c_str());
+  if (!script.empty() && !parseScript(script, events, err)) return usage(err.c_str());
 
   // ---- configuration ----
   ControllerParams params;
@@ -251,6 +271,38 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "wbc-firmware: the controller rejected %s for %s\n", params_path.c_str(),
                  robot.c_str());
     return 2;
+  }
+
+  // ---- operator ----
+  op::UdpCommandSource udp;
+  op::JoystickReader joystick;
+  const bool scripted = !script.empty();
+  if (!scripted) {
+    op::UdpCommandConfig uc;
+    uc.address = udp_address.c_str();
+    uc.port = static_cast<std::uint16_t>(udp_port);
+    uc.timeout_s = params.command_timeout;
+    uc.limits.vx_max = static_cast<float>(params.vx_max);
+    uc.limits.vy_max = static_cast<float>(params.vy_max);
+    uc.limits.wz_max = static_cast<float>(params.wz_max);
+    int e = 0;
+    const char* why = "";
+    if (!udp.open(uc, e, why)) {
+      std::fprintf(stderr, "wbc-firmware: UDP command socket %s:%d: %s (errno %d: %s)\n",
+                   udp_address.c_str(), udp_port, why, e, std::strerror(e));
+      return 3;
+    }
+    std::fprintf(stderr, "wbc-firmware: operator: UDP commands on %s:%u\n", udp_address.c_str(),
+                 udp.port());
+    if (!joystick_path.empty()) {
+      op::JoystickMapping jm;
+      jm.limits = uc.limits;
+      if (!joystick.open(joystick_path.c_str(), jm, e))
+        std::fprintf(stderr, "wbc-firmware: warning: joystick %s: %s; retrying while running\n",
+                     joystick_path.c_str(), std::strerror(e));
+      else
+        std::fprintf(stderr, "wbc-firmware: operator: joystick %s\n", joystick_path.c_str());
+    }
   }
 
   // ---- buses ----
@@ -374,7 +426,7 @@ int main(int argc, char** argv) {
   hal::SensorData s;
   hal::ActuatorCommand act;
   act.setAll(hal::JointMode::kDamping);
-  OperatorCommand cmd;
+  OperatorCommand cmd, udp_cmd, js_cmd;
   rt::PeriodicClock clk;
   clk.start(static_cast<std::int64_t>(std::llround(dt * 1e9)));
   const double t0 = hal.now();
@@ -390,10 +442,25 @@ int main(int argc, char** argv) {
     const auto tick_start = std::chrono::steady_clock::now();
     const hal::HalResult rr = hal.read(s);
     const double t = s.stamp - t0;
-    // operator: the scripted events (stamped now: a live operator)
-    while (next_event < events.size() && events[next_event].t <= t) cmd = events[next_event++].cmd;
-    OperatorCommand c = cmd;
-    c.stamp = s.stamp;
+    OperatorCommand c;
+    if (scripted) {
+      // the scripted events (stamped now: a live operator)
+      while (next_event < events.size() && events[next_event].t <= t)
+        cmd = events[next_event++].cmd;
+      c = cmd;
+      c.stamp = s.stamp;
+    } else {
+      (void)udp.poll(s.stamp, udp_cmd);
+      const ModeRequest udp_mode = udp_cmd.mode;
+      ModeRequest js_mode = ModeRequest::kNone;
+      if (!joystick_path.empty()) {
+        joystick.poll(s.stamp, js_cmd);
+        js_mode = js_cmd.mode;
+        js_cmd.mode = ModeRequest::kNone;  // an edge: handed out once
+      }
+      c = (!joystick_path.empty() && js_cmd.stamp > udp_cmd.stamp) ? js_cmd : udp_cmd;
+      c.mode = op::modePriority(js_mode) > op::modePriority(udp_mode) ? js_mode : udp_mode;
+    }
     if (!stopping && (g_stop != 0 || (duration > 0 && t >= duration))) {
       stopping = true;
       stop_t = t;
@@ -404,7 +471,7 @@ int main(int argc, char** argv) {
       c.vx = c.vy = c.wz = 0;
       c.mode = ModeRequest::kStandDown;
       if (t - stop_t > params.stand_down_time + 1.0) c.mode = ModeRequest::kDamp;
-    } else if (c.mode != ModeRequest::kNone) {
+    } else if (scripted && c.mode != ModeRequest::kNone) {
       cmd.mode = ModeRequest::kNone;  // a mode request is an edge, not a level
     }
     ctrl.tick(s, c, act);
@@ -475,7 +542,7 @@ int main(int argc, char** argv) {
                "%.3f ms; CAN: %llu replies, %llu missing, %llu stale flags, %llu stale replies, "
                "%llu out of range, %llu wrong id, %llu wrong length, %llu bad flags, %llu "
                "unexpected, %llu error frames, %llu bus-off, %llu tx failures, %llu IMU missing; "
-               "log records dropped %llu; faults 0x%x\n",
+               "log records dropped %llu; faults 0x%x; UDP packets %llu valid, %llu invalid\n",
                stop_reason, seq, static_cast<unsigned long long>(clk.missedTotal()),
                1e-6 * static_cast<double>(max_latency), static_cast<unsigned long long>(hs.replies),
                static_cast<unsigned long long>(hs.missing_replies),
@@ -490,6 +557,8 @@ int main(int argc, char** argv) {
                static_cast<unsigned long long>(hs.bus_off_events),
                static_cast<unsigned long long>(hs.tx_failures),
                static_cast<unsigned long long>(hs.imu_missing),
-               static_cast<unsigned long long>(ring->dropped()), ctrl.faults());
+               static_cast<unsigned long long>(ring->dropped()), ctrl.faults(),
+               static_cast<unsigned long long>(udp.stats().valid),
+               static_cast<unsigned long long>(udp.stats().invalid));
   return 0;
 }

@@ -43,7 +43,7 @@ void CanHal::resetState() {
   tau_.fill(0);
   stamp_.fill(0);
   fresh_.fill(false);
-  awaiting_.fill(false);
+  outstanding_.fill(0);
   out_of_range_.fill(false);
   ever_.fill(false);
   bus_off_.fill(false);
@@ -83,7 +83,10 @@ bool CanHal::sendTo(int joint, const CanFrame& f) {
   const int b = cfg_.joints[u(joint)].bus;
   if (bus_off_[u(b)] && !deactivating_) return false;  // deactivate(): best effort on every bus
   const CanResult r = bus_[u(b)]->send(f);
-  if (r == CanResult::kOk) return true;
+  if (r == CanResult::kOk) {
+    ++outstanding_[u(joint)];  // every frame to an MIT driver is answered once
+    return true;
+  }
   ++stats_.tx_failures;
   if (r == CanResult::kBusOff) markBusOff(b);
   return false;
@@ -92,7 +95,7 @@ bool CanHal::sendTo(int joint, const CanFrame& f) {
 void CanHal::sendMotor(int joint, const MotorCommand& c) {
   CanFrame f;
   (void)codec_[u(joint)].encodeCommand(cfg_.joints[u(joint)].motor_id, c, f);
-  if (sendTo(joint, f)) awaiting_[u(joint)] = true;
+  (void)sendTo(joint, f);
 }
 
 void CanHal::sendControl(int joint, ControlFrame c) {
@@ -172,13 +175,13 @@ void CanHal::handleFrame(int bus, const CanFrame& f, double now) {
     ++stats_.wrong_id;
     return;
   }
-  if (now - t > cfg_.max_reply_age) {
+  if (now - t > cfg_.max_reply_age || outstanding_[u(joint)] <= 0) {
     ++stats_.stale_replies;
     return;
   }
+  --outstanding_[u(joint)];
   const JointMapEntry& m = cfg_.joints[u(joint)];
   const double q = jointFromMotorPos(m, rep.p);
-  awaiting_[u(joint)] = false;
   if (d == DecodeResult::kOutOfRange || !(q >= m.q_min && q <= m.q_max)) {
     out_of_range_[u(joint)] = true;
     ++stats_.out_of_range;
@@ -272,14 +275,14 @@ HalResult CanHal::onRead(SensorData& out) {
     std::uint16_t st = status::kOk;
     if (!fresh_[u(j)]) {
       st |= status::kStale;
-      if (awaiting_[u(j)]) {
+      if (outstanding_[u(j)] > 0) {
         ++stats_.missing_replies;
         ++stats_.joint_missing[u(j)];
         bus_[u(cfg_.joints[u(j)].bus)]->countTimeout();
-        awaiting_[u(j)] = false;
         missing = true;
       }
     }
+    outstanding_[u(j)] = 0;  // this read closes the tick: later replies are late
     if (now - stamp_[u(j)] > cfg_.reply_deadline) {
       st |= status::kCommError;
       ++stats_.stale_flags;

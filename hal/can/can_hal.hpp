@@ -11,6 +11,9 @@
 //              - a fresh reply since the last read(): q, qd, tau, joint_stamp updated;
 //              - no reply to the last command: counted (missing reply, CanIface::
 //                countTimeout), kStale; older than reply_deadline also kCommError;
+//              - a reply when none is outstanding (an MIT driver answers every frame
+//                exactly once, so it belongs to an earlier tick) or one that sat in the
+//                queue longer than max_reply_age: stale, counted, not used;
 //              - a position/velocity code at the end of its range, or a position outside
 //                the joint's plausible range: kOutOfRange (value not used);
 //              - its bus bus-off: kDriverFault | kCommError (latched until deactivate(),
@@ -47,7 +50,8 @@ struct CanHalStats {
   std::uint64_t replies = 0;            ///< replies decoded and used
   std::uint64_t missing_replies = 0;    ///< commands without a reply by the next read()
   std::uint64_t stale_flags = 0;        ///< joint-ticks flagged kCommError (older than deadline)
-  std::uint64_t stale_replies = 0;      ///< replies older than max_reply_age when read (dropped)
+  std::uint64_t stale_replies = 0;      ///< late replies (none outstanding, or older than
+                                        ///< max_reply_age when read): counted, dropped
   std::uint64_t out_of_range = 0;       ///< replies with a value out of range
   std::uint64_t wrong_id = 0;           ///< replies from a driver id not configured on the bus
   std::uint64_t wrong_length = 0;       ///< reply-id frames with the wrong length
@@ -109,7 +113,7 @@ class CanHal final : public Hal {
   // per joint
   std::array<double, kNj> q_{}, qd_{}, tau_{}, stamp_{};
   std::array<bool, kNj> fresh_{};         ///< reply since the last read()
-  std::array<bool, kNj> awaiting_{};      ///< command sent, reply not yet seen
+  std::array<int, kNj> outstanding_{};    ///< frames sent since the last read() without a reply
   std::array<bool, kNj> out_of_range_{};  ///< last reply out of range
   std::array<bool, kNj> ever_{};          ///< any reply since activate()
   bool enabled_ = false;                  ///< drivers in motor mode

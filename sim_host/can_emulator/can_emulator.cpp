@@ -1,8 +1,11 @@
 // sim_host/can_emulator — the joint-driver emulator (see can_emulator.hpp).
 #include "can_emulator.hpp"
 
+#include <linux/can.h>
 #include <linux/can/error.h>
+#include <sys/socket.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -42,6 +45,19 @@ struct Pending {
   CanFrame frame;
 };
 
+/// Error frames are made by a CAN controller, never sent by a node (the transport's send()
+/// refuses them), so the emulator, standing in for the firmware's controller, writes the
+/// kernel's struct can_frame bytes of one (CAN_ERR_FLAG | class bits) straight to the
+/// userspace socket, as a SocketCAN controller would deliver it.
+bool sendErrorFrame(hal::can::UserspaceCan& bus, std::uint32_t err_class, int data3) {
+  can_frame cf{};
+  cf.can_id = CAN_ERR_FLAG | (err_class & CAN_ERR_MASK);
+  cf.len = CAN_ERR_DLC;
+  cf.data[3] = static_cast<std::uint8_t>(data3);
+  return ::send(bus.pollFd(), &cf, sizeof cf, MSG_DONTWAIT | MSG_NOSIGNAL) ==
+         static_cast<ssize_t>(sizeof cf);
+}
+
 double wallSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -64,7 +80,16 @@ int runEmulator(const EmulatorConfig& cfg, EmulatorSummary& sum) {
     std::cerr << "wbc-can-emulator: no stand posture for " << cfg.robot << "\n";
     return 2;
   }
-  for (int i = 0; i < kSimJoints; ++i) wc.q_init[u(i)] = sp.q_nominal[i];
+  // Spawn in the nominal posture (as wbc-sim), or crouched (HFE, KFE 1.5x nominal, inside
+  // the limits; wbc-sim's spawn_crouch). The World has no joint stops, so a robot left in
+  // damping folds past its limits within ~0.3 s: the operator must ask for StandUp soon.
+  for (int i = 0; i < kSimJoints; ++i) {
+    double q = sp.q_nominal[i];
+    if (cfg.spawn_crouch && i % 3 != 0)
+      q = std::clamp(1.5 * q, static_cast<double>(model->constants->q_min[u(i)]) + 0.05,
+                     static_cast<double>(model->constants->q_max[u(i)]) - 0.05);
+    wc.q_init[u(i)] = q;
+  }
   wc.has_q_init = true;
   std::string err;
   std::unique_ptr<World> world = World::create(wc, err);
@@ -252,11 +277,8 @@ int runEmulator(const EmulatorConfig& cfg, EmulatorSummary& sum) {
     const bool faults_on = world->time() >= cfg.faults.start;
     if (faults_on && cfg.faults.bus_off >= 0 && cfg.faults.bus_off < hc.n_buses &&
         !bus_dead[u(cfg.faults.bus_off)]) {
-      CanFrame e;
-      e.error = true;
-      e.id = CAN_ERR_BUSOFF;
-      e.len = 8;
-      (void)bus[u(cfg.faults.bus_off)]->send(e);
+      if (!sendErrorFrame(*bus[u(cfg.faults.bus_off)], CAN_ERR_BUSOFF, 0))
+        std::cerr << "wbc-can-emulator: could not deliver the bus-off error frame\n";
       bus_dead[u(cfg.faults.bus_off)] = true;
       ++sum.bus_off_injected;
     }
@@ -292,13 +314,10 @@ int runEmulator(const EmulatorConfig& cfg, EmulatorSummary& sum) {
           case 2:
             f.id = 0x321;
             break;
-          default:
-            f = CanFrame{};
-            f.error = true;
-            f.id = CAN_ERR_PROT;
-            f.len = 8;
-            f.data[3] = CAN_ERR_PROT_LOC_CRC_SEQ;
-            break;
+          default:  // the reply was destroyed on the wire: the controller reports a CRC error
+            if (!bus_dead[u(b)])
+              (void)sendErrorFrame(*bus[u(b)], CAN_ERR_PROT, CAN_ERR_PROT_LOC_CRC_SEQ);
+            continue;
         }
         sendTo(b, f);
         continue;

@@ -58,8 +58,9 @@ struct EmulatorConfig {
   double stats_end = 1e9;    ///< [s]
   double idle_exit = 3.0;    ///< wall time without frames (after the first) that ends the run [s]
   double partial_timeout =
-      0.004;               ///< wall time after a tick's first frame that forces the step [s]
-  double fall_tilt = 0.8;  ///< [rad]
+      0.004;                  ///< wall time after a tick's first frame that forces the step [s]
+  double fall_tilt = 0.8;     ///< [rad]
+  bool spawn_crouch = false;  ///< spawn crouched (--spawn crouch) instead of nominal
   FaultConfig faults{};
   std::string json_path;  ///< summary ("" = none)
   std::string log_path;   ///< ground-truth CSV every 10 ticks ("" = none)

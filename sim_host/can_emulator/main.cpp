@@ -27,7 +27,7 @@ int usage(const char* msg) {
             << "\nusage: wbc-can-emulator --robot NAME --hardware FILE --socket-dir DIR "
                "[--duration S] [--stats START:END] [--json FILE] [--log FILE] [--fault-start S] "
                "[--drop P] [--delay P:TICKS] [--silent JOINT] [--busoff BUS] [--corrupt P] "
-               "[--seed N] [--rt-priority N] [--cpu N]\n";
+               "[--seed N] [--rt-priority N] [--cpu N] [--spawn nominal|crouch]\n";
   return 2;
 }
 

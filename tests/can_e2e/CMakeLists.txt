@@ -1,0 +1,16 @@
+# tests/can_e2e: wbc-firmware + wbc-can-emulator over the userspace CAN transport (label
+# can_e2e): the trot acceptance and fault injection. Real time (1 kHz): 9-15 s each.
+if(NOT TARGET wbc-firmware OR NOT TARGET wbc-can-emulator OR NOT TARGET wbc-command)
+  return()
+endif()
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+foreach(s trot drop1 drop10 delay silent busoff corrupt)
+  add_test(NAME can_e2e.${s}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/can_e2e.py ${s}
+                   $<TARGET_FILE:wbc-firmware> $<TARGET_FILE:wbc-can-emulator>
+                   $<TARGET_FILE:wbc-command>
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # one at a time: each runs two real-time processes (and binds its own UDP port)
+  set_tests_properties(can_e2e.${s} PROPERTIES LABELS "can;can_e2e" TIMEOUT 90
+                       RESOURCE_LOCK can_e2e)
+endforeach()

@@ -1,0 +1,241 @@
+#!/usr/bin/env python3
+"""tests/can_e2e — wbc-firmware + wbc-can-emulator over the userspace CAN transport.
+
+Runs the UNCHANGED deployment binary against the joint-driver emulator (MuJoCo HyQ behind
+MIT-mode drivers and a CAN IMU, one unix SOCK_SEQPACKET socket per bus), drives it through
+the UDP operator socket with wbc-command, and checks the result from the emulator's
+ground truth (JSON summary) and the firmware's own log (CSV):
+
+  trot       10 s of trot at 0.3 m/s: mean forward velocity over [6, 12] s within 15% of
+             0.3 m/s, no fall, the controller active and fault-free from the end of the
+             stand-up to the stand-down (the controller issue's trot acceptance).
+  drop1, drop10, delay, silent, busoff, corrupt
+             faults from t = 4 s (emulator knobs): either the robot keeps walking (no
+             fall, no fault, velocity within 15%) or the controller reaches damping within
+             3 ticks of the rule firing (firmware/controller checkSensors: a joint/IMU
+             sample older than sensor_timeout, kDriverFault, kOutOfRange); both processes
+             exit 0; every injected fault is found in the firmware's log counters.
+
+Timing note: this shared 2-core VM wakes even a SCHED_FIFO thread up to ~5 ms late
+(measured), so the firmware runs with a copy of robots/hyq/params.yaml whose
+sensor_timeout is 25 ms instead of 5 ms (everything else unchanged). Exit 0 pass, 1 fail.
+"""
+import csv
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+TROT_VX = 0.3
+TOL = 0.15
+FAULT_T = 4.0
+SENSOR_TIMEOUT = 0.025
+DRIVER_FAULT, OUT_OF_RANGE = 1 << 3, 1 << 2
+STALE, COMM = 1 << 0, 1 << 1
+MODE_ACTIVE, MODE_DAMPING = 2, 4
+
+SCENARIOS = {
+    # name: (emulator fault args, firmware duration [s], stats window [s])
+    "trot": ([], 13.0, (6.0, 12.0)),
+    "drop1": (["--drop", "0.01"], 9.0, (5.0, 8.0)),
+    "drop10": (["--drop", "0.10"], 9.0, (5.0, 8.0)),
+    "delay": (["--delay", "0.05:3"], 9.0, (5.0, 8.0)),
+    "silent": (["--silent", "LF_KFE"], 7.0, (5.0, 6.5)),
+    "busoff": (["--busoff", "leg_RH"], 7.0, (5.0, 6.5)),
+    "corrupt": (["--corrupt", "0.02"], 9.0, (5.0, 8.0)),
+}
+
+
+def fail(msgs, m):
+    msgs.append(m)
+    print("FAIL: " + m)
+
+
+def main():
+    if len(sys.argv) != 5:
+        print("usage: can_e2e.py SCENARIO FIRMWARE EMULATOR COMMAND_TOOL  (run from the source root)")
+        return 2
+    # A run in which the machine stalled the firmware's real-time loop thread for longer
+    # than the sensor timeout (its own log: wake-up latency) and that then failed is
+    # inconclusive: repeated, at most 3 attempts. Every other failure fails at once.
+    for attempt in range(1, 4):
+        rc, stalled = run(*sys.argv[1:])
+        if rc == 0 or not stalled:
+            return rc
+        print("attempt %d inconclusive: the firmware thread was stalled %.1f ms (> sensor timeout); again" %
+              (attempt, stalled * 1e3))
+    return 1
+
+
+def run(name, fw, emu, cmd_tool):
+    emu_args, duration, (s0, s1) = SCENARIOS[name]
+    src = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    work = tempfile.mkdtemp(prefix="wbc_can_e2e_%s_" % name)
+    params = os.path.join(work, "params.yaml")
+    with open(os.path.join(src, "robots/hyq/params.yaml")) as f:
+        text = f.read()
+    assert "sensor_timeout: 0.005" in text
+    with open(params, "w") as f:
+        f.write(text.replace("sensor_timeout: 0.005", "sensor_timeout: %g" % SENSOR_TIMEOUT))
+    port = 20000 + (os.getpid() % 20000)
+    hw = os.path.join(src, "robots/hyq/hardware.yaml")
+    emu_json, fw_log = os.path.join(work, "emu.json"), os.path.join(work, "fw.csv")
+    faults = ["--fault-start", str(FAULT_T)] + emu_args if emu_args else []
+    emu_cmd = [emu, "--robot", "hyq", "--hardware", hw, "--socket-dir", work, "--json", emu_json,
+               "--stats", "%g:%g" % (s0, s1), "--rt-priority", "70", "--seed", "3"] + faults
+    fw_cmd = [fw, "--robot", "hyq", "--params", params, "--hardware", hw, "--transport",
+              "unix:" + work, "--duration", str(duration), "--log", fw_log, "--udp-port", str(port)]
+    print("emulator:", " ".join(emu_cmd))
+    print("firmware:", " ".join(fw_cmd))
+    t_wall = time.time()
+    e = subprocess.Popen(emu_cmd, stderr=subprocess.PIPE, text=True)
+    for _ in range(100):  # wait for the listening sockets
+        if os.path.exists(os.path.join(work, "imu.sock")):
+            break
+        time.sleep(0.05)
+    f = subprocess.Popen(fw_cmd, stderr=subprocess.PIPE, text=True)
+    fw_lines = []
+    ready = threading.Event()
+
+    def reader():
+        for line in f.stderr:
+            fw_lines.append(line)
+            if "start-up read done" in line:
+                ready.set()
+    th = threading.Thread(target=reader, daemon=True)
+    th.start()
+    # The robot is in damping from the end of the start-up read; the operator asks for
+    # StandUp right away (the simulated robot has no joint stops to rest on).
+    if not ready.wait(10) or f.poll() is not None:
+        e.terminate()
+        f.wait()
+        th.join(2)
+        print("".join(fw_lines))
+        print("FAIL: wbc-firmware did not start (exit %s)" % f.returncode)
+        return 1, 0
+    # operator: stand up, then trot (a 50 Hz stream, as a joypad bridge would send)
+    subprocess.run([cmd_tool, "--port", str(port), "--mode", "stand-up", "--gait", "stand",
+                    "--duration", "2.2", "--session", "1"], check=True, stdout=subprocess.DEVNULL)
+    subprocess.run([cmd_tool, "--port", str(port), "--gait", "trot", "--vx", str(TROT_VX),
+                    "--duration", str(duration + 1), "--session", "2"], check=False,
+                   stdout=subprocess.DEVNULL)
+    try:
+        f.wait(timeout=30)
+    except subprocess.TimeoutExpired:
+        f.send_signal(signal.SIGTERM)
+        f.wait()
+    th.join(5)
+    fw_err = "".join(fw_lines)
+    try:
+        _, emu_err = e.communicate(timeout=15)
+    except subprocess.TimeoutExpired:
+        e.kill()
+        _, emu_err = e.communicate()
+    print(fw_err.strip())
+    print(emu_err.strip())
+    msgs = []
+    if f.returncode != 0:
+        fail(msgs, "wbc-firmware exited %d" % f.returncode)
+    if e.returncode != 0:
+        fail(msgs, "wbc-can-emulator exited %d" % e.returncode)
+    if msgs:
+        return 1, 0
+    with open(emu_json) as jf:
+        gt = json.load(jf)
+    rows = list(csv.DictReader(open(fw_log)))
+    last = rows[-1]
+    n = lambda r, k: float(r[k])
+    lat = [int(r["latency_ns"]) * 1e-9 for r in rows]
+    worst = max(lat)
+    print("run: %.1f s wall, %d firmware ticks, %d emulator ticks (%d partial); firmware wake-up latency "
+          "median %.3f ms, max %.3f ms, deadlines missed %d" %
+          (time.time() - t_wall, len(rows), gt["ticks"], gt["partial_ticks"], 1e3 * sorted(lat)[len(lat) // 2],
+           1e3 * worst, sum(int(r["missed"]) for r in rows)))
+    stalled = worst if worst > SENSOR_TIMEOUT - 0.002 else 0
+
+    # ---- the rule and the 3-tick reaction ----
+    fired = None
+    for i, r in enumerate(rows):
+        st = int(r["status_or"])
+        imu_bad = (int(r["imu_status"]) & (STALE | COMM | DRIVER_FAULT)) and n(r, "imu_age") > SENSOR_TIMEOUT
+        if n(r, "max_age") > SENSOR_TIMEOUT or (st & (DRIVER_FAULT | OUT_OF_RANGE)) or imu_bad:
+            # only a live mode (stand-up, active, stand-down before this tick) has anything
+            # to escalate
+            if i > 0 and int(rows[i - 1]["mode"]) in (1, 2, 3):
+                fired = i
+                break
+    damped_at = None
+    if fired is not None:
+        for j in range(fired, min(fired + 4, len(rows))):
+            if int(rows[j]["mode"]) == MODE_DAMPING and int(rows[j]["act_damping"]) == 12:
+                damped_at = j
+                break
+        print("rule fired at tick %d (t = %.3f s), damping at tick %s" %
+              (fired, n(rows[fired], "t"), damped_at))
+        if damped_at is None:
+            fail(msgs, "no damping within 3 ticks of the rule firing at t = %.3f s" % n(rows[fired], "t"))
+        # and it stays there (latched)
+        for r in rows[fired + 4:]:
+            if int(r["act_torque"]) != 0:
+                fail(msgs, "torque commanded after the fault at t = %s" % r["t"])
+                break
+    else:
+        # kept walking: the trot acceptance
+        act = [r for r in rows if 2.6 <= n(r, "t") <= s1]
+        bad = [r for r in act if int(r["mode"]) != MODE_ACTIVE or int(r["faults"]) != 0]
+        if not act or bad:
+            fail(msgs, "controller not active/fault-free while walking (%d bad ticks, first t = %s)" %
+                 (len(bad), bad[0]["t"] if bad else "-"))
+        if gt["fell"]:
+            fail(msgs, "fell at t = %.3f s" % gt["fall_time_s"])
+        vx = gt["mean_vx"]
+        print("mean vx %.4f m/s over [%g, %g] s (ground truth), tilt max %.4f rad" % (vx, s0, s1, gt["tilt_max"]))
+        if abs(vx - TROT_VX) > TOL * TROT_VX:
+            fail(msgs, "mean vx %.4f m/s not within 15%% of %.2f" % (vx, TROT_VX))
+        if name in ("silent", "busoff"):
+            fail(msgs, "the fault did not reach the controller")
+
+    # ---- every injected fault is counted in the firmware's log ----
+    miss, stale = int(last["can_missing"]), int(last["can_stale_replies"])
+    print("firmware counters: missing %d, stale replies %d, wrong len %s, wrong id %s, unexpected %s, "
+          "error frames %s, bus-off %s; emulator: dropped %d, delayed %d, corrupted %d, silent %d, bus-off %d" %
+          (miss, stale, last["can_wrong_length"], last["can_wrong_id"], last["can_unexpected"],
+           last["can_error_frames"], last["can_bus_off"], gt["dropped"], gt["delayed"], gt["corrupted"],
+           gt["silent_skipped"], gt["bus_off_injected"]))
+    if name.startswith("drop"):
+        if gt["dropped"] < 10:
+            fail(msgs, "too few drops injected (%d)" % gt["dropped"])
+        if miss < gt["dropped"] - 12:
+            fail(msgs, "%d replies dropped but only %d counted missing" % (gt["dropped"], miss))
+    if name == "delay":
+        if gt["delayed"] < 10:
+            fail(msgs, "too few delays injected (%d)" % gt["delayed"])
+        # A delayed reply that arrives while a reply is outstanding (the joint's next reply
+        # was delayed too, 5% of the time) passes as that reply: >= 90% are counted late.
+        if miss < gt["delayed"] - 12 or stale < 0.9 * gt["delayed"] - 12:
+            fail(msgs, "%d replies delayed: %d counted missing, %d counted late" % (gt["delayed"], miss, stale))
+    if name == "silent" and gt["silent_skipped"] > 0 and miss < gt["silent_skipped"] - 12:
+        fail(msgs, "silent driver: %d replies withheld, %d counted missing" % (gt["silent_skipped"], miss))
+    if name == "busoff" and int(last["can_bus_off"]) != 1:
+        fail(msgs, "bus-off not counted")
+    if name == "corrupt":
+        got = sum(int(last[k]) for k in ("can_wrong_length", "can_wrong_id", "can_unexpected", "can_error_frames"))
+        if gt["corrupted"] < 10 or abs(got - gt["corrupted"]) > 12:
+            fail(msgs, "%d frames corrupted, %d counted" % (gt["corrupted"], got))
+    if name == "trot" and miss > 0.01 * len(rows) * 12:
+        fail(msgs, "%d missing replies without any injected fault (> 1%%)" % miss)
+    if msgs:
+        print("kept in", work)
+        return 1, stalled
+    shutil.rmtree(work, ignore_errors=True)
+    print("PASS")
+    return 0, 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
