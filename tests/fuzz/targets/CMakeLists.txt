@@ -31,5 +31,9 @@ wbc_fuzz_target(fuzz_js_event fuzz_js_event.cpp
                 ${WBC_ROOT}/firmware/app/operator/joystick.cpp
                 ${WBC_ROOT}/firmware/app/operator/udp_command.cpp
                 ${WBC_ROOT}/firmware/app/operator/command_packet.cpp)
+# MIT-mode reply decoder + the CAN Hal's receive path (issue 9, can-fw)
+wbc_fuzz_target(fuzz_mit_reply fuzz_mit_reply.cpp ${WBC_ROOT}/hal/can/mit_codec.cpp
+                ${WBC_ROOT}/hal/can/joint_map.cpp ${WBC_ROOT}/hal/can/can_hal.cpp
+                ${WBC_ROOT}/hal/can/can_wire.cpp ${WBC_ROOT}/hal/hal.cpp)
 # the harness's self-check (must crash on its seed)
 wbc_fuzz_target(fuzz_selftest fuzz_selftest.cpp)
