@@ -25,11 +25,21 @@ target_include_directories(wbc_app_hardware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.
 target_link_libraries(wbc_app_hardware PUBLIC wbc_hal_can_fw wbc_model_api PRIVATE yaml-cpp)
 wbc_warnings(wbc_app_hardware)
 
-# wbc-firmware: the deployment binary (controller on the CAN Hal at 1 kHz).
+# wbc-firmware: the deployment binary (controller on the CAN Hal at 1 kHz), and
+# wbc-canlog: its candump -L CAN log decoded back to joint commands and replies.
 if(TARGET wbc_can)
+  add_library(wbc_app_canlog STATIC can_log.cpp)
+  target_include_directories(wbc_app_canlog PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+  target_link_libraries(wbc_app_canlog PUBLIC wbc_hal_can_fw)
+  wbc_embedded(wbc_app_canlog)
+  add_executable(wbc-canlog wbc_canlog.cpp)
+  target_link_libraries(wbc-canlog PRIVATE wbc_app_canlog wbc_app_hardware wbc_robots)
+  target_compile_definitions(wbc-canlog PRIVATE WBC_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/robots")
+  wbc_warnings(wbc-canlog)
   add_executable(wbc-firmware wbc_firmware.cpp)
   target_link_libraries(wbc-firmware PRIVATE wbc_controller wbc_app_params wbc_app_hardware
-                        wbc_hal_can_fw wbc_can wbc_rt wbc_operator wbc_robots Threads::Threads)
+                        wbc_hal_can_fw wbc_app_canlog wbc_can wbc_rt wbc_operator wbc_robots
+                        Threads::Threads)
   target_compile_definitions(wbc-firmware PRIVATE WBC_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/robots")
   wbc_warnings(wbc-firmware)
 endif()

@@ -9,7 +9,7 @@
 //
 //   wbc-firmware --robot hyq [--params FILE] [--hardware FILE]
 //                [--transport socketcan | unix:DIR]  [--duration S] [--log FILE]
-//                [--udp-address A] [--udp-port N] [--joystick /dev/input/jsN]
+//                [--can-log FILE] [--udp-address A] [--udp-port N] [--joystick /dev/input/jsN]
 //                [--script "T:ACTION;..."] [--no-rt] [--rt-priority N] [--cpu N]
 //
 // Operator (firmware/app/operator, wbc_operator): the UDP command socket (bound to
@@ -20,6 +20,8 @@
 // robot walking (the controller's watchdog on the command's stamp). --script replaces
 // both by a timed list of commands (bench use without an operator).
 //
+// --can-log: every frame sent and received, in candump -L format (can_log.hpp; decode
+// with wbc-canlog), written by the logger thread from a second lock-free ring.
 // Transport: socketcan opens each bus's `device` of the hardware file; unix:DIR connects
 // bus b to DIR/<bus name>.sock (the joint-driver emulator, sim_host/can_emulator).
 // Start-up: params + hardware files validated (the bus-load check prints each bus's
@@ -32,6 +34,7 @@
 // Exit status: 0 clean exit, 2 bad input (arguments, params, hardware), 3 start-up or
 // run-time failure (a bus cannot be opened, a driver does not answer).
 #include <signal.h>
+#include <time.h>
 
 #include <algorithm>
 #include <atomic>
@@ -46,6 +49,7 @@
 #include <thread>
 #include <vector>
 
+#include "app/can_log.hpp"
 #include "app/hardware_yaml.hpp"
 #include "app/params_yaml.hpp"
 #include "app/rt/rt.hpp"
@@ -187,7 +191,8 @@ int usage(const char* msg) {
   std::fprintf(stderr,
                "wbc-firmware: %s\nusage: wbc-firmware --robot NAME [--params FILE] "
                "[--hardware FILE] [--transport socketcan|unix:DIR] [--duration S] [--log FILE] "
-               "[--udp-address A] [--udp-port N] [--joystick DEV] [--script \"T:ACTION;...\"] "
+               "[--can-log FILE] [--udp-address A] [--udp-port N] [--joystick DEV] [--script "
+               "\"T:ACTION;...\"] "
                "[--no-rt] [--rt-priority N] [--cpu N]\n"
                "  ACTION: standup | standdown | damp | stand | trot,VX,VY,WZ | crawl,VX,VY,WZ\n",
                msg);
@@ -197,8 +202,8 @@ int usage(const char* msg) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string robot = "hyq", params_path, hw_path, transport = "socketcan", log_path, script,
-              udp_address = "127.0.0.1", joystick_path;
+  std::string robot = "hyq", params_path, hw_path, transport = "socketcan", log_path, can_log_path,
+              script, udp_address = "127.0.0.1", joystick_path;
   int udp_port = 9870;
   double duration = 0;
   bool use_rt = true;
@@ -219,6 +224,8 @@ int main(int argc, char** argv) {
       log_path = v;
     else if (a == "--script" && (v = val()))
       script = v;
+    else if (a == "--can-log" && (v = val()))
+      can_log_path = v;
     else if (a == "--udp-address" && (v = val()))
       udp_address = v;
     else if (a == "--joystick" && (v = val()))
@@ -342,6 +349,16 @@ int main(int argc, char** argv) {
     }
     ptrs[b] = buses.back().get();
   }
+  // CAN log: each bus behind a LoggingCanIface (push into a ring; the logger thread writes)
+  auto can_ring = std::make_unique<app::CanLogRing>();
+  std::vector<std::unique_ptr<app::LoggingCanIface>> logged;
+  if (!can_log_path.empty()) {
+    for (int b = 0; b < nb; ++b) {
+      logged.push_back(
+          std::make_unique<app::LoggingCanIface>(*ptrs[b], *can_ring, b, &can::monotonicNow));
+      ptrs[b] = logged.back().get();
+    }
+  }
   can::CanHal hal(hw.hal, ptrs, nb);
   if (hal.configure() != hal::HalResult::kOk) {
     std::fprintf(stderr, "wbc-firmware: CAN Hal configuration refused: %s\n",
@@ -363,18 +380,46 @@ int main(int argc, char** argv) {
     }
     writeHeader(logf, *model->constants);
   }
+  std::FILE* canf = nullptr;
+  const std::string can_part = can_log_path + ".part";
+  if (!can_log_path.empty()) {
+    canf = std::fopen(can_part.c_str(), "w");
+    if (canf == nullptr) {
+      std::fprintf(stderr, "wbc-firmware: cannot write %s: %s\n", can_part.c_str(),
+                   std::strerror(errno));
+      return 3;
+    }
+  }
+  // realtime - monotonic: candump -L prints wall-clock time
+  timespec rts{}, mts{};
+  clock_gettime(CLOCK_REALTIME, &rts);
+  clock_gettime(CLOCK_MONOTONIC, &mts);
+  const double rt_offset =
+      (static_cast<double>(rts.tv_sec) - static_cast<double>(mts.tv_sec)) +
+      1e-9 * (static_cast<double>(rts.tv_nsec) - static_cast<double>(mts.tv_nsec));
   std::thread logger([&] {
     LogRecord r;
-    for (;;) {
+    app::CanLogRecord cr;
+    char line[256];
+    auto drain = [&]() {
       bool any = false;
       while (ring->pop(r)) {
         any = true;
         if (logf != nullptr) writeRecord(logf, r);
       }
-      if (!any) {
+      while (can_ring->pop(cr)) {
+        any = true;
+        if (canf == nullptr) continue;
+        const int len = app::formatCandumpLine(cr, rt_offset, hw.device[cr.bus].c_str(), line,
+                                               static_cast<int>(sizeof line));
+        std::fwrite(line, 1, static_cast<std::size_t>(len), canf);
+      }
+      return any;
+    };
+    for (;;) {
+      if (!drain()) {
         if (log_done.load(std::memory_order_acquire)) {
-          while (ring->pop(r))
-            if (logf != nullptr) writeRecord(logf, r);
+          drain();
           return;
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(2));
@@ -536,13 +581,21 @@ int main(int argc, char** argv) {
       return 3;
     }
   }
+  if (canf != nullptr) {
+    const bool ok = std::fclose(canf) == 0;
+    if (!ok || std::rename(can_part.c_str(), can_log_path.c_str()) != 0) {
+      std::fprintf(stderr, "wbc-firmware: cannot finish the CAN log %s\n", can_log_path.c_str());
+      return 3;
+    }
+  }
   const can::CanHalStats& hs = hal.stats();
   std::fprintf(stderr,
                "wbc-firmware: stopped (%s) after %u ticks, %llu deadlines missed, max wake latency "
                "%.3f ms; CAN: %llu replies, %llu missing, %llu stale flags, %llu stale replies, "
                "%llu out of range, %llu wrong id, %llu wrong length, %llu bad flags, %llu "
                "unexpected, %llu error frames, %llu bus-off, %llu tx failures, %llu IMU missing; "
-               "log records dropped %llu; faults 0x%x; UDP packets %llu valid, %llu invalid\n",
+               "log records dropped %llu (CAN log %llu); faults 0x%x; UDP packets %llu valid, %llu "
+               "invalid\n",
                stop_reason, seq, static_cast<unsigned long long>(clk.missedTotal()),
                1e-6 * static_cast<double>(max_latency), static_cast<unsigned long long>(hs.replies),
                static_cast<unsigned long long>(hs.missing_replies),
@@ -557,7 +610,8 @@ int main(int argc, char** argv) {
                static_cast<unsigned long long>(hs.bus_off_events),
                static_cast<unsigned long long>(hs.tx_failures),
                static_cast<unsigned long long>(hs.imu_missing),
-               static_cast<unsigned long long>(ring->dropped()), ctrl.faults(),
+               static_cast<unsigned long long>(ring->dropped()),
+               static_cast<unsigned long long>(can_ring->dropped()), ctrl.faults(),
                static_cast<unsigned long long>(udp.stats().valid),
                static_cast<unsigned long long>(udp.stats().invalid));
   return 0;

@@ -1,6 +1,7 @@
 # tests/can_e2e: wbc-firmware + wbc-can-emulator over the userspace CAN transport (label
 # can_e2e): the trot acceptance and fault injection. Real time (1 kHz): 9-15 s each.
-if(NOT TARGET wbc-firmware OR NOT TARGET wbc-can-emulator OR NOT TARGET wbc-command)
+if(NOT TARGET wbc-firmware OR NOT TARGET wbc-can-emulator OR NOT TARGET wbc-command
+   OR NOT TARGET wbc-canlog)
   return()
 endif()
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
@@ -8,7 +9,7 @@ foreach(s trot drop1 drop10 delay silent busoff corrupt)
   add_test(NAME can_e2e.${s}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/can_e2e.py ${s}
                    $<TARGET_FILE:wbc-firmware> $<TARGET_FILE:wbc-can-emulator>
-                   $<TARGET_FILE:wbc-command>
+                   $<TARGET_FILE:wbc-command> $<TARGET_FILE:wbc-canlog>
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   # one at a time: each runs two real-time processes (and binds its own UDP port)
   set_tests_properties(can_e2e.${s} PROPERTIES LABELS "can;can_e2e" TIMEOUT 90

@@ -56,9 +56,44 @@ def fail(msgs, m):
     print("FAIL: " + m)
 
 
+def median(v):
+    v = sorted(v)
+    return v[len(v) // 2] if v else float("nan")
+
+
+def check_can_log(msgs, tool, log, csv_out, rows, last):
+    """The firmware's candump -L log decodes back (wbc-canlog, hardware.yaml) to the
+    commands the controller computed: one command per driver and tick, and per joint the
+    median feed-forward torque of the torque-mode ticks equal to the controller's."""
+    p = subprocess.run([tool, "--robot", "hyq", log, "--csv", csv_out], capture_output=True, text=True)
+    print(p.stderr.strip())
+    if p.returncode != 0:
+        fail(msgs, "wbc-canlog exited %d" % p.returncode)
+        return
+    dec = list(csv.DictReader(open(csv_out)))
+    cmds = [d for d in dec if d["kind"] == "command"]
+    replies = [d for d in dec if d["kind"] == "reply"]
+    if abs(len(cmds) - 12 * len(rows)) > 12 * 50:
+        fail(msgs, "CAN log: %d commands for %d ticks" % (len(cmds), len(rows)))
+    if len(replies) < int(last["can_replies"]):
+        fail(msgs, "CAN log: %d replies, the Hal used %s" % (len(replies), last["can_replies"]))
+    joints = [k[len("tau_cmd_"):] for k in rows[0] if k.startswith("tau_cmd_")]
+    worst = 0
+    for j in joints:
+        # torque mode with kp = 0 is the active whole-body controller (tau_ff only)
+        ff = [float(d["e"]) for d in cmds if d["joint"] == j and float(d["c"]) == 0 and float(d["d"]) == 0]
+        ctl = [float(r["tau_cmd_" + j]) for r in rows if int(r["mode"]) == MODE_ACTIVE]
+        err = abs(median(ff) - median(ctl))
+        worst = max(worst, err)
+        if not ff or err > 0.5:
+            fail(msgs, "CAN log: %s median tau_ff %.3f N m decoded vs %.3f N m commanded" % (j, median(ff), median(ctl)))
+    print("CAN log: %d lines decoded, %d commands, %d replies; per-joint median tau_ff decoded vs "
+          "commanded within %.3f N m" % (len(dec), len(cmds), len(replies), worst))
+
+
 def main():
-    if len(sys.argv) != 5:
-        print("usage: can_e2e.py SCENARIO FIRMWARE EMULATOR COMMAND_TOOL  (run from the source root)")
+    if len(sys.argv) != 6:
+        print("usage: can_e2e.py SCENARIO FIRMWARE EMULATOR COMMAND_TOOL CANLOG_TOOL")
         return 2
     # A run in which the machine stalled the firmware's real-time loop thread for longer
     # than the sensor timeout (its own log: wake-up latency) and that then failed is
@@ -72,7 +107,7 @@ def main():
     return 1
 
 
-def run(name, fw, emu, cmd_tool):
+def run(name, fw, emu, cmd_tool, canlog_tool):
     emu_args, duration, (s0, s1) = SCENARIOS[name]
     src = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     work = tempfile.mkdtemp(prefix="wbc_can_e2e_%s_" % name)
@@ -85,11 +120,14 @@ def run(name, fw, emu, cmd_tool):
     port = 20000 + (os.getpid() % 20000)
     hw = os.path.join(src, "robots/hyq/hardware.yaml")
     emu_json, fw_log = os.path.join(work, "emu.json"), os.path.join(work, "fw.csv")
+    can_log = os.path.join(work, "can.log")
     faults = ["--fault-start", str(FAULT_T)] + emu_args if emu_args else []
     emu_cmd = [emu, "--robot", "hyq", "--hardware", hw, "--socket-dir", work, "--json", emu_json,
                "--stats", "%g:%g" % (s0, s1), "--rt-priority", "70", "--seed", "3"] + faults
     fw_cmd = [fw, "--robot", "hyq", "--params", params, "--hardware", hw, "--transport",
               "unix:" + work, "--duration", str(duration), "--log", fw_log, "--udp-port", str(port)]
+    if name == "trot":
+        fw_cmd += ["--can-log", can_log]
     print("emulator:", " ".join(emu_cmd))
     print("firmware:", " ".join(fw_cmd))
     t_wall = time.time()
@@ -229,6 +267,8 @@ def run(name, fw, emu, cmd_tool):
             fail(msgs, "%d frames corrupted, %d counted" % (gt["corrupted"], got))
     if name == "trot" and miss > 0.01 * len(rows) * 12:
         fail(msgs, "%d missing replies without any injected fault (> 1%%)" % miss)
+    if name == "trot":
+        check_can_log(msgs, canlog_tool, can_log, os.path.join(work, "can.csv"), rows, last)
     if msgs:
         print("kept in", work)
         return 1, stalled
