@@ -333,5 +333,33 @@ TEST(CanHal, StaleRepliesDropped) {
   EXPECT_NE(s.q[0], 0.7);
 }
 
+TEST(CanHal, LateRepliesCountedNotUsed) {
+  Rig r;
+  r.start();
+  SensorData s;
+  ActuatorCommand cmd;
+  cmd.setAll(JointMode::kDamping);
+  (void)r.hal->read(s);
+  // A reply when none is outstanding (e.g. the answer to an earlier tick's command, or a
+  // duplicate): an MIT driver answers each frame once, so it is late. Not used.
+  CanFrame f;
+  const MitCodec codec(r.cfg.joints[0].ranges, 0);
+  codec.encodeReplyDriver(2, 0.9, 0, 0, f);
+  f.stamp = g_now;
+  r.bus[0]->push(f);
+  (void)r.hal->read(s);
+  EXPECT_EQ(r.hal->stats().stale_replies, 1u);
+  EXPECT_NE(s.q[1], 0.9);
+  // With a command outstanding, the first reply is used and a second one is late.
+  r.driver(1).p = 0.4;
+  ASSERT_EQ(r.hal->write(cmd), HalResult::kOk);  // the fake driver answers (0.4)
+  codec.encodeReplyDriver(2, 0.9, 0, 0, f);
+  f.stamp = g_now;
+  r.bus[0]->push(f);
+  (void)r.hal->read(s);
+  EXPECT_NEAR(s.q[1], 0.4, 1e-3);
+  EXPECT_EQ(r.hal->stats().stale_replies, 2u);
+}
+
 }  // namespace
 }  // namespace wbc::hal::can
