@@ -156,6 +156,7 @@ ControllerParams read(const Reader& r) {
   p.crawl_velocity_gain = r.number("gait.crawl_velocity_gain", 0, 2);
   p.crawl_neutral_fraction = r.number("gait.crawl_neutral_fraction", 0, 1);
   p.stance_centering_gain = r.number("gait.stance_centering_gain", 0, 100);
+  p.stance_tracking_gain = r.vec<3>("gait.stance_tracking_gain", 0, 100);
   p.min_opposite_load = r.number("gait.min_opposite_load", 0, 0.5);
   p.crawl_sway = r.number("gait.crawl_sway", 0, 1);
   p.sway_gain = r.number("gait.sway_gain", 0, 100);

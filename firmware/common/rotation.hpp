@@ -30,6 +30,17 @@ inline Mat3 rotRpy(Scalar roll, Scalar pitch, Scalar yaw) {
   return R;
 }
 
+/// Angular velocity in W [rad/s] of R = Rz(yaw) Ry(pitch) Rx(roll) (rotRpy) when the angles
+/// change at (roll_rate, pitch_rate, yaw_rate) [rad/s]:
+///   W_omega = yaw_rate z + Rz(yaw) (pitch_rate y + Ry(pitch) roll_rate x).
+inline Vec3 omegaFromRpyRates(Scalar pitch, Scalar yaw, Scalar roll_rate, Scalar pitch_rate,
+                              Scalar yaw_rate) {
+  const Scalar cp = std::cos(pitch), sp = std::sin(pitch);
+  const Scalar cy = std::cos(yaw), sy = std::sin(yaw);
+  return Vec3(cy * cp * roll_rate - sy * pitch_rate, sy * cp * roll_rate + cy * pitch_rate,
+              -sp * roll_rate + yaw_rate);
+}
+
 /// (roll, pitch, yaw) [rad] of R = Rz(yaw) Ry(pitch) Rx(roll); pitch in [-pi/2, pi/2].
 inline Vec3 rpyFromRotation(const Mat3& R) {
   const Scalar pitch = std::asin(std::fmax(Scalar(-1), std::fmin(Scalar(1), -R(2, 0))));

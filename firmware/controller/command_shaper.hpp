@@ -15,13 +15,16 @@
 namespace wbc {
 
 struct ShapedCommand {
-  Vec2 H_v = Vec2::Zero();    ///< base velocity in H [m/s]
-  Scalar wz = 0;              ///< yaw rate [rad/s]
-  Scalar roll = 0;            ///< [rad]
-  Scalar pitch = 0;           ///< [rad]
-  Scalar yaw_offset = 0;      ///< [rad]
-  Scalar yaw_integrated = 0;  ///< integral of wz since activation [rad]
-  Scalar height = 0;          ///< [m]
+  Vec2 H_v = Vec2::Zero();     ///< base velocity in H [m/s]
+  Scalar wz = 0;               ///< yaw rate [rad/s]
+  Scalar roll = 0;             ///< [rad]
+  Scalar pitch = 0;            ///< [rad]
+  Scalar yaw_offset = 0;       ///< [rad]
+  Scalar yaw_integrated = 0;   ///< integral of wz since activation [rad]
+  Scalar roll_rate = 0;        ///< d roll / dt of the shaped reference [rad/s]
+  Scalar pitch_rate = 0;       ///< d pitch / dt of the shaped reference [rad/s]
+  Scalar yaw_offset_rate = 0;  ///< d yaw_offset / dt of the shaped reference [rad/s]
+  Scalar height = 0;           ///< [m]
   Gait gait = Gait::kStand;
 };
 
@@ -48,10 +51,22 @@ class CommandShaper {
     s_.H_v.y() = rate(s_.H_v.y(), vy, p.lin_acc_max * dt);
     s_.wz = rate(s_.wz, wz, p.yaw_acc_max * dt);
     s_.yaw_integrated += s_.wz * dt;
+    s_.roll_rate = s_.pitch_rate = s_.yaw_offset_rate = 0;
     if (!finite) return;
-    s_.roll = rate(s_.roll, clamp(c.roll, p.roll_max), p.angle_rate_max * dt);
-    s_.pitch = rate(s_.pitch, clamp(c.pitch, p.pitch_max), p.angle_rate_max * dt);
-    s_.yaw_offset = rate(s_.yaw_offset, clamp(c.yaw, p.yaw_offset_max), p.angle_rate_max * dt);
+    // The rates of the orientation reference feed the orientation task forward (eq. 8,
+    // omega_d) and the stance references; without them the trunk lags a ramp by Kd/Kp.
+    const Scalar roll = rate(s_.roll, clamp(c.roll, p.roll_max), p.angle_rate_max * dt);
+    const Scalar pitch = rate(s_.pitch, clamp(c.pitch, p.pitch_max), p.angle_rate_max * dt);
+    const Scalar yaw_offset =
+        rate(s_.yaw_offset, clamp(c.yaw, p.yaw_offset_max), p.angle_rate_max * dt);
+    if (dt > 0) {
+      s_.roll_rate = (roll - s_.roll) / dt;
+      s_.pitch_rate = (pitch - s_.pitch) / dt;
+      s_.yaw_offset_rate = (yaw_offset - s_.yaw_offset) / dt;
+    }
+    s_.roll = roll;
+    s_.pitch = pitch;
+    s_.yaw_offset = yaw_offset;
     const Scalar h_target = c.height > 0
                                 ? std::fmin(p.height_max, std::fmax(p.height_min, c.height))
                                 : p.nominal_height;

@@ -268,6 +268,8 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
   wi.H_v_des = sc.H_v;
   wi.H_v_kin = base_.H_v_kin.head<2>();
   wi.yaw_rate_des = sc.wz;
+  wi.W_omega_offset_des = omegaFromRpyRates(sc.pitch, sc.yaw_integrated + sc.yaw_offset,
+                                            sc.roll_rate, sc.pitch_rate, sc.yaw_offset_rate);
   wi.height_des = sc.height;
   wi.gait = sc.gait;
   wi.contact = contacts_.contact;
@@ -285,7 +287,10 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
   wbc_in_.q_des = wpg_out_.q_des;
   wbc_in_.qd_des = wpg_out_.qd_des;
   wbc_in_.W_q_B_des = Quat(W_R_des);
-  wbc_in_.W_omega_des = Vec3(0, 0, sc.wz);
+  // omega_d of eq. 8: the rate of the shaped reference (commanded yaw rate plus the
+  // rates of the roll/pitch/yaw offsets), so a reference ramp is tracked without lag.
+  wbc_in_.W_omega_des =
+      omegaFromRpyRates(sc.pitch, yaw_des, sc.roll_rate, sc.pitch_rate, sc.wz + sc.yaw_offset_rate);
   wbc_in_.W_omegadot_des.setZero();
   wbc_in_.stance = wpg_out_.stance;
   wbc_in_.load_scale = wpg_out_.load_scale;

@@ -69,10 +69,13 @@ struct ControllerParams {
   /// The same gain in gaits with three feet down (crawl) [s].
   Scalar crawl_velocity_gain = 0.1;
   /// Crawl neutral point: touch-down v_d * crawl_neutral_fraction * T_st ahead of x_f^0 [-].
-  Scalar crawl_neutral_fraction = 0.4;
+  Scalar crawl_neutral_fraction = 0.5;
   /// Pull of the stance references towards the virtual footholds [1/s] (keeps the stance
   /// centred; the height part of eq. 31 uses clik_gain).
   Scalar stance_centering_gain = 2.0;
+  /// Pull of each stance reference towards the measured foot, per axis of H [1/s]
+  /// (0 = the reference integrates eq. 31 and the commanded twist open loop).
+  Vec3 stance_tracking_gain = Vec3::Zero();
   /// §6 margin: fraction of the robot's weight kept on the leg diagonally opposite a
   /// swinging leg in a three-legged gait (crawl) [-].
   Scalar min_opposite_load = 0.0;

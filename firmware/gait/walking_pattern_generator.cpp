@@ -161,11 +161,25 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       // rather than pulling it back to where the feet touched down; a weak pull towards the
       // virtual foothold keeps the stance centred over many steps (it averages to zero over
       // a stance that is symmetric about x_f^0).
+      //
+      // A foot on the ground stays put in W while the trunk turns at the reference rate
+      // omega_d (yaw rate and roll/pitch/yaw offsets, the same omega_d as eq. 8), so the
+      // reference, held in B by q_des, turns back by -omega_d x p: the postural task then
+      // agrees with the orientation task instead of resisting every orientation ramp.
       const Vec3 H_p_ref = base.W_R_H.transpose() * W_p_ref;
-      const Vec2 H_v_feet = -v_des - yaw_rate_des * Vec2(-H_p_ref.y(), H_p_ref.x());
+      const Vec3 H_omega =
+          base.W_R_H.transpose() * in.W_omega_offset_des + Vec3(0, 0, yaw_rate_des);
+      const Vec3 H_v_turn = -H_omega.cross(H_p_ref);
       const Vec2 centre = centre_gain * (H_p_vf_[i] - sway - H_p_ref.head<2>());
-      const Vec3 H_xd(H_v_feet.x() + centre.x(), H_v_feet.y() + centre.y(),
-                      -p.clik_gain * dH_z);  // eq. 31-32
+      //
+      // The reference is also pulled towards the measured foot (stance_tracking_gain): a
+      // stance lasts long in a crawl, and an open-loop reference would wander from the foot
+      // by the integral of (v_d - v) over it, leaving the posture task to push the legs
+      // against the ground instead of carrying the base.
+      const Vec3 H_track = p.stance_tracking_gain.cwiseProduct(base.H_p_foot[i] - H_p_ref);
+      const Vec3 H_xd(-v_des.x() + H_v_turn.x() + centre.x() + H_track.x(),
+                      -v_des.y() + H_v_turn.y() + centre.y() + H_track.y(),
+                      H_v_turn.z() + H_track.z() - p.clik_gain * dH_z);  // eq. 31-32
       W_xd = base.W_R_H * H_xd;
       W_pd = W_p_ref;  // the stance reference is the posture reference itself
     } else {
@@ -180,8 +194,8 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       //    its line and only foot placement can catch it.
       const Scalar T_st = gp.duty_factor / (f_sw * (1 - gp.duty_factor));
       // Three feet down (crawl): the support is a polygon, not a pendulum, and the stance
-      // symmetric about x_f^0 needs about the kinematic neutral point v_d T_st / 2 (0.4 T_st
-      // measured on HyQ: 0.5 overshoots the commanded speed by 18%).
+      // symmetric about x_f^0 needs the kinematic neutral point v_d T_st / 2
+      // (crawl_neutral_fraction 0.5 in both robots' params).
       const Scalar neutral = gp.duty_factor > Scalar(0.7)
                                  ? T_st * p.crawl_neutral_fraction
                                  : tau_lip_ * std::tanh(T_st / (2 * tau_lip_));

@@ -31,10 +31,13 @@ enum class LegState : std::uint8_t {
 
 /// What the WPG needs each tick (all measured or commanded; no base position/velocity).
 struct WpgInput {
-  Scalar dt = 0.001;                   ///< control period [s]
-  Vec2 H_v_des = Vec2::Zero();         ///< desired base velocity in H (shaped) [m/s]
-  Vec2 H_v_kin = Vec2::Zero();         ///< base velocity from stance-leg kinematics in H [m/s]
-  Scalar yaw_rate_des = 0;             ///< desired yaw rate (shaped) [rad/s]
+  Scalar dt = 0.001;            ///< control period [s]
+  Vec2 H_v_des = Vec2::Zero();  ///< desired base velocity in H (shaped) [m/s]
+  Vec2 H_v_kin = Vec2::Zero();  ///< base velocity from stance-leg kinematics in H [m/s]
+  Scalar yaw_rate_des = 0;      ///< desired yaw rate (shaped) [rad/s]
+  /// Angular velocity of the trunk orientation reference from the roll/pitch/yaw offsets
+  /// alone (the shaped offsets' rates, not the yaw rate above), in W [rad/s].
+  Vec3 W_omega_offset_des = Vec3::Zero();
   Scalar height_des = 0.5;             ///< desired base height [m]
   Gait gait = Gait::kStand;            ///< requested gait
   Scalar terrain_roll = 0;             ///< terrain inclination for the swing frame [rad]

@@ -41,8 +41,9 @@ gait:
   max_step_length: 0.3      # ANYmal: 0.3 m (was 0.22) so the crawl step v_d 0.9 T_st is not clipped [m]
   foothold_velocity_gain: 0.3   # ANYmal: 0.3 (was 0.25): catches the crawl->trot switch at 0.1->0.2 m/s [s]
   crawl_velocity_gain: 0.1      # ANYmal: 0.1 (was 0.25): v_kin in the crawl is mostly sway, not progress [s]
-  crawl_neutral_fraction: 0.4  # crawl touch-down v_d * 0.4 T_st ahead of x_f^0 [-]
+  crawl_neutral_fraction: 0.5  # crawl touch-down v_d * 0.5 T_st ahead of x_f^0 (kinematic neutral point) [-]
   stance_centering_gain: 0.2   # ANYmal: 0.2 (was 0.5): less pull-back of stance feet that land behind x_f^0 [1/s]
+  stance_tracking_gain: [2, 2, 4]  # ANYmal: xy 2 (HyQ 8): 8 costs ANYmal 3% of its fastest trot
   min_opposite_load: 0.0      # §6: weight fraction kept on the leg opposite a crawl swing [-]
   crawl_sway: 0.2             # ANYmal: 0.2 (was 0): CoM into the support triangle (0.15 slow, 0.4 falls) [-]
   sway_gain: 5.0              # pull of that sway [1/s]

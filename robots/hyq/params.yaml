@@ -34,8 +34,9 @@ gait:
   max_step_length: 0.3      # leg workspace bound on L_s [m]
   foothold_velocity_gain: 0.25  # k (v_kin - v_des) on the virtual foothold [s] (0 = paper only)
   crawl_velocity_gain: 0.25     # the same in the crawl (three feet down) [s]
-  crawl_neutral_fraction: 0.4  # crawl touch-down v_d * 0.4 T_st ahead of x_f^0 [-]
+  crawl_neutral_fraction: 0.5  # crawl touch-down v_d * 0.5 T_st ahead of x_f^0 (kinematic neutral point) [-]
   stance_centering_gain: 0.5   # pull of stance references to the virtual footholds [1/s]
+  stance_tracking_gain: [8, 8, 4]  # pull of stance references to the measured feet, x y z of H [1/s]
   min_opposite_load: 0.0      # §6: weight fraction kept on the leg opposite a crawl swing [-]
   crawl_sway: 0.0             # crawl: sway towards the next support triangle [-]
   sway_gain: 5.0              # pull of that sway [1/s]

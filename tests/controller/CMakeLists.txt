@@ -71,12 +71,12 @@ wbc_warnings(test_safety)
 gtest_discover_tests(test_safety)
 
 # Issue 5 item 4: the paper's Figure 9 experiment with Table 3 computed from ground truth.
-# Every row must be at or below the paper's mean except the three measured above it, which
-# are held to the stated allowances (README: yaw lags the rate-limited reference; foot Z
-# includes the stance posture error). A regression in any row fails.
+# Every row must be at or below the paper's mean except the two foot-Z rows measured above
+# it, which are held to the stated allowances (README: the stance references carry the
+# height loop of eq. 31-32 as an offset from the feet). A regression in any row fails.
 if(TARGET wbc-sim AND TARGET wbc-table3)
   add_test(NAME fig9_table3
-           COMMAND sh -c "$<TARGET_FILE:wbc-sim> --robot hyq --controller wbc --quiet --scenario ${CMAKE_SOURCE_DIR}/sim_host/scenarios/fig9_walk_orientation_height.txt --log fig9_table3.csv > /dev/null && $<TARGET_FILE:wbc-table3> fig9_table3.csv --from 2 --check --allow Yaw=0.003 --allow RH-Z=0.010 --allow LF-Z=0.010"
+           COMMAND sh -c "$<TARGET_FILE:wbc-sim> --robot hyq --controller wbc --quiet --scenario ${CMAKE_SOURCE_DIR}/sim_host/scenarios/fig9_walk_orientation_height.txt --log fig9_table3.csv > /dev/null && $<TARGET_FILE:wbc-table3> fig9_table3.csv --from 2 --check --allow RH-Z=0.0025 --allow LF-Z=0.0025"
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(fig9_table3 PROPERTIES LABELS closed_loop TIMEOUT 600)
 endif()
