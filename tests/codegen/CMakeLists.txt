@@ -85,6 +85,7 @@ else()
 endif()
 
 wbc_codegen_test(test_codegen_model_props test_model_props.cpp)
+target_link_libraries(test_codegen_model_props PRIVATE wbc_test_alloc_guard)
 add_test(NAME codegen_model_props COMMAND test_codegen_model_props)
 
 # The generated code must compile in a float build (WBC_USE_FLOAT) with the

@@ -4,58 +4,15 @@
 //    legKinematics() agrees with kinematics();
 //  - M is symmetric positive definite, h = g at zero velocity, frames agree;
 //  - the generated functions allocate nothing (malloc and operator new are
-//    interposed in this binary and counted while armed).
+//    interposed in this binary by tests/common/alloc_guard and counted).
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
-#include <atomic>
 #include <cstdlib>
 #include <new>
 
+#include "alloc_guard.hpp"
 #include "oracle_util.hpp"
-
-// ---- allocation interposer -------------------------------------------------
-extern "C" void* __libc_malloc(size_t);
-extern "C" void* __libc_calloc(size_t, size_t);
-extern "C" void* __libc_realloc(void*, size_t);
-extern "C" void __libc_free(void*);
-
-namespace {
-std::atomic<bool> g_armed{false};
-std::atomic<int> g_allocs{0};
-void note() {
-  if (g_armed.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-extern "C" void* malloc(size_t n) {
-  note();
-  return __libc_malloc(n);
-}
-extern "C" void* calloc(size_t n, size_t s) {
-  note();
-  return __libc_calloc(n, s);
-}
-extern "C" void* realloc(void* p, size_t n) {
-  note();
-  return __libc_realloc(p, n);
-}
-extern "C" void free(void* p) { __libc_free(p); }
-
-void* operator new(size_t n) {
-  note();
-  if (void* p = __libc_malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](size_t n) {
-  note();
-  if (void* p = __libc_malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete[](void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, size_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, size_t) noexcept { __libc_free(p); }
 
 namespace wbc::test {
 namespace {
@@ -177,22 +134,25 @@ TEST_P(ModelProps, GeneratedCodeAllocatesNothing) {
   Vec3 p;
   Mat3 J;
   // Sanity of the interposer itself: an allocation while armed is counted.
-  g_allocs = 0;
-  g_armed = true;
-  void* volatile probe = std::malloc(16);
-  g_armed = false;
-  std::free(probe);
-  ASSERT_EQ(g_allocs.load(), 1) << "allocation interposer not active";
-
-  g_allocs = 0;
-  g_armed = true;
-  for (int s = 0; s < 100; ++s) {
-    m.kinematics(in, k);
-    m.dynamics(in, k, d);
-    r.leg(s % 4, in.q.head<3>(), p, J);
+  long seen = 0;
+  {
+    wbc::test::CountAllocations counting;
+    void* volatile probe = std::malloc(16);
+    seen = wbc::test::allocations();
+    std::free(probe);
   }
-  g_armed = false;
-  EXPECT_EQ(g_allocs.load(), 0);
+  ASSERT_EQ(seen, 1) << "allocation interposer not active";
+
+  {
+    wbc::test::CountAllocations counting;
+    for (int s = 0; s < 100; ++s) {
+      m.kinematics(in, k);
+      m.dynamics(in, k, d);
+      r.leg(s % 4, in.q.head<3>(), p, J);
+    }
+    seen = wbc::test::allocations();
+  }
+  EXPECT_EQ(seen, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, ModelProps, ::testing::ValuesIn(testRobots()),

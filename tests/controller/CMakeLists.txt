@@ -22,7 +22,8 @@ if(TARGET wbc_sim AND TARGET wbc_robots)
 
   # Zero heap allocations inside Controller::tick (malloc/new interposed in this binary).
   add_executable(test_no_alloc test_no_alloc.cpp)
-  target_link_libraries(test_no_alloc PRIVATE wbc_sim wbc_controller wbc_app_params wbc_robots GTest::gtest_main)
+  target_link_libraries(test_no_alloc PRIVATE wbc_sim wbc_controller wbc_app_params wbc_robots
+                                              wbc_test_alloc_guard GTest::gtest_main)
   target_compile_definitions(test_no_alloc PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   wbc_warnings(test_no_alloc)
   gtest_discover_tests(test_no_alloc DISCOVERY_TIMEOUT 30 PROPERTIES LABELS closed_loop TIMEOUT 600)

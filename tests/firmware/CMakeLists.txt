@@ -10,7 +10,7 @@
 #   firmware.embedded_flags    every firmware-core / HAL translation unit is compiled
 #                              with -fno-exceptions -fno-rtti (compile_commands.json)
 add_executable(test_tick_no_alloc test_tick_no_alloc.cpp)
-target_link_libraries(test_tick_no_alloc PRIVATE wbc_controller wbc_robots wbc_app_params
+target_link_libraries(test_tick_no_alloc PRIVATE wbc_controller wbc_robots wbc_app_params wbc_test_alloc_guard
                                                  GTest::gtest_main)
 target_compile_definitions(test_tick_no_alloc PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 wbc_warnings(test_tick_no_alloc)

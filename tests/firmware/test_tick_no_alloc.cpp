@@ -30,163 +30,22 @@
 #include <string>
 #include <type_traits>
 
+#include "alloc_guard.hpp"
 #include "app/params_yaml.hpp"
 #include "controller/controller.hpp"
 #include "registry.hpp"
 
-// ---- the aborting allocator --------------------------------------------------------------
-
-extern "C" {
-// glibc's allocator entry points (exported by libc.so.6 on x86-64 and aarch64).
-void* __libc_malloc(std::size_t n);
-void* __libc_calloc(std::size_t n, std::size_t m);
-void* __libc_realloc(void* p, std::size_t n);
-void __libc_free(void* p);
-void* __libc_memalign(std::size_t align, std::size_t n);
-}
+// ---- the aborting allocator: tests/common/alloc_guard (kAbort after start-up) ----------
 
 namespace {
-std::atomic<bool> g_armed{false};
-/// Test of the guard itself without fork (qemu-user 7.2 hangs in a forked child):
-/// while set, an armed guard records the hit instead of aborting.
-std::atomic<bool> g_probe{false};
-std::atomic<int> g_probe_hits{0};
-
-/// Called on every allocator entry: dies if armed. Allocation-free (write(2) + abort).
-inline void guard(const char* what) {
-  if (!g_armed.load(std::memory_order_relaxed)) return;
-  if (g_probe.load(std::memory_order_relaxed)) {
-    g_probe_hits.fetch_add(1, std::memory_order_relaxed);
-    return;
-  }
-  g_armed.store(false);
-  const char pre[] = "wbc-no-alloc: ";
-  const char post[] = " after start-up\n";
-  (void)!::write(2, pre, sizeof(pre) - 1);
-  (void)!::write(2, what, std::strlen(what));
-  (void)!::write(2, post, sizeof(post) - 1);
-  std::abort();
-}
-
-struct Armed {  // RAII arm/disarm
-  Armed() { g_armed.store(true); }
-  ~Armed() { g_armed.store(false); }
+/// Aborting guard while in scope (RAII).
+struct Armed {
+  Armed() { wbc::test::setAllocGuard(wbc::test::AllocGuard::kAbort); }
+  ~Armed() { wbc::test::setAllocGuard(wbc::test::AllocGuard::kOff); }
   Armed(const Armed&) = delete;
   Armed& operator=(const Armed&) = delete;
 };
-
-void* alignedImpl(std::size_t align, std::size_t n) {
-  return __libc_memalign(align < sizeof(void*) ? sizeof(void*) : align, n == 0 ? 1 : n);
-}
 }  // namespace
-
-extern "C" {
-void* malloc(std::size_t n) noexcept {
-  guard("malloc");
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t n, std::size_t m) noexcept {
-  guard("calloc");
-  return __libc_calloc(n, m);
-}
-void* realloc(void* p, std::size_t n) noexcept {
-  guard("realloc");
-  return __libc_realloc(p, n);
-}
-void free(void* p) noexcept {
-  if (p != nullptr) guard("free");
-  __libc_free(p);
-}
-void* aligned_alloc(std::size_t align, std::size_t n) noexcept {
-  guard("aligned_alloc");
-  return __libc_memalign(align, n);
-}
-void* memalign(std::size_t align, std::size_t n) noexcept {
-  guard("memalign");
-  return __libc_memalign(align, n);
-}
-void* valloc(std::size_t n) noexcept {
-  guard("valloc");
-  return __libc_memalign(4096, n);
-}
-int posix_memalign(void** out, std::size_t align, std::size_t n) noexcept {
-  guard("posix_memalign");
-  if (align < sizeof(void*) || (align & (align - 1)) != 0) return EINVAL;
-  void* p = __libc_memalign(align, n);
-  if (p == nullptr) return ENOMEM;
-  *out = p;
-  return 0;
-}
-}
-
-void* operator new(std::size_t n) {
-  guard("operator new");
-  void* p = __libc_malloc(n == 0 ? 1 : n);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-void* operator new[](std::size_t n) {
-  guard("operator new[]");
-  void* p = __libc_malloc(n == 0 ? 1 : n);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  guard("operator new(nothrow)");
-  return __libc_malloc(n == 0 ? 1 : n);
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  guard("operator new[](nothrow)");
-  return __libc_malloc(n == 0 ? 1 : n);
-}
-void* operator new(std::size_t n, std::align_val_t a) {
-  guard("operator new(align)");
-  void* p = alignedImpl(static_cast<std::size_t>(a), n);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-void* operator new[](std::size_t n, std::align_val_t a) {
-  guard("operator new[](align)");
-  void* p = alignedImpl(static_cast<std::size_t>(a), n);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
-  guard("operator new(align, nothrow)");
-  return alignedImpl(static_cast<std::size_t>(a), n);
-}
-void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
-  guard("operator new[](align, nothrow)");
-  return alignedImpl(static_cast<std::size_t>(a), n);
-}
-namespace {
-void deleteImpl(void* p, const char* what) {
-  if (p != nullptr) guard(what);
-  __libc_free(p);
-}
-}  // namespace
-void operator delete(void* p) noexcept { deleteImpl(p, "operator delete"); }
-void operator delete[](void* p) noexcept { deleteImpl(p, "operator delete[]"); }
-void operator delete(void* p, std::size_t) noexcept { deleteImpl(p, "operator delete"); }
-void operator delete[](void* p, std::size_t) noexcept { deleteImpl(p, "operator delete[]"); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { deleteImpl(p, "operator delete"); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept {
-  deleteImpl(p, "operator delete[]");
-}
-void operator delete(void* p, std::align_val_t) noexcept { deleteImpl(p, "operator delete"); }
-void operator delete[](void* p, std::align_val_t) noexcept { deleteImpl(p, "operator delete[]"); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  deleteImpl(p, "operator delete");
-}
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-  deleteImpl(p, "operator delete[]");
-}
-void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept {
-  deleteImpl(p, "operator delete");
-}
-void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept {
-  deleteImpl(p, "operator delete[]");
-}
 
 // ---- the tests -------------------------------------------------------------------------------
 
@@ -199,17 +58,16 @@ struct alignas(64) Overaligned {
   double v[8];
 };
 
-/// Number of guard hits while `fn` runs armed in probe mode (records, never aborts).
+/// Number of guard hits while `fn` runs with the guard counting instead of aborting.
 template <class F>
 int probeHits(F&& fn) {
-  g_probe_hits = 0;
-  g_probe = true;
+  long hits = 0;
   {
-    Armed a;
+    CountAllocations counting;
     fn();
+    hits = allocations() + frees();
   }
-  g_probe = false;
-  return g_probe_hits.load();
+  return static_cast<int>(hits);
 }
 
 // The guard sees every kind of allocation while armed, from this file and from inside
@@ -292,6 +150,7 @@ TEST(NoAllocGuardDeathTest, AbortsWhileArmed) {
       },
       "wbc-no-alloc: operator new after start-up");
   void* p = std::malloc(8);
+  g_sink = p;  // escapes: the compiler may not pair this malloc with the free below away
   EXPECT_DEATH(
       {
         Armed a;

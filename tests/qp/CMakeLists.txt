@@ -27,7 +27,7 @@ gtest_discover_tests(qp_tests TEST_PREFIX "qp." DISCOVERY_TIMEOUT 60)
 
 # Separate binary: it replaces malloc / operator new to count allocations during solve().
 add_executable(qp_alloc_tests test_qp_alloc.cpp)
-target_link_libraries(qp_alloc_tests PRIVATE wbc_qp_testutil GTest::gtest_main)
+target_link_libraries(qp_alloc_tests PRIVATE wbc_qp_testutil wbc_test_alloc_guard GTest::gtest_main)
 wbc_warnings(qp_alloc_tests)
 gtest_discover_tests(qp_alloc_tests TEST_PREFIX "qp." DISCOVERY_TIMEOUT 60)
 

@@ -1,67 +1,18 @@
-// tests/qp — zero heap allocations inside solve(): malloc / calloc / realloc and every
-// operator new are interposed in this test binary and counted while a solve runs.
+// tests/qp — zero heap allocations inside solve(): the allocator is interposed in this
+// test binary (tests/common/alloc_guard) and counted while a solve runs.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstdlib>
 #include <new>
 
+#include "alloc_guard.hpp"
 #include "qp/qp_shapes.hpp"
 #include "qp_test_util.hpp"
-
-extern "C" void* __libc_malloc(size_t);
-extern "C" void* __libc_calloc(size_t, size_t);
-extern "C" void* __libc_realloc(void*, size_t);
-extern "C" void __libc_free(void*);
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocs{0};
-void note() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocs.fetch_add(1);
-}
-}  // namespace
-
-extern "C" void* malloc(size_t n) {
-  note();
-  return __libc_malloc(n);
-}
-extern "C" void* calloc(size_t a, size_t b) {
-  note();
-  return __libc_calloc(a, b);
-}
-extern "C" void* realloc(void* p, size_t n) {
-  note();
-  return __libc_realloc(p, n);
-}
-extern "C" void free(void* p) { __libc_free(p); }
-
-void* operator new(size_t n) {
-  note();
-  if (void* p = __libc_malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](size_t n) { return operator new(n); }
-void* operator new(size_t n, const std::nothrow_t&) noexcept {
-  note();
-  return __libc_malloc(n ? n : 1);
-}
-void* operator new[](size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete[](void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, size_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, size_t) noexcept { __libc_free(p); }
 
 namespace wbc::qp::test {
 namespace {
 
-struct Counting {
-  Counting() {
-    g_allocs = 0;
-    g_counting = true;
-  }
-  ~Counting() { g_counting = false; }
-};
+using Counting = wbc::test::CountAllocations;
 
 TEST(QpAlloc, InterposerSeesAllocations) {
   // Guards the test itself: if the interposer were not active, the test below could not fail.
@@ -70,7 +21,7 @@ TEST(QpAlloc, InterposerSeesAllocations) {
     Counting c;
     int* volatile p = new int(3);
     void* volatile q = std::malloc(16);
-    seen = g_allocs.load();
+    seen = wbc::test::allocations();
     delete p;
     std::free(q);
   }
@@ -104,7 +55,7 @@ TEST(QpAlloc, SolveNeverAllocates) {
     optimal += solve(problems[5], reuse, ws, res) == Status::kOptimal;
     solve(bad, warm, ws, res);
     solve(infeasible, warm, ws, res);
-    allocs = g_allocs.load();
+    allocs = wbc::test::allocations();
   }
   EXPECT_EQ(allocs, 0);
   EXPECT_EQ(optimal, 2 * static_cast<int>(problems.size()) + 1);
