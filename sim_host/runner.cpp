@@ -12,8 +12,8 @@
 #include <thread>
 #include <vector>
 
+#include "robot_params.hpp"
 #include "sim_controller.hpp"
-#include "stand/stand_controller.hpp"
 #if WBC_HAVE_ROBOTS
 #include "registry.hpp"
 #endif
@@ -110,19 +110,21 @@ RunSummary runSim(const RunConfig& cfg, std::ostream& out, std::ostream& err) {
 
   WorldConfig wcfg = cfg.world;
   if (cfg.spawn_nominal && model != nullptr && model->constants != nullptr && !wcfg.has_q_init) {
-    stand::StandParams p;
-    if (stand::defaultStandParams(*model->constants, p)) {
-      for (int i = 0; i < kSimJoints; ++i) {
-        double q = p.q_nominal[i];
-        const auto k = static_cast<std::size_t>(i);
-        if (cfg.spawn_crouch && i % 3 != 0) {
-          q = std::clamp(1.5 * q, static_cast<double>(model->constants->q_min[k]) + 0.05,
-                         static_cast<double>(model->constants->q_max[k]) - 0.05);
-        }
-        wcfg.q_init[k] = q;
+    // The nominal posture of the robot's parameter file (the same q_nominal the
+    // controller stands up to).
+    ControllerParams params;
+    if (!loadRobotParams(cfg.world.robot, cfg.params_file, params, error))
+      return failWith(2, "spawn in the nominal posture: " + error);
+    for (int i = 0; i < kSimJoints; ++i) {
+      double q = params.q_nominal[i];
+      const auto k = static_cast<std::size_t>(i);
+      if (cfg.spawn_crouch && i % 3 != 0) {
+        q = std::clamp(1.5 * q, static_cast<double>(model->constants->q_min[k]) + 0.05,
+                       static_cast<double>(model->constants->q_max[k]) - 0.05);
       }
-      wcfg.has_q_init = true;
+      wcfg.q_init[k] = q;
     }
+    wcfg.has_q_init = true;
   }
   auto world = World::create(wcfg, error);
   if (!world) return failWith(2, error);

@@ -2,6 +2,8 @@
 #include <array>
 #include <string>
 
+#include "controller/controller.hpp"
+#include "robot_params.hpp"
 #include "sim_controller.hpp"
 #include "stand/stand_controller.hpp"
 
@@ -17,12 +19,13 @@ class StandSimController final : public SimController {
       error = std::string("controller 'stand': no generated model for robot '") + ctx.robot + "'";
       return false;
     }
-    stand::StandParams p;
-    if (!stand::defaultStandParams(*ctx.model->constants, p)) {
-      error = std::string("controller 'stand': no nominal posture for robot '") + ctx.robot + "'";
+    ControllerParams params;
+    if (!loadRobotParams(ctx.robot, ctx.params_file != nullptr ? ctx.params_file : "", params,
+                         error)) {
+      error = "controller 'stand': " + error;
       return false;
     }
-    if (!ctrl_.configure(*ctx.model, p)) {
+    if (!ctrl_.configure(*ctx.model, standUpParams(params))) {
       error = "controller 'stand': invalid parameters";
       return false;
     }

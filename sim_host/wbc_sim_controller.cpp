@@ -6,8 +6,8 @@
 #include <cmath>
 #include <string>
 
-#include "app/params_yaml.hpp"
 #include "controller/controller.hpp"
+#include "robot_params.hpp"
 #include "sim_controller.hpp"
 
 namespace wbc::sim {
@@ -22,12 +22,9 @@ class WbcSimController final : public SimController {
       error = std::string("controller 'wbc': no generated model for robot '") + ctx.robot + "'";
       return false;
     }
-    const std::string file = (ctx.params_file != nullptr && ctx.params_file[0] != '\0')
-                                 ? std::string(ctx.params_file)
-                                 : std::string(WBC_ROBOTS_DIR) + "/" + ctx.robot + "/params.yaml";
-    const app::ParamsLoadResult r = app::loadParams(file, params_);
-    if (!r.ok) {
-      error = "controller 'wbc': " + r.error;
+    if (!loadRobotParams(ctx.robot, ctx.params_file != nullptr ? ctx.params_file : "", params_,
+                         error)) {
+      error = "controller 'wbc': " + error;
       return false;
     }
     const std::string stack = ctx.stack != nullptr ? ctx.stack : "";

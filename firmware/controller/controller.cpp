@@ -45,13 +45,7 @@ bool Controller::configure(const RobotModel& model, const ControllerParams& para
   dt_ = control_period;
   shaper_.configure(params_);
   wpg_.configure(model, params_);
-  stand::StandParams sp;
-  sp.q_nominal = params_.q_nominal;
-  for (int j = 0; j < kNj; ++j) {
-    sp.kp[j] = params_.stand_kp[j % 3];
-    sp.kd[j] = params_.stand_kd[j % 3];
-  }
-  sp.ramp_duration = params_.stand_up_time;
+  stand::StandParams sp = standUpParams(params_);
   if (!stand_up_.configure(model, sp)) return false;
   // Crouch: hips and knees folded further than nominal (inside the joint limits), so the
   // trunk is lowered before the joints go to damping.
@@ -67,6 +61,17 @@ bool Controller::configure(const RobotModel& model, const ControllerParams& para
   configured_ = true;
   reset();
   return true;
+}
+
+stand::StandParams standUpParams(const ControllerParams& p) {
+  stand::StandParams sp;
+  sp.q_nominal = p.q_nominal;
+  for (int j = 0; j < kNj; ++j) {
+    sp.kp[j] = p.stand_kp[j % 3];
+    sp.kd[j] = p.stand_kd[j % 3];
+  }
+  sp.ramp_duration = p.stand_up_time;
+  return sp;
 }
 
 void Controller::reset() {

@@ -132,4 +132,9 @@ class Controller {
   bool configured_ = false;
 };
 
+/// The stand-up PD of `p` (firmware/stand): the nominal posture q_nominal, the per-joint
+/// stand_kp / stand_kd and the stand-up ramp. The one place that maps the parameter file
+/// to the stand-in controller (the controller's stand-up and the simulator's `stand`).
+stand::StandParams standUpParams(const ControllerParams& p);
+
 }  // namespace wbc

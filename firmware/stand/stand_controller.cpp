@@ -3,7 +3,6 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
-#include <cstring>
 
 namespace wbc::stand {
 
@@ -12,38 +11,6 @@ namespace {
 bool finite(const VecJ& v) { return v.allFinite(); }
 
 }  // namespace
-
-bool defaultStandParams(const RobotConstants& robot, StandParams& out) {
-  // Per leg (HAA, HFE, KFE); left/right and front/hind signs per make_urdfs.py.
-  Scalar haa = 0, hfe = 0, kfe = 0;
-  if (robot.name != nullptr && std::strcmp(robot.name, "hyq") == 0) {
-    haa = Scalar(0.1);  // HyQ-class: +0.1 left, -0.1 right
-    hfe = Scalar(0.75);
-    kfe = Scalar(-1.5);
-  } else if (robot.name != nullptr && std::strcmp(robot.name, "anymal") == 0) {
-    haa = Scalar(-0.1);  // ANYmal-class: -0.1 left, +0.1 right
-    hfe = Scalar(0.7);
-    kfe = Scalar(-1.0);
-  } else {
-    return false;
-  }
-  out = StandParams{};
-  for (int leg = 0; leg < kNumLegs; ++leg) {
-    const Scalar side = (leg == 0 || leg == 2) ? Scalar(1) : Scalar(-1);   // LF, LH left
-    const Scalar front = (leg == 0 || leg == 1) ? Scalar(1) : Scalar(-1);  // LF, RF front
-    out.q_nominal[jointIndex(leg, 0)] = side * haa;
-    out.q_nominal[jointIndex(leg, 1)] = front * hfe;
-    out.q_nominal[jointIndex(leg, 2)] = front * kfe;
-  }
-  // Gains scaled by the effort limit: kp = 2 tau_max / rad, kd = 0.08 tau_max s/rad
-  // (HyQ 300 N m/rad, 12 N m s/rad; ANYmal 80, 3.2): stiff enough to hold the
-  // posture within a few centiradians, damped enough at 1 kHz driver rate.
-  for (int i = 0; i < kNj; ++i) {
-    out.kp[i] = 2 * robot.tau_max[static_cast<std::size_t>(i)];
-    out.kd[i] = Scalar(0.08) * robot.tau_max[static_cast<std::size_t>(i)];
-  }
-  return true;
-}
 
 bool StandController::configure(const RobotModel& model, const StandParams& params) {
   model_ = nullptr;

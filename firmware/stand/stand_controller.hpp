@@ -34,10 +34,6 @@ struct StandParams {
   Scalar tangential_weight = 10.0;  ///< cost weight of tangential vs normal foot force [-], >= 1
 };
 
-/// The nominal posture and gains for a robot of the project (by constants->name:
-/// "hyq", "anymal"; conventions in robots/make_urdfs.py). False if unknown.
-bool defaultStandParams(const RobotConstants& robot, StandParams& out);
-
 /// Measurements the controller uses (all from the HAL; no ground truth).
 struct StandInput {
   Scalar t = 0;                   ///< time [s]

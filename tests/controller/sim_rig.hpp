@@ -37,13 +37,14 @@ inline bool nominalWorldConfig(const std::string& robot, sim::WorldConfig& cfg,
     return false;
   }
   cfg.robot = robot;
-  stand::StandParams sp;
-  if (!stand::defaultStandParams(*model->constants, sp)) {
-    error = "no stand parameters for " + robot;
+  ControllerParams params;
+  const app::ParamsLoadResult r = app::loadParams(robotParamsPath(robot), params);
+  if (!r.ok) {
+    error = r.error;
     return false;
   }
   for (int i = 0; i < sim::kSimJoints; ++i)
-    cfg.q_init[static_cast<std::size_t>(i)] = sp.q_nominal[i];
+    cfg.q_init[static_cast<std::size_t>(i)] = params.q_nominal[i];
   cfg.has_q_init = true;
   return true;
 }

@@ -9,7 +9,9 @@ wbc_warnings(test_sim_parts)
 gtest_discover_tests(test_sim_parts DISCOVERY_TIMEOUT 30 PROPERTIES LABELS sim)
 
 add_executable(test_stand test_stand.cpp)
-target_link_libraries(test_stand PRIVATE wbc_stand wbc_robots GTest::gtest_main)
+target_link_libraries(test_stand PRIVATE wbc_stand wbc_controller wbc_app_params wbc_robots
+                                         GTest::gtest_main)
+target_compile_definitions(test_stand PRIVATE WBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 wbc_warnings(test_stand)
 gtest_discover_tests(test_stand DISCOVERY_TIMEOUT 30 PROPERTIES LABELS sim)
 

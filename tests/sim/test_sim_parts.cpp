@@ -7,9 +7,9 @@
 #include <limits>
 
 #include "registry.hpp"
+#include "robot_params.hpp"
 #include "scenario.hpp"
 #include "sim_hal.hpp"
-#include "stand/stand_controller.hpp"
 #include "terrain.hpp"
 #include "world.hpp"
 
@@ -88,8 +88,9 @@ WorldConfig hyqConfig(const char* terrain = "flat") {
   c.robot = "hyq";
   std::string e;
   EXPECT_TRUE(parseTerrain(terrain, c.terrain, e)) << e;
-  stand::StandParams p;
-  EXPECT_TRUE(stand::defaultStandParams(*findRobotModel("hyq")->constants, p));
+  ControllerParams p;
+  std::string pe;
+  EXPECT_TRUE(loadRobotParams("hyq", "", p, pe)) << pe;
   for (int i = 0; i < kSimJoints; ++i) c.q_init[static_cast<std::size_t>(i)] = p.q_nominal[i];
   c.has_q_init = true;
   return c;

@@ -1,14 +1,28 @@
 // tests/sim — the stand-in controller (firmware/stand) on its own, with the
-// generated models: static equilibrium of the weight compensation, ramp, input checks.
+// generated models and the robots' params.yaml: static equilibrium of the weight
+// compensation, ramp, input checks.
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <string>
 
+#include "app/params_yaml.hpp"
+#include "controller/controller.hpp"
 #include "registry.hpp"
 #include "stand/stand_controller.hpp"
 
 namespace wbc::stand {
 namespace {
+
+/// The stand-up PD of the robot's params.yaml (the controller's own mapping).
+bool robotStandParams(const char* robot, StandParams& out) {
+  ControllerParams cp;
+  const app::ParamsLoadResult r =
+      app::loadParams(std::string(WBC_SOURCE_DIR) + "/robots/" + robot + "/params.yaml", cp);
+  EXPECT_TRUE(r.ok) << r.error;
+  out = standUpParams(cp);
+  return r.ok;
+}
 
 class StandTest : public ::testing::TestWithParam<const char*> {};
 
@@ -16,7 +30,7 @@ TEST_P(StandTest, NominalPostureIsInsideTheJointLimits) {
   const RobotModel* m = findRobotModel(GetParam());
   ASSERT_NE(m, nullptr);
   StandParams p;
-  ASSERT_TRUE(defaultStandParams(*m->constants, p));
+  ASSERT_TRUE(robotStandParams(GetParam(), p));
   for (int i = 0; i < kNj; ++i) {
     EXPECT_GT(p.q_nominal[i], m->constants->q_min[static_cast<std::size_t>(i)]) << i;
     EXPECT_LT(p.q_nominal[i], m->constants->q_max[static_cast<std::size_t>(i)]) << i;
@@ -29,7 +43,7 @@ TEST_P(StandTest, NominalPostureIsInsideTheJointLimits) {
 TEST_P(StandTest, WeightCompensationIsAStaticEquilibrium) {
   const RobotModel* m = findRobotModel(GetParam());
   StandParams p;
-  ASSERT_TRUE(defaultStandParams(*m->constants, p));
+  ASSERT_TRUE(robotStandParams(GetParam(), p));
   StandController c;
   ASSERT_TRUE(c.configure(*m, p));
   c.reset(p.q_nominal, 0);
@@ -65,7 +79,7 @@ TEST_P(StandTest, WeightCompensationIsAStaticEquilibrium) {
 TEST_P(StandTest, RampsFromTheStartPostureToNominal) {
   const RobotModel* m = findRobotModel(GetParam());
   StandParams p;
-  ASSERT_TRUE(defaultStandParams(*m->constants, p));
+  ASSERT_TRUE(robotStandParams(GetParam(), p));
   p.ramp_duration = 2.0;
   StandController c;
   ASSERT_TRUE(c.configure(*m, p));
@@ -95,7 +109,7 @@ TEST_P(StandTest, RampsFromTheStartPostureToNominal) {
 TEST_P(StandTest, NonFiniteInputGivesNotOkAndZeroOutput) {
   const RobotModel* m = findRobotModel(GetParam());
   StandParams p;
-  ASSERT_TRUE(defaultStandParams(*m->constants, p));
+  ASSERT_TRUE(robotStandParams(GetParam(), p));
   StandController c;
   ASSERT_TRUE(c.configure(*m, p));
   c.reset(p.q_nominal, 0);
@@ -115,7 +129,7 @@ INSTANTIATE_TEST_SUITE_P(Robots, StandTest, ::testing::Values("hyq", "anymal"));
 TEST(StandParams, InvalidParametersAreRejected) {
   const RobotModel* m = findRobotModel("hyq");
   StandParams p;
-  ASSERT_TRUE(defaultStandParams(*m->constants, p));
+  ASSERT_TRUE(robotStandParams("hyq", p));
   StandController c;
   StandParams bad = p;
   bad.kp[3] = -1;
@@ -127,9 +141,6 @@ TEST(StandParams, InvalidParametersAreRejected) {
   bad.ramp_duration = 0;
   EXPECT_FALSE(c.configure(*m, bad));
   EXPECT_TRUE(c.configure(*m, p));
-  RobotConstants other = *m->constants;
-  other.name = "spot";
-  EXPECT_FALSE(defaultStandParams(other, p));
 }
 
 }  // namespace
