@@ -45,13 +45,7 @@ bool Controller::configure(const RobotModel& model, const ControllerParams& para
   dt_ = control_period;
   shaper_.configure(params_);
   wpg_.configure(model, params_);
-  stand::StandParams sp;
-  sp.q_nominal = params_.q_nominal;
-  for (int j = 0; j < kNj; ++j) {
-    sp.kp[j] = params_.stand_kp[j % 3];
-    sp.kd[j] = params_.stand_kd[j % 3];
-  }
-  sp.ramp_duration = params_.stand_up_time;
+  stand::StandParams sp = standUpParams(params_);
   if (!stand_up_.configure(model, sp)) return false;
   // Crouch: hips and knees folded further than nominal (inside the joint limits), so the
   // trunk is lowered before the joints go to damping.
@@ -67,6 +61,17 @@ bool Controller::configure(const RobotModel& model, const ControllerParams& para
   configured_ = true;
   reset();
   return true;
+}
+
+stand::StandParams standUpParams(const ControllerParams& p) {
+  stand::StandParams sp;
+  sp.q_nominal = p.q_nominal;
+  for (int j = 0; j < kNj; ++j) {
+    sp.kp[j] = p.stand_kp[j % 3];
+    sp.kd[j] = p.stand_kd[j % 3];
+  }
+  sp.ramp_duration = p.stand_up_time;
+  return sp;
 }
 
 void Controller::reset() {
@@ -268,6 +273,8 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
   wi.H_v_des = sc.H_v;
   wi.H_v_kin = base_.H_v_kin.head<2>();
   wi.yaw_rate_des = sc.wz;
+  wi.W_omega_offset_des = omegaFromRpyRates(sc.pitch, sc.yaw_integrated + sc.yaw_offset,
+                                            sc.roll_rate, sc.pitch_rate, sc.yaw_offset_rate);
   wi.height_des = sc.height;
   wi.gait = sc.gait;
   wi.contact = contacts_.contact;
@@ -285,7 +292,10 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
   wbc_in_.q_des = wpg_out_.q_des;
   wbc_in_.qd_des = wpg_out_.qd_des;
   wbc_in_.W_q_B_des = Quat(W_R_des);
-  wbc_in_.W_omega_des = Vec3(0, 0, sc.wz);
+  // omega_d of eq. 8: the rate of the shaped reference (commanded yaw rate plus the
+  // rates of the roll/pitch/yaw offsets), so a reference ramp is tracked without lag.
+  wbc_in_.W_omega_des =
+      omegaFromRpyRates(sc.pitch, yaw_des, sc.roll_rate, sc.pitch_rate, sc.wz + sc.yaw_offset_rate);
   wbc_in_.W_omegadot_des.setZero();
   wbc_in_.stance = wpg_out_.stance;
   wbc_in_.load_scale = wpg_out_.load_scale;
