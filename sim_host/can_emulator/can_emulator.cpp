@@ -13,9 +13,9 @@
 #include <fstream>
 #include <iostream>
 
+#include "app/params_yaml.hpp"
 #include "hal/can/can_hal_imu.hpp"
 #include "registry.hpp"
-#include "stand/stand_controller.hpp"
 
 namespace wbc::sim::can_emu {
 
@@ -75,16 +75,19 @@ int runEmulator(const EmulatorConfig& cfg, EmulatorSummary& sum) {
   }
   WorldConfig wc;
   wc.robot = cfg.robot;
-  stand::StandParams sp;
-  if (!stand::defaultStandParams(*model->constants, sp)) {
-    std::cerr << "wbc-can-emulator: no stand posture for " << cfg.robot << "\n";
+  // The nominal posture of the robot's parameter file (the q_nominal the firmware stands
+  // up to), as wbc-sim's spawn_nominal.
+  ControllerParams params;
+  const app::ParamsLoadResult pr = app::loadParams(cfg.params_path, params);
+  if (!pr.ok) {
+    std::cerr << "wbc-can-emulator: spawn posture: " << pr.error << "\n";
     return 2;
   }
-  // Spawn in the nominal posture (as wbc-sim), or crouched (HFE, KFE 1.5x nominal, inside
-  // the limits; wbc-sim's spawn_crouch). The World has no joint stops, so a robot left in
-  // damping folds past its limits within ~0.3 s: the operator must ask for StandUp soon.
+  // Spawn in the nominal posture, or crouched (HFE, KFE 1.5x nominal, inside the limits;
+  // wbc-sim's spawn_crouch). The World has no joint stops, so a robot left in damping
+  // folds past its limits within ~0.3 s: the operator must ask for StandUp soon.
   for (int i = 0; i < kSimJoints; ++i) {
-    double q = sp.q_nominal[i];
+    double q = params.q_nominal[i];
     if (cfg.spawn_crouch && i % 3 != 0)
       q = std::clamp(1.5 * q, static_cast<double>(model->constants->q_min[u(i)]) + 0.05,
                      static_cast<double>(model->constants->q_max[u(i)]) - 0.05);

@@ -51,6 +51,7 @@ struct FaultConfig {
 
 struct EmulatorConfig {
   std::string robot = "hyq";
+  std::string params_path;  ///< robot parameter file (spawn posture q_nominal)
   app::HardwareConfig hw{};
   std::string socket_dir;    ///< bus b listens on socket_dir/<bus name>.sock
   double duration = 60;      ///< sim time limit [s]

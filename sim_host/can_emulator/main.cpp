@@ -27,7 +27,7 @@ int usage(const char* msg) {
             << "\nusage: wbc-can-emulator --robot NAME --hardware FILE --socket-dir DIR "
                "[--duration S] [--stats START:END] [--json FILE] [--log FILE] [--fault-start S] "
                "[--drop P] [--delay P:TICKS] [--silent JOINT] [--busoff BUS] [--corrupt P] "
-               "[--seed N] [--rt-priority N] [--cpu N] [--spawn nominal|crouch]\n";
+               "[--seed N] [--rt-priority N] [--cpu N] [--spawn nominal|crouch] [--params FILE]\n";
   return 2;
 }
 
@@ -90,6 +90,8 @@ int main(int argc, char** argv) {
   }
   if (hw_path.empty() || cfg.socket_dir.empty())
     return usage("--hardware and --socket-dir are required");
+  if (cfg.params_path.empty())
+    cfg.params_path = std::string(WBC_ROBOTS_DIR) + "/" + cfg.robot + "/params.yaml";
   const RobotModel* model = findRobotModel(cfg.robot.c_str());
   if (model == nullptr) return usage(("unknown robot '" + cfg.robot + "'").c_str());
   const app::HardwareLoadResult hr = app::loadHardware(hw_path, *model->constants, cfg.hw);

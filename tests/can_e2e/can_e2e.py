@@ -133,9 +133,13 @@ def run(name, fw, emu, cmd_tool, canlog_tool):
     t_wall = time.time()
     e = subprocess.Popen(emu_cmd, stderr=subprocess.PIPE, text=True)
     for _ in range(100):  # wait for the listening sockets
-        if os.path.exists(os.path.join(work, "imu.sock")):
+        if os.path.exists(os.path.join(work, "imu.sock")) or e.poll() is not None:
             break
         time.sleep(0.05)
+    if e.poll() is not None:
+        print(e.communicate()[1])
+        print("FAIL: wbc-can-emulator did not start (exit %d)" % e.returncode)
+        return 1, 0
     f = subprocess.Popen(fw_cmd, stderr=subprocess.PIPE, text=True)
     fw_lines = []
     ready = threading.Event()
