@@ -41,6 +41,13 @@ while IFS= read -r -d '' exe; do
     bad=1
   fi
 done < <(find build-cross/tests -type f -perm -u+x ! -name '*.sh' -print0)
+# The deployment binary and its CAN log reader (issue 9) are part of the cross build.
+for exe in build-cross/firmware/app/wbc-firmware build-cross/firmware/app/wbc-canlog; do
+  if [ ! -x "$exe" ] || ! file -b "$exe" | grep -q 'ELF 64-bit LSB .*ARM aarch64'; then
+    echo "cross-test: missing or not an aarch64 binary: $exe" >&2
+    bad=1
+  fi
+done
 [ $bad = 0 ] || exit 1
 
 echo "== cross-test: unit tests under qemu-aarch64"

@@ -9,12 +9,16 @@ ground truth (JSON summary) and the firmware's own log (CSV):
   trot       10 s of trot at 0.3 m/s: mean forward velocity over [6, 12] s within 15% of
              0.3 m/s, no fall, the controller active and fault-free from the end of the
              stand-up to the stand-down (the controller issue's trot acceptance).
-  drop1, drop10, delay, silent, busoff, corrupt
-             faults from t = 4 s (emulator knobs): either the robot keeps walking (no
-             fall, no fault, velocity within 15%) or the controller reaches damping within
-             3 ticks of the rule firing (firmware/controller checkSensors: a joint/IMU
-             sample older than sensor_timeout, kDriverFault, kOutOfRange); both processes
-             exit 0; every injected fault is found in the firmware's log counters.
+  drop1, drop10, delay, corrupt
+             faults from t = 4 s (emulator knobs: 1% / 10% of the replies dropped, 5%
+             delayed by 3 ticks, 2% corrupted): none of them costs 25 ms of data, so the
+             robot must keep walking (no fall, no fault, velocity within 15%); every
+             injected fault is found in the firmware's log counters.
+  silent, busoff
+             a driver stops answering / a leg bus goes bus-off at t = 4 s: the controller
+             must reach damping within 3 ticks of its rule firing (firmware/controller
+             checkSensors: a joint/IMU sample older than sensor_timeout, kDriverFault,
+             kOutOfRange) and command no torque afterwards; both processes exit 0.
 
 Timing note: this shared 2-core VM wakes even a SCHED_FIFO thread up to ~5 ms late
 (measured), so the firmware runs with a copy of robots/hyq/params.yaml whose
@@ -38,6 +42,7 @@ SENSOR_TIMEOUT = 0.025
 DRIVER_FAULT, OUT_OF_RANGE = 1 << 3, 1 << 2
 STALE, COMM = 1 << 0, 1 << 1
 MODE_ACTIVE, MODE_DAMPING = 2, 4
+TRIPPING = ("silent", "busoff")  # faults the controller's rule must turn into damping
 
 SCENARIOS = {
     # name: (emulator fault args, firmware duration [s], stats window [s])
@@ -95,14 +100,15 @@ def main():
     if len(sys.argv) != 6:
         print("usage: can_e2e.py SCENARIO FIRMWARE EMULATOR COMMAND_TOOL CANLOG_TOOL")
         return 2
-    # A run in which the machine stalled the firmware's real-time loop thread for longer
-    # than the sensor timeout (its own log: wake-up latency) and that then failed is
-    # inconclusive: repeated, at most 3 attempts. Every other failure fails at once.
+    # A run in which the machine stalled the firmware's real-time loop thread (its own log:
+    # wake-up latency) or the emulator (every joint and the IMU too old at once) for longer
+    # than the sensor timeout, and that then failed, is inconclusive: repeated, at most 3
+    # attempts. Every other failure fails at once.
     for attempt in range(1, 4):
         rc, stalled = run(*sys.argv[1:])
         if rc == 0 or not stalled:
             return rc
-        print("attempt %d inconclusive: the firmware thread was stalled %.1f ms (> sensor timeout); again" %
+        print("attempt %d inconclusive: the firmware or the emulator was stalled %.1f ms (> sensor timeout); again" %
               (attempt, stalled * 1e3))
     return 1
 
@@ -217,8 +223,20 @@ def run(name, fw, emu, cmd_tool, canlog_tool):
             if int(rows[j]["mode"]) == MODE_DAMPING and int(rows[j]["act_damping"]) == 12:
                 damped_at = j
                 break
-        print("rule fired at tick %d (t = %.3f s), damping at tick %s" %
-              (fired, n(rows[fired], "t"), damped_at))
+        rf = rows[fired]
+        print("rule fired at tick %d (t = %.3f s: oldest joint sample %.4f s, joint status 0x%x, IMU "
+              "status 0x%x age %.4f s, wake-up latency %.3f ms), damping at tick %s" %
+              (fired, n(rf, "t"), n(rf, "max_age"), int(rf["status_or"]), int(rf["imu_status"]),
+               n(rf, "imu_age"), int(rf["latency_ns"]) * 1e-6, damped_at))
+        # The rule may fire only because of a fault that trips it: a silent driver or a
+        # bus-off, from FAULT_T. Drops (1%, 10%), delays and corrupted frames cost single
+        # replies and never 25 ms of data, so the robot must keep walking through them.
+        if name not in TRIPPING or n(rf, "t") < FAULT_T - 0.05:
+            fail(msgs, "the rule fired at t = %.3f s without a fault that trips it" % n(rf, "t"))
+            # every sample (all joints and the IMU) too old at once: the machine stalled
+            # the emulator or the firmware, not the CAN path
+            if n(rf, "imu_age") > SENSOR_TIMEOUT and n(rf, "max_age") > SENSOR_TIMEOUT:
+                stalled = max(stalled, n(rf, "imu_age"))
         if damped_at is None:
             fail(msgs, "no damping within 3 ticks of the rule firing at t = %.3f s" % n(rows[fired], "t"))
         # and it stays there (latched)
@@ -239,7 +257,7 @@ def run(name, fw, emu, cmd_tool, canlog_tool):
         print("mean vx %.4f m/s over [%g, %g] s (ground truth), tilt max %.4f rad" % (vx, s0, s1, gt["tilt_max"]))
         if abs(vx - TROT_VX) > TOL * TROT_VX:
             fail(msgs, "mean vx %.4f m/s not within 15%% of %.2f" % (vx, TROT_VX))
-        if name in ("silent", "busoff"):
+        if name in TRIPPING:
             fail(msgs, "the fault did not reach the controller")
 
     # ---- every injected fault is counted in the firmware's log ----
@@ -257,9 +275,10 @@ def run(name, fw, emu, cmd_tool, canlog_tool):
     if name == "delay":
         if gt["delayed"] < 10:
             fail(msgs, "too few delays injected (%d)" % gt["delayed"])
-        # A delayed reply that arrives while a reply is outstanding (the joint's next reply
-        # was delayed too, 5% of the time) passes as that reply: >= 90% are counted late.
-        if miss < gt["delayed"] - 12 or stale < 0.9 * gt["delayed"] - 12:
+        # A delayed reply that arrives while a reply is outstanding (that tick's own reply
+        # was delayed too, 5% of the time) passes as that tick's reply, so that tick counts
+        # neither a missing nor a late reply: >= 90% of the delays are counted both ways.
+        if miss < 0.9 * gt["delayed"] - 12 or stale < 0.9 * gt["delayed"] - 12:
             fail(msgs, "%d replies delayed: %d counted missing, %d counted late" % (gt["delayed"], miss, stale))
     if name == "silent" and gt["silent_skipped"] > 0 and miss < gt["silent_skipped"] - 12:
         fail(msgs, "silent driver: %d replies withheld, %d counted missing" % (gt["silent_skipped"], miss))
