@@ -16,10 +16,13 @@ gtest_discover_tests(test_mit_codec DISCOVERY_TIMEOUT 30 PROPERTIES LABELS "can;
 add_executable(test_mit_codec_ubsan test_mit_codec.cpp ${PROJECT_SOURCE_DIR}/hal/can/mit_codec.cpp)
 target_include_directories(test_mit_codec_ubsan PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(test_mit_codec_ubsan PRIVATE wbc_model_api GTest::gtest_main)
-target_compile_options(test_mit_codec_ubsan PRIVATE -fsanitize=address,undefined
+target_compile_options(test_mit_codec_ubsan PRIVATE -fsanitize=address,undefined -fno-sanitize=vptr -fno-rtti
                        -fno-sanitize-recover=all -fno-omit-frame-pointer)
 target_link_options(test_mit_codec_ubsan PRIVATE -fsanitize=address,undefined)
 wbc_warnings(test_mit_codec_ubsan)
+# the codec itself keeps the firmware's flags in this build too (firmware.embedded_flags)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/hal/can/mit_codec.cpp PROPERTIES
+                            COMPILE_OPTIONS "-fno-exceptions;-fno-rtti")
 add_test(NAME can.mit_codec_ubsan COMMAND test_mit_codec_ubsan)
 set_tests_properties(can.mit_codec_ubsan PROPERTIES LABELS "can;hal")
 
