@@ -90,3 +90,10 @@ if(TARGET wbc_sim AND TARGET wbc_robots)
   wbc_warnings(test_stack_switch)
   gtest_discover_tests(test_stack_switch DISCOVERY_TIMEOUT 30 PROPERTIES LABELS closed_loop TIMEOUT 600)
 endif()
+
+# Issue 8: terrain estimator against known planes, outliers, < 3 / collinear footholds;
+# swing frame on the plane; push-recovery and workspace bounds (no simulator).
+add_executable(test_terrain_estimator test_terrain_estimator.cpp)
+target_link_libraries(test_terrain_estimator PRIVATE wbc_estimation wbc_gait GTest::gtest_main)
+wbc_warnings(test_terrain_estimator)
+gtest_discover_tests(test_terrain_estimator)
