@@ -187,6 +187,19 @@ ControllerParams read(const Reader& r) {
   p.max_qp_failures = static_cast<int>(r.number("safety.max_qp_failures", 1, 1000));
   p.joint_limit_margin = r.number("safety.joint_limit_margin", 0, 1);
   p.torque_limit_time = r.number("safety.torque_limit_time", 0, 10);
+
+  // Rough terrain (issue 8).
+  p.terrain.enabled = r.boolean("terrain.estimator");
+  p.terrain.filter_time = r.number("terrain.filter_time", 0, 10);
+  p.terrain.outlier_threshold = r.number("terrain.outlier_threshold", 1e-3, 1);
+  p.terrain.max_inclination = r.number("terrain.max_inclination", 0, 1.2);
+  p.terrain.min_spread = r.number("terrain.min_spread", 1e-3, 2);
+  p.terrain.trunk_alignment = r.number("terrain.trunk_alignment", 0, 1);
+  p.trot_min_stance_load = r.number("stability.trot_min_stance_load", 0, 0.5);
+  p.push_gain_scale = r.number("stability.push_gain_scale", 0, 5);
+  p.push_velocity_threshold = r.number("stability.push_velocity_threshold", 0, 10);
+  p.foothold_workspace_radius = r.number("stability.foothold_workspace_radius", 0.01, 2);
+  p.joint_reference_margin = r.number("stability.joint_reference_margin", 0, 0.5);
   return p;
 }
 

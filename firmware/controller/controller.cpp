@@ -45,6 +45,7 @@ bool Controller::configure(const RobotModel& model, const ControllerParams& para
   dt_ = control_period;
   shaper_.configure(params_);
   wpg_.configure(model, params_);
+  terrain_.configure(params_.terrain);
   stand::StandParams sp = standUpParams(params_);
   if (!stand_up_.configure(model, sp)) return false;
   // Crouch: hips and knees folded further than nominal (inside the joint limits), so the
@@ -78,6 +79,7 @@ void Controller::reset() {
   tel_ = ControllerTelemetry{};
   tel_.mode = Mode::kIdle;
   stack_.reset();
+  terrain_.reset();
   qp_failures_ = 0;
   ramp_t_ = 0;
   x_.setZero();
@@ -181,7 +183,9 @@ void Controller::tick(const hal::SensorData& s, const OperatorCommand& cmd,
   if (tel_.mode == Mode::kActive) stance_for_height = wpg_out_.stance;
   updateBaseState(s.imu.W_q_B, s.imu.B_omega, kin_, stance_for_height, base_);
   updateKinematicVelocity(kin_, s.qd, stance_for_height, base_);
-  estimateContacts(dyn_, s.tau, Vec3::UnitZ(), params_.contact_threshold, contacts_);
+  // eq. 18's threshold along the terrain normal (the estimate of the last tick).
+  const Vec3 W_n_contact = params_.terrain.enabled ? terrain_.estimate().W_n : Vec3::UnitZ();
+  estimateContacts(dyn_, s.tau, W_n_contact, params_.contact_threshold, contacts_);
   tel_.times.estimation = nsSince(t0) - tel_.times.model;
 
   // ---- operator mode requests and the command watchdog ----
@@ -220,6 +224,7 @@ void Controller::tick(const hal::SensorData& s, const OperatorCommand& cmd,
         wpg_out_ = WpgOutput{};
         wpg_out_.stance = {true, true, true, true};
         shaper_.reset(base_.yaw, base_.height_valid ? base_.height : params_.nominal_height);
+        terrain_.reset();  // footholds from the first active tick on (all four feet down)
         stack_.reset();
         qp_failures_ = 0;
       }
@@ -264,8 +269,14 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
   const RobotConstants& rc = *model_->constants;
   const bool stop = (s.stamp - cmd.stamp) > params_.command_timeout;
 
-  // ---- walking pattern generator (§3) ----
+  // ---- terrain estimator (§3.3, §4.6): footholds of the leg state machines' stance ----
   auto t0 = Clock::now();
+  terrain_.update(dt_, kin_.W_p_foot, wpg_out_.stance, base_.yaw);
+  const TerrainEstimate& te = terrain_.estimate();
+  const bool use_terrain = params_.terrain.enabled;
+  tel_.terrain = te;
+
+  // ---- walking pattern generator (§3) ----
   shaper_.update(cmd, dt_, stop);
   const ShapedCommand& sc = shaper_.shaped();
   WpgInput wi;
@@ -278,13 +289,18 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
   wi.height_des = sc.height;
   wi.gait = sc.gait;
   wi.contact = contacts_.contact;
+  if (use_terrain) wi.H_n_terrain = te.H_n;  // swing frame of eq. 27 on the terrain
   wpg_.update(wi, base_, kin_, s.q, wpg_out_);
   tel_.times.gait = nsSince(t0);
 
   // ---- whole-body QP (§2) ----
   t0 = Clock::now();
   const Scalar yaw_des = sc.yaw_integrated + sc.yaw_offset;
-  const Mat3 W_R_des = rotRpy(sc.roll, sc.pitch, yaw_des);
+  // §4.6: on a slope the trunk reference follows the terrain inclination (in H).
+  const Scalar k_t = use_terrain ? params_.terrain.trunk_alignment : Scalar(0);
+  const Scalar roll_des = sc.roll + k_t * te.roll;
+  const Scalar pitch_des = sc.pitch + k_t * te.pitch;
+  const Mat3 W_R_des = rotRpy(roll_des, pitch_des, yaw_des);
   wbc_in_.dyn = &dyn_;
   wbc_in_.base = &base_;
   wbc_in_.q = s.q;
@@ -300,7 +316,7 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
   wbc_in_.stance = wpg_out_.stance;
   wbc_in_.load_scale = wpg_out_.load_scale;
   wbc_in_.min_load = wpg_out_.min_load;
-  wbc_in_.W_n_terrain = Vec3::UnitZ();
+  wbc_in_.W_n_terrain = use_terrain ? te.W_n : Vec3::UnitZ();  // friction cones, eq. 10
   wbc_in_.friction_mu = params_.friction_mu;
   buildTasks(wbc_in_, params_, tasks_);
   tel_.times.qp_build = nsSince(t0);
@@ -351,7 +367,7 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
   tel_.leg_state = wpg_out_.state;
   tel_.stance = wpg_out_.stance;
   tel_.q_des = wpg_out_.q_des;
-  tel_.rpy_des = Vec3(sc.roll, sc.pitch, wrapAngle(yaw_des));
+  tel_.rpy_des = Vec3(roll_des, pitch_des, wrapAngle(yaw_des));
   tel_.height_des = sc.height;
   tel_.H_v_cmd = sc.H_v;
   tel_.wz_cmd = sc.wz;

@@ -19,6 +19,7 @@
 #include "controller/command_shaper.hpp"
 #include "controller/params.hpp"
 #include "estimation/estimation.hpp"
+#include "estimation/terrain_estimator.hpp"
 #include "gait/walking_pattern_generator.hpp"
 #include "hal/hal.hpp"
 #include "model/robot_model.hpp"
@@ -74,6 +75,7 @@ struct ControllerTelemetry {
   VecJ tau = VecJ::Zero();                    ///< torque sent [N m]
   WbcSolveInfo qp{};
   TaskResiduals residuals{};
+  TerrainEstimate terrain{};   ///< terrain estimator output (flat when disabled)
   int torque_saturations = 0;  ///< joints clipped this tick
   StageTimes times{};
 };
@@ -117,6 +119,7 @@ class Controller {
   ModelDynamics dyn_{};
   BaseState base_{};
   ContactEstimate contacts_{};
+  TerrainEstimator terrain_{};
   WpgOutput wpg_out_{};
   WbcInput wbc_in_{};
   WbcTasks tasks_{};

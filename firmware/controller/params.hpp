@@ -8,6 +8,7 @@
 #include <array>
 
 #include "common/types.hpp"
+#include "estimation/terrain_estimator.hpp"
 
 namespace wbc {
 
@@ -110,6 +111,25 @@ struct ControllerParams {
   int max_qp_failures = 2;              ///< consecutive non-optimal QP results before damping [-]
   Scalar torque_limit_time = 0.1;       ///< continuous torque clipping that trips damping [s]
   Scalar joint_limit_margin = 0.05;     ///< beyond the URDF limit by this much trips damping [rad]
+
+  // ---- rough terrain (issue 8): terrain estimator, §6 margins, push recovery --------------------
+  /// Plane of the recent footholds (§3.3, §4.6): swing frame, friction-cone and contact
+  /// normals, trunk orientation reference. Off = flat (n = e_z), the paper's assumption.
+  TerrainEstimatorParams terrain{};
+  /// §6 in a trot: while a diagonal pair unloads (load_ramp_time before lift-off), each leg
+  /// of the other pair keeps at least this fraction of the robot's weight [-] (0 = off).
+  Scalar trot_min_stance_load = 0.0;
+  /// Push recovery: the foothold velocity correction k (v_kin - v_d) grows to the
+  /// capture-point gain sqrt(h/g) (times push_gain_scale) once |v_kin - v_d| exceeds
+  /// push_velocity_threshold [m/s]; 0 scale = off [-].
+  Scalar push_gain_scale = 0.0;
+  Scalar push_velocity_threshold = 0.15;
+  /// Leg workspace: a planned foothold stays within this radius of the leg's virtual
+  /// foothold x_f^0, in H [m] (bounds the push correction; eq. 24's max_step_length bounds
+  /// the step itself).
+  Scalar foothold_workspace_radius = 0.3;
+  /// The postural reference stays this far inside the URDF joint limits [rad] (0 = at them).
+  Scalar joint_reference_margin = 0.0;
 };
 
 }  // namespace wbc

@@ -3,6 +3,8 @@
 #include <Eigen/LU>
 #include <cmath>
 
+#include "gait/rough_terrain.hpp"
+
 namespace wbc {
 
 namespace {
@@ -170,6 +172,10 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       const Vec3 H_omega =
           base.W_R_H.transpose() * in.W_omega_offset_des + Vec3(0, 0, yaw_rate_des);
       const Vec3 H_v_turn = -H_omega.cross(H_p_ref);
+      // Leg workspace (issue 8): the sweep under the base stops outward at
+      // foothold_workspace_radius from x_f^0 (long stances on rough terrain).
+      const Vec2 H_v_sweep = boundStanceSweep(-v_des + H_v_turn.head<2>(), H_p_ref.head<2>(),
+                                              H_p_vf_[i], p.foothold_workspace_radius);
       const Vec2 centre = centre_gain * (H_p_vf_[i] - sway - H_p_ref.head<2>());
       //
       // The reference is also pulled towards the measured foot (stance_tracking_gain): a
@@ -177,8 +183,8 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       // by the integral of (v_d - v) over it, leaving the posture task to push the legs
       // against the ground instead of carrying the base.
       const Vec3 H_track = p.stance_tracking_gain.cwiseProduct(base.H_p_foot[i] - H_p_ref);
-      const Vec3 H_xd(-v_des.x() + H_v_turn.x() + centre.x() + H_track.x(),
-                      -v_des.y() + H_v_turn.y() + centre.y() + H_track.y(),
+      const Vec3 H_xd(H_v_sweep.x() + centre.x() + H_track.x(),
+                      H_v_sweep.y() + centre.y() + H_track.y(),
                       H_v_turn.z() + H_track.z() - p.clik_gain * dH_z);  // eq. 31-32
       W_xd = base.W_R_H * H_xd;
       W_pd = W_p_ref;  // the stance reference is the posture reference itself
@@ -202,13 +208,21 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       const Vec2 dv = in.H_v_kin - v_des;
       const Scalar k_v =
           gp.duty_factor > Scalar(0.7) ? p.crawl_velocity_gain : p.foothold_velocity_gain;
-      const Vec2 H_vf = H_p_vf_[i] + k_v * dv + (neutral - T_sw) * v_des;
+      // Push recovery (issue 8): past a velocity-error threshold the correction grows to
+      // the capture-point gain; the corrected foothold stays inside the leg workspace.
+      const Scalar k_eff =
+          pushFootholdGain(k_v, p.push_gain_scale * tau_lip_, dv.norm(), p.push_velocity_threshold);
+      const Vec2 H_vf = boundToWorkspace(H_p_vf_[i] + k_eff * dv + (neutral - T_sw) * v_des,
+                                         H_p_vf_[i], p.foothold_workspace_radius);
       const Foothold fh =
           planFoothold(v_des, yaw_rate_des, f_sw, base.W_R_H.transpose() * kin.W_p_hip[i], H_vf,
                        l.H_p_liftoff.head<2>(), p.max_step_length);
       Vec3 S_p, S_v;
       swingPoint(fh.step_length, gp.step_height, f_sw, l.t_swing, p.max_reach_depth, S_p, S_v);
-      const Mat3 H_R_S = swingFrameRotation(fh.step_heading, in.terrain_roll, in.terrain_pitch);
+      const Mat3 H_R_S =
+          in.H_n_terrain == Vec3::UnitZ()
+              ? swingFrameRotation(fh.step_heading, in.terrain_roll, in.terrain_pitch)
+              : swingFrameOnTerrain(fh.step_heading, in.H_n_terrain);
       const Vec3 H_pd = l.H_p_liftoff + H_R_S * S_p;
       W_pd = base.W_R_H * H_pd;                            // eq. 27
       const Vec3 W_vd = base.W_R_H * (H_R_S * S_v) +       // eq. 28: W_R_S S_xdot
@@ -220,9 +234,11 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
     out.W_p_foot_des[i] = W_pd;
     out.W_v_foot_des[i] = W_xd;
   }
-  // q_a,d by integration (§3.4), kept inside the joint limits.
+  // q_a,d by integration (§3.4), kept inside the joint limits (by joint_reference_margin:
+  // a reference at the limit itself lets the tracking overshoot trip the joint-limit fault).
   for (int j = 0; j < kNj; ++j) {
-    q_des_[j] = clamp(q_des_[j] + qd_des[j] * in.dt, rc.q_min[j], rc.q_max[j]);
+    const Scalar m = std::fmin(p.joint_reference_margin, (rc.q_max[j] - rc.q_min[j]) / 4);
+    q_des_[j] = clamp(q_des_[j] + qd_des[j] * in.dt, rc.q_min[j] + m, rc.q_max[j] - m);
   }
 
   // ---- outputs, with the smooth loading/unloading of the F_z bound (§4.2, §6) ----
@@ -249,6 +265,22 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
     out.min_load[i] = (three_legged && out.stance[i] && out.schedule.gait != Gait::kStand)
                           ? unloaded * p.min_opposite_load * weight
                           : Scalar(0);
+  }
+  // §6 in a trot (issue 8): while a diagonal pair unloads before its swing, each leg of the
+  // pair that stays down keeps a minimum load, so the QP shifts the CoM towards the
+  // staying diagonal before the other one lets go.
+  if (!three_legged && stepping && p.trot_min_stance_load > 0 && p.load_ramp_time > 0) {
+    Scalar unloading = 0;
+    std::array<bool, kNFeet> about_to_lift{};
+    for (int j = 0; j < kNFeet; ++j) {
+      const Scalar ttl = out.schedule.time_to_liftoff[j];
+      about_to_lift[j] = out.stance[j] && ttl >= 0 && ttl < p.load_ramp_time;
+      if (about_to_lift[j]) unloading = std::fmax(unloading, Scalar(1) - out.load_scale[j]);
+    }
+    for (int i = 0; i < kNFeet; ++i) {
+      if (!out.stance[i] || about_to_lift[i]) continue;
+      out.min_load[i] = std::fmax(out.min_load[i], unloading * p.trot_min_stance_load * weight);
+    }
   }
   out.q_des = q_des_;
   out.qd_des = qd_des;

@@ -71,4 +71,20 @@ safety:
   sensor_timeout: 0.005
   max_qp_failures: 2
   joint_limit_margin: 0.05
-  torque_limit_time: 0.1     # continuous torque clipping that trips damping [s]
+  torque_limit_time: 0.5     # ANYmal: 0.5 s as HyQ (was 0.1): touch-downs on rough terrain clip the 40 N m drives for 0.1-0.2 s while the robot stays up (issue 8 suite) [s]
+terrain:
+  # Terrain estimator (issue 8; paper §3.3, §4.6): plane of the recent footholds from leg
+  # kinematics. Used for the swing frame (eq. 27), friction-cone and contact normals
+  # (eq. 10, 18) and the trunk orientation reference on slopes.
+  estimator: true
+  filter_time: 0.2          # low-pass of the plane slopes [s]
+  outlier_threshold: 0.04   # leave-one-out residual that rejects a foothold [m]
+  max_inclination: 0.6      # bound on the estimated inclination [rad]
+  min_spread: 0.05          # footholds must span this in both axes, else keep the estimate [m]
+  trunk_alignment: 1.0      # fraction of the terrain roll/pitch in the trunk reference (§4.6) [-]
+stability:
+  trot_min_stance_load: 0.0       # §6 in a trot: weight fraction kept per leg of the staying pair while the other unloads [-]
+  push_gain_scale: 0.0            # push recovery: capture-point foothold gain sqrt(h/g) x this past the threshold [-]
+  push_velocity_threshold: 0.15   # |v_kin - v_d| that counts as a disturbance [m/s]
+  foothold_workspace_radius: 0.2  # planned foothold within this of x_f^0 in H (leg workspace) [m]
+  joint_reference_margin: 0.1     # postural reference kept this far inside the joint limits [rad]
