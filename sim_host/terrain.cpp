@@ -102,9 +102,28 @@ bool parseTerrain(const std::string& text, TerrainSpec& out, std::string& error)
     }
     return true;
   }
+  if (kind == "step") {
+    if (!parseNumbers(args, v) || v.size() > 2 || v[0] == 0 || std::abs(v[0]) > 0.5 ||
+        (v.size() == 2 && (v[1] < 0.2 || v[1] > 9)))
+      return bad("step:H[,X0] with 0 < |H| <= 0.5 m, 0.2 <= X0 <= 9 m");
+    out.type = TerrainType::kStep;
+    out.step_height = v[0];
+    if (v.size() == 2) out.x0 = v[1];
+    return true;
+  }
+  if (kind == "ramp") {
+    if (!parseNumbers(args, v) || v.size() > 3 || v[0] == 0 || std::abs(v[0]) >= 45 ||
+        (v.size() >= 2 && (v[1] < 0.2 || v[1] > 9)) || (v.size() == 3 && (v[2] < 0.5 || v[2] > 20)))
+      return bad("ramp:DEG[,X0[,LEN]] with 0 < |DEG| < 45, 0.2 <= X0 <= 9 m, 0.5 <= LEN <= 20 m");
+    out.type = TerrainType::kRamp;
+    out.slope_rad = v[0] * kPi / 180.0;
+    out.x0 = v.size() >= 2 ? v[1] : 0.8;
+    if (v.size() == 3) out.run = v[2];
+    return true;
+  }
   error = "unknown terrain '" + text +
           "' (known: flat, slope:DEG, heightfield:AMP,RES[,SEED], steps:H,W[,N], "
-          "boxes:HMAX[,SIZE[,SEED]])";
+          "boxes:HMAX[,SIZE[,SEED]], step:H[,X0], ramp:DEG[,X0[,LEN]])";
   return false;
 }
 
@@ -174,6 +193,34 @@ std::string Terrain::worldXml() const {
       }
       break;
     }
+    case TerrainType::kStep: {
+      // Up: a block of height H from X0 on. Down: a platform of |H| up to X0 (the floor
+      // plane is the lower level).
+      xml = plane + "/>\n";
+      const double h = std::abs(spec_.step_height), len = 10.0;
+      const double xc = spec_.step_height > 0 ? spec_.x0 + len / 2 : spec_.x0 - len / 2;
+      xml += "    <geom name=\"step\" type=\"box\" size=\"" + num(len / 2) + " 3 " + num(h / 2) +
+             "\" pos=\"" + num(xc) + " 0 " + num(h / 2) + "\"" + common + "/>\n";
+      break;
+    }
+    case TerrainType::kRamp: {
+      // Upper level H = LEN tan|a| on the high side, the floor plane on the low side, and the
+      // incline as a thick box whose top face runs from (X0, z0) to (X0 + LEN, z1).
+      xml = plane + "/>\n";
+      const double a = spec_.slope_rad, H = spec_.run * std::tan(std::abs(a)), len = 10.0;
+      const double x1 = spec_.x0 + spec_.run;
+      const double xc_plat = a > 0 ? x1 + len / 2 : spec_.x0 - len / 2;
+      xml += "    <geom name=\"ramp_top\" type=\"box\" size=\"" + num(len / 2) + " 3 " +
+             num(H / 2) + "\" pos=\"" + num(xc_plat) + " 0 " + num(H / 2) + "\"" + common + "/>\n";
+      const double half_len = spec_.run / std::cos(a) / 2, half_t = 0.05;
+      // Box centre: midpoint of the top face moved half a thickness along -normal.
+      const double xm = spec_.x0 + spec_.run / 2, zm = H / 2;
+      const double nx = -std::sin(a), nz = std::cos(a);  // normal of z = x tan(a)
+      xml += "    <geom name=\"ramp\" type=\"box\" size=\"" + num(half_len) + " 3 " + num(half_t) +
+             "\" pos=\"" + num(xm - half_t * nx) + " 0 " + num(zm - half_t * nz) + "\" euler=\"0 " +
+             num(-a) + " 0\"" + common + "/>\n";
+      break;
+    }
     case TerrainType::kBoxes: {
       xml = plane + "/>\n";
       const double s = spec_.box_size;
@@ -221,6 +268,17 @@ double Terrain::height(double x, double y) const {
       const double k = std::floor((x - 1.0) / spec_.step_width);
       if (k < 0 || x > 1.0 + spec_.step_width * spec_.step_count + 3.0) return 0;
       return spec_.step_height * std::min(k + 1, static_cast<double>(spec_.step_count));
+    }
+    case TerrainType::kStep: {
+      const double h = std::abs(spec_.step_height);
+      const bool upper = spec_.step_height > 0 ? x >= spec_.x0 : x < spec_.x0;
+      return upper && std::abs(y) <= 3 ? h : 0;
+    }
+    case TerrainType::kRamp: {
+      if (std::abs(y) > 3) return 0;
+      const double a = spec_.slope_rad, H = spec_.run * std::tan(std::abs(a));
+      const double u = std::clamp((x - spec_.x0) / spec_.run, 0.0, 1.0);
+      return a > 0 ? H * u : H * (1 - u);
     }
     case TerrainType::kBoxes: {
       const double s = spec_.box_size;

@@ -14,6 +14,11 @@
 //   boxes:HMAX[,SIZE[,SEED]]      field of square tiles (side SIZE m, default 0.25) of random
 //                                 height in [0, HMAX] m over x in [1, 9] m, |y| < 2 m
 //                                 (cobblestones / ruins); SEED defaults to --seed
+//   step:H[,X0]                   one step of rise H m at x = X0 m (default 1): H > 0 up from
+//                                 z = 0, H < 0 down (the robot starts on a platform of |H|)
+//   ramp:DEG[,X0[,LEN]]           flat to x = X0 (default 0.8 m), then a slope of DEG degrees
+//                                 (> 0 up, < 0 down: start on a platform) for LEN m (default
+//                                 4) of horizontal run, then flat again
 #pragma once
 
 #include <cstdint>
@@ -22,7 +27,7 @@
 
 namespace wbc::sim {
 
-enum class TerrainType { kFlat, kSlope, kHeightfield, kSteps, kBoxes };
+enum class TerrainType { kFlat, kSlope, kHeightfield, kSteps, kBoxes, kStep, kRamp };
 
 struct TerrainSpec {
   TerrainType type = TerrainType::kFlat;
@@ -33,6 +38,8 @@ struct TerrainSpec {
   double step_width = 0;     ///< stair tread [m]
   int step_count = 8;        ///< number of stairs [-]
   double box_size = 0.25;    ///< tile side [m]
+  double x0 = 1.0;           ///< step / ramp start along x [m]
+  double run = 4.0;          ///< ramp horizontal length [m]
   bool has_seed = false;     ///< seed given in the spec (else the run seed is used)
   std::uint64_t seed = 0;    ///< terrain RNG seed
   std::string text;          ///< the spec as given (for logs)
