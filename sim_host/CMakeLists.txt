@@ -27,3 +27,8 @@ configure_file(wbc-plot.in ${CMAKE_BINARY_DIR}/wbc-plot @ONLY
 # wbc-table3 LOG.csv: the paper's Table 3 (tracking errors of the Figure 9 experiment).
 add_executable(wbc-table3 tools/wbc_table3.cpp)
 wbc_warnings(wbc-table3)
+
+# wbc-suite: the rough-terrain scenario suite (issue 8) over wbc-sim runs; table + md + JSON.
+add_executable(wbc-suite tools/wbc_suite.cpp)
+wbc_warnings(wbc-suite)
+add_dependencies(wbc-suite wbc-sim)
