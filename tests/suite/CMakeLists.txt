@@ -1,6 +1,6 @@
 # tests/suite: the shortened rough-terrain suite of issue 8 (wbc-suite, trot, seeds 1-2,
 # both robots) with asserted pass counts, so a regression shows. The full suite and its
-# table: README "Rough terrain". Runs 18 wbc-sim runs on 2 jobs (about 20 s on the dev
+# table: README "Rough terrain". Runs 20 wbc-sim runs on 2 jobs (about 20 s on the dev
 # machine). Counts are the measured ones (README table, seeds 1-2); the scenarios that
 # miss the issue's targets are left out here (they would only assert a failure).
 if(TARGET wbc-suite AND TARGET wbc-sim)
@@ -9,13 +9,13 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
     --require rough_3cm/hyq/trot>=2 --require rough_3cm/anymal/trot>=1
     --require step_up_5cm/hyq/trot>=1 --require step_up_5cm/anymal/trot>=1
     --require step_down_5cm/hyq/trot>=1 --require step_down_5cm/anymal/trot>=1
-    --require slope_up_10deg/hyq/trot>=1 --require slope_up_10deg/anymal/trot>=1
+    --require slope_up_10deg/hyq/trot>=1 --require slope_down_10deg/hyq/trot>=1
     --require push_0.2bw/hyq/trot>=1 --require push_0.2bw/anymal/trot>=1
     --require sensor_noise_bias/hyq/trot>=2 --require sensor_noise_bias/anymal/trot>=2)
   add_test(NAME suite_rough_terrain_short
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_short
                    --seeds 2 --jobs 2 --gaits trot
-                   --only flat,rough_3cm,step_up_5cm,step_down_5cm,slope_up_10deg,push_0.2bw,sensor_noise
+                   --only flat,rough_3cm,step_up_5cm,step_down_5cm,slope_up_10deg,slope_down_10deg,push_0.2bw,sensor_noise
                    ${_req})
   set_tests_properties(suite_rough_terrain_short PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
 
