@@ -58,6 +58,8 @@ struct BusStats {
   std::uint64_t rx_invalid = 0;      ///< frames received that failed validation (bad len/flags)
   std::uint64_t timeouts = 0;        ///< reply deadlines missed (counted by the protocol layer)
   std::uint64_t bus_off_events = 0;  ///< transitions into bus-off
+  std::uint64_t tx_invalid = 0;      ///< send() calls refused with kInvalidFrame
+  std::uint64_t rx_overflow = 0;     ///< frames the OS dropped: receive queue full (SO_RXQ_OVFL)
   bool bus_off = false;              ///< currently bus-off
   int last_errno = 0;                ///< errno of the last kIoError (0 if none)
 };
@@ -78,6 +80,10 @@ class CanIface {
   virtual const BusStats& stats() const = 0;
   /// Counts one missed reply deadline on this bus (the protocol layer knows the deadlines).
   virtual void countTimeout() = 0;
+  /// Explicit recovery from bus-off (the only way out: a backend latches bus-off and
+  /// never clears it by itself). kOk once the bus may carry traffic again. The default
+  /// is for backends that have no bus-off state.
+  virtual CanResult recover() { return CanResult::kOk; }
   /// Name of the bus for logs ("can0", "seqpacket:leg0"). Static or member storage.
   virtual const char* name() const = 0;
 };
