@@ -5,7 +5,7 @@ if(WBC_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
 
-foreach(dir common codegen qp hal sim controller firmware timing suite can_vm fuzz)
+foreach(dir common codegen qp hal sim controller firmware timing suite can_vm fuzz operator)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -5,3 +5,7 @@ add_library(wbc_app_params STATIC params_yaml.cpp)
 target_include_directories(wbc_app_params PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(wbc_app_params PUBLIC wbc_model_api PRIVATE yaml-cpp)
 wbc_warnings(wbc_app_params)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/operator/CMakeLists.txt)
+  add_subdirectory(operator)
+endif()
