@@ -23,6 +23,16 @@ endfunction()
 
 can_vm_guest(can_vm_guest_socketcan SOURCES guest_socketcan.cpp LIBS wbc_can)
 
+# can-utils for the interop case (scripts/deps.sh test installs can-utils); without
+# them the guest's CanUtilsInterop case fails and says so.
+set(host_bins "")
+foreach(tool cansend candump)
+  find_program(WBC_${tool}_EXE ${tool})
+  if(WBC_${tool}_EXE)
+    list(APPEND host_bins --host-bin ${WBC_${tool}_EXE})
+  endif()
+endforeach()
+
 set(guest_files "")
 foreach(g ${WBC_CAN_VM_GUESTS})
   list(APPEND guest_files $<TARGET_FILE:${g}>)
@@ -31,6 +41,6 @@ add_test(NAME can_vm
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_can_vm.sh
                  --cache ${CMAKE_BINARY_DIR}/can_vm_cache
                  --work ${CMAKE_CURRENT_BINARY_DIR}/vm
-                 --timeout 240 ${guest_files})
+                 --timeout 240 ${host_bins} ${guest_files})
 set_tests_properties(can_vm PROPERTIES LABELS can_vm SKIP_RETURN_CODE 77 TIMEOUT 400
                      RESOURCE_LOCK can_vm)

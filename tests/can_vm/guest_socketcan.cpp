@@ -13,8 +13,11 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
+#include <string>
 
 #include "hal/can/socketcan.hpp"
 
@@ -303,6 +306,69 @@ TEST(SocketCanVm, InterfaceDownIsAnIoError) {
   EXPECT_EQ(bus.stats().last_errno, ENETDOWN);
   ASSERT_EQ(system("ip link set up vcan1"), 0);
   EXPECT_EQ(bus.send(frame(1, 1)), CanResult::kOk);
+}
+
+std::string readFile(const char* path) {
+  std::string out;
+  if (FILE* f = std::fopen(path, "r")) {
+    char buf[512];
+    std::size_t n = 0;
+    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) out.append(buf, n);
+    std::fclose(f);
+  }
+  return out;
+}
+
+// Interop with the standard tools (can-utils, copied into the guest by
+// run_can_vm.sh --host-bin): frames from cansend arrive decoded, frames we send
+// show in candump -L (the log format the firmware's own CAN log uses).
+TEST(SocketCanVm, CanUtilsInterop) {
+  ASSERT_EQ(access("/usr/bin/cansend", X_OK), 0) << "cansend not in the guest (can-utils)";
+  ASSERT_EQ(access("/usr/bin/candump", X_OK), 0) << "candump not in the guest (can-utils)";
+  SocketCan rx;
+  ASSERT_TRUE(rx.open(on("vcan0")).ok());
+  ASSERT_EQ(system("cansend vcan0 123#DEADBEEF"), 0);
+  ASSERT_EQ(system("cansend vcan0 1ABCDE01#R"), 0);
+  ASSERT_EQ(system("cansend vcan0 456##1.00112233445566778899AABB"), 0);
+  CanFrame in;
+  ASSERT_EQ(receiveWait(rx, in), CanResult::kOk);
+  EXPECT_EQ(in.id, 0x123u);
+  ASSERT_EQ(in.len, 4);
+  EXPECT_EQ(in.data[0], 0xDE);
+  EXPECT_EQ(in.data[3], 0xEF);
+  ASSERT_EQ(receiveWait(rx, in), CanResult::kOk);
+  EXPECT_TRUE(in.extended && in.rtr);
+  EXPECT_EQ(in.id, 0x1ABCDE01u);
+  ASSERT_EQ(receiveWait(rx, in), CanResult::kOk);
+  EXPECT_TRUE(in.fd && in.brs);
+  ASSERT_EQ(in.len, 12);
+  EXPECT_EQ(in.data[11], 0xBB);
+
+  ASSERT_EQ(system("candump -L -n 3 -T 5000 vcan0 > /tmp/candump.log 2>&1 &"), 0);
+  usleep(500000);  // candump is up
+  SocketCan tx;
+  ASSERT_TRUE(tx.open(on("vcan0")).ok());
+  CanFrame ext = frame(0x18FF0001, 2);
+  ext.extended = true;
+  CanFrame fd = frame(0x77, 16, true);
+  fd.brs = true;
+  ASSERT_EQ(tx.send(frame(0x321, 5)), CanResult::kOk);
+  ASSERT_EQ(tx.send(ext), CanResult::kOk);
+  ASSERT_EQ(tx.send(fd), CanResult::kOk);
+  std::string log;
+  for (int i = 0; i < 100 && std::count(log.begin(), log.end(), '\n') < 3; ++i) {
+    usleep(50000);
+    log = readFile("/tmp/candump.log");
+  }
+  std::printf("candump -L:\n%s", log.c_str());
+  // frame(id, len): data[i] = id * 3 + i (low byte)
+  EXPECT_NE(log.find(" vcan0 321#6364656667\n"), std::string::npos);
+  EXPECT_NE(log.find(" vcan0 18FF0001#0304\n"), std::string::npos);
+  // FD flags nibble: BRS (1), plus FDF (4) which 6.1 sets on every FD frame
+  const bool fd_ok =
+      log.find(" vcan0 077##165666768696A6B6C6D6E6F7071727374\n") != std::string::npos ||
+      log.find(" vcan0 077##565666768696A6B6C6D6E6F7071727374\n") != std::string::npos;
+  EXPECT_TRUE(fd_ok);
 }
 
 }  // namespace
