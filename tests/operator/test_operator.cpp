@@ -12,7 +12,9 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#if WBC_TEST_HAVE_ZLIB
 #include <zlib.h>
+#endif
 
 #include <cmath>
 #include <cstring>
@@ -57,9 +59,9 @@ CommandPacket goldenPacket() {
   return p;
 }
 
-/// Re-seals bytes 0..51 with zlib's CRC (to test the checks behind the CRC).
+/// Re-seals bytes 0..51 (to test the checks behind the CRC; crc32 is checked below).
 void reseal(Bytes& b) {
-  const std::uint32_t c = static_cast<std::uint32_t>(::crc32(0L, b.data(), 52));
+  const std::uint32_t c = wbc::op::crc32(b.data(), 52);
   for (int i = 0; i < 4; ++i) b[52 + i] = static_cast<std::uint8_t>(c >> (8 * i));
 }
 void putFloat(Bytes& b, int at, float f) {
@@ -70,6 +72,8 @@ void putFloat(Bytes& b, int at, float f) {
 TEST(CommandPacket, Crc32IsZlibs) {
   const char* check = "123456789";
   EXPECT_EQ(wbc::op::crc32(reinterpret_cast<const std::uint8_t*>(check), 9), 0xCBF43926u);
+  EXPECT_EQ(wbc::op::crc32(kGolden.data(), 52), 0x42abc976u);  // Python's zlib.crc32
+#if WBC_TEST_HAVE_ZLIB
   std::mt19937 rng(7);
   for (int i = 0; i < 200; ++i) {
     std::uint8_t buf[300];
@@ -77,6 +81,7 @@ TEST(CommandPacket, Crc32IsZlibs) {
     for (std::size_t k = 0; k < n; ++k) buf[k] = static_cast<std::uint8_t>(rng());
     EXPECT_EQ(wbc::op::crc32(buf, n), static_cast<std::uint32_t>(::crc32(0L, buf, n)));
   }
+#endif
 }
 
 TEST(CommandPacket, GoldenBytes) {
