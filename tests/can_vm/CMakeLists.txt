@@ -1,7 +1,7 @@
 # tests/can_vm: the SocketCAN backend against a real kernel CAN stack. CTest
 # `can_vm` (label can_vm) boots Debian 12's linux-image-amd64 under
 # qemu-system-x86_64 with a busybox initramfs, creates vcan0 (FD) and vcan1
-# (classic) and runs every guest executable of WBC_CAN_VM_GUESTS inside it
+# (classic), loads uinput + joydev, and runs every guest executable of WBC_CAN_VM_GUESTS inside it
 # (README.md: how to add one). Skips (exit 77) only when qemu is not installed.
 # The guest is an x86_64 VM: host builds only (not the aarch64 cross build, not
 # the bare float build).
@@ -22,6 +22,10 @@ function(can_vm_guest name)
 endfunction()
 
 can_vm_guest(can_vm_guest_socketcan SOURCES guest_socketcan.cpp LIBS wbc_can)
+# the joystick reader against the kernel's joydev (a uinput gamepad)
+if(TARGET wbc_operator)
+  can_vm_guest(can_vm_guest_joystick SOURCES guest_joystick.cpp LIBS wbc_operator)
+endif()
 
 # can-utils for the interop case (scripts/deps.sh test installs can-utils); without
 # them the guest's CanUtilsInterop case fails and says so.

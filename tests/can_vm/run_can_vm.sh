@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # tests/can_vm — boots Debian 12's own kernel (linux-image-amd64) under
 # qemu-system-x86_64 (TCG; KVM when /dev/kvm is usable) with a busybox-static
-# initramfs, brings up vcan0 (CAN FD, MTU 72) and vcan1 (classic, MTU 16), runs
+# initramfs, brings up vcan0 (CAN FD, MTU 72) and vcan1 (classic, MTU 16), loads
+# uinput + joydev (virtual joysticks appear as /dev/input/js*), runs
 # every statically linked guest test given on the command line inside the guest
 # and checks the result line each one prints through the serial console.
 #
@@ -56,7 +57,8 @@ for g in "${guests[@]}"; do
 done
 
 # ---- the kernel and its CAN modules, cached in the build tree ----
-mods=(drivers/net/can/dev/can-dev.ko drivers/net/can/vcan.ko net/can/can.ko net/can/can-raw.ko)
+mods=(drivers/net/can/dev/can-dev.ko drivers/net/can/vcan.ko net/can/can.ko net/can/can-raw.ko
+      drivers/input/misc/uinput.ko drivers/input/joydev.ko)
 mkdir -p "$cache"
 have_kernel() {
   [ -f "$cache/vmlinuz" ] || return 1
@@ -128,7 +130,7 @@ mount -t sysfs sys /sys
 mount -t devtmpfs dev /dev 2>/dev/null
 echo "WBC_VM_BOOTED $(uname -r)"
 ok=1
-for m in can-dev vcan can can-raw; do
+for m in can-dev vcan can can-raw uinput joydev; do
   insmod /lib/modules/$m.ko || { echo "WBC_VM_ERROR insmod $m"; ok=0; }
 done
 ip link add dev vcan0 type vcan && ip link set vcan0 mtu 72 && ip link set up vcan0 || ok=0
