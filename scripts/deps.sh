@@ -12,7 +12,7 @@ pkgs=(build-essential cmake ninja-build pkg-config libeigen3-dev liburdfdom-dev
 if [ "$what" = test ]; then
   pkgs+=(libgtest-dev libgmock-dev libbenchmark-dev libdart-dev libdart-utils-urdf-dev
          libalglib-dev valgrind file
-         qemu-system-x86 busybox-static cpio can-utils clang libclang-rt-14-dev)
+         qemu-system-x86 busybox-static cpio can-utils iproute2 clang libclang-rt-14-dev)
 fi
 missing=()
 for p in "${pkgs[@]}"; do

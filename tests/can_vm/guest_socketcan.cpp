@@ -1,9 +1,10 @@
 // tests/can_vm — the SocketCAN backend (hal/can/socketcan.hpp) against the real
 // kernel CAN stack: runs INSIDE the VM (run_can_vm.sh) on vcan0 (CAN FD, MTU 72)
-// and vcan1 (classic, MTU 16). Statically linked; gtest prints the details, the
-// exit code is the result the host checks.
+// and vcan1 (classic, MTU 16), and on can0/can1: two emulated SJA1000 controllers
+// (qemu kvaser_pci) on one CAN bus with the kernel's real driver. Statically linked; gtest prints
+// the details, the exit code is the result the host checks.
 //
-// Room: tests (guest side). May use anything; touches only vcan0/vcan1.
+// Room: tests (guest side). May use anything; touches only vcan0/1 and can0/1.
 #include <gtest/gtest.h>
 #include <linux/can.h>
 #include <linux/can/error.h>
@@ -369,6 +370,99 @@ TEST(SocketCanVm, CanUtilsInterop) {
       log.find(" vcan0 077##165666768696A6B6C6D6E6F7071727374\n") != std::string::npos ||
       log.find(" vcan0 077##565666768696A6B6C6D6E6F7071727374\n") != std::string::npos;
   EXPECT_TRUE(fd_ok);
+}
+
+// ---- can0, can1: two emulated SJA1000 controllers (Kvaser PCIcan) on one qemu CAN
+// bus, 1 Mbit/s, driven by the kernel's sja1000 driver: real CAN netdevs (not vcan).
+
+/// Resets a controller (down/up puts the SJA1000 through reset mode).
+void resetController(const char* ifname) {
+  const std::string down = std::string("ip link set down ") + ifname;
+  const std::string up = std::string("ip link set up ") + ifname;
+  ASSERT_EQ(system(down.c_str()), 0);
+  ASSERT_EQ(system(up.c_str()), 0);
+}
+
+TEST(SocketCanController, FramesCrossTheBusBetweenTwoControllers) {
+  // Both from reset (down/up), so earlier traffic cannot matter.
+  resetController("can0");
+  resetController("can1");
+  SocketCan c0, c1;
+  const OpenResult r0 = c0.open(on("can0"));
+  ASSERT_TRUE(r0.ok()) << r0.reason << " errno " << r0.err;
+  ASSERT_TRUE(c1.open(on("can1")).ok());
+  EXPECT_EQ(c0.mtu(), 16);  // SJA1000: classic CAN only
+  EXPECT_FALSE(c0.fdEnabled());
+  EXPECT_EQ(c0.send(frame(0x10, 8, true)), CanResult::kInvalidFrame);
+  CanFrame ext = frame(0x0ABCDEF1, 8);
+  ext.extended = true;
+  // RTR with DLC 0: qemu 7.2's SJA1000 model stores DLC data bytes for an RTR frame
+  // in its RX FIFO, which the (correct) driver does not read, shifting every later
+  // frame (seen: the next frames arrive garbled). An RTR frame with a DLC is checked
+  // on vcan above.
+  CanFrame rtr = frame(0x7F0, 0);
+  rtr.rtr = true;
+  const double t0 = monotonicNow();
+  const CanFrame sent[] = {frame(0x001, 8), ext, rtr, frame(0x3FF, 0), frame(0x7FF, 1)};
+  for (const CanFrame& f : sent) {
+    CanResult r = CanResult::kWouldBlock;
+    for (int i = 0; i < 1000 && r == CanResult::kWouldBlock; ++i) {  // one TX buffer
+      r = c0.send(f);
+      if (r == CanResult::kWouldBlock) usleep(1000);
+    }
+    ASSERT_EQ(r, CanResult::kOk);
+  }
+  for (const CanFrame& f : sent) {
+    CanFrame in;
+    ASSERT_EQ(receiveWait(c1, in), CanResult::kOk);
+    EXPECT_EQ(in.id, f.id);
+    EXPECT_EQ(in.extended, f.extended);
+    EXPECT_EQ(in.rtr, f.rtr);
+    EXPECT_EQ(in.len, f.len);
+    if (!f.rtr) {
+      EXPECT_EQ(in.data, f.data);
+    }
+    EXPECT_GE(in.stamp, t0 - 1e-3);
+    EXPECT_LE(in.stamp, monotonicNow() + 1e-3);
+  }
+  // and back, with both controllers polled at once alongside a vcan bus
+  ASSERT_EQ(c1.send(frame(0x555, 3)), CanResult::kOk);
+  BusPoller<2> poller;
+  ASSERT_TRUE(poller.add(c0));
+  ASSERT_TRUE(poller.add(c1));
+  long mask = 0;
+  for (int i = 0; i < 100 && (mask & 1) == 0; ++i) mask = poller.wait(0.01);
+  EXPECT_EQ(mask & 1, 1);
+  CanFrame in;
+  ASSERT_EQ(receiveWait(c0, in), CanResult::kOk);
+  EXPECT_EQ(in.id, 0x555u);
+  EXPECT_EQ(c1.stats().tx_frames, 1u);
+  EXPECT_EQ(c1.stats().rx_frames, 5u);
+}
+
+TEST(SocketCanController, RecoverSendsAWellFormedRestartRequest) {
+  // A CAN netdev that is not bus-off answers IFLA_CAN_RESTART with EBUSY (a malformed
+  // request would be EINVAL, a non-CAN device EOPNOTSUPP as on vcan): the latch clears.
+  SocketCan c0;
+  ASSERT_TRUE(c0.open(on("can0")).ok());
+  injectError("can0", CAN_ERR_BUSOFF);  // local loopback of an error frame
+  CanFrame in;
+  CanResult r = CanResult::kWouldBlock;
+  for (int i = 0; i < 1000; ++i) {
+    r = c0.receive(in);
+    if (r == CanResult::kOk && in.error) break;
+    usleep(1000);
+  }
+  ASSERT_EQ(r, CanResult::kOk);
+  ASSERT_TRUE(c0.stats().bus_off);
+  EXPECT_EQ(c0.send(frame(1, 1)), CanResult::kBusOff);
+  EXPECT_EQ(c0.recover(), CanResult::kOk);
+  EXPECT_EQ(c0.lastRestartErrno(), EBUSY);
+  EXPECT_FALSE(c0.stats().bus_off);
+  EXPECT_EQ(c0.ctrlState(), CtrlState::kErrorActive);
+  usleep(20000);
+  while (c0.receive(in) == CanResult::kOk) {
+  }
 }
 
 }  // namespace

@@ -58,7 +58,8 @@ done
 
 # ---- the kernel and its CAN modules, cached in the build tree ----
 mods=(drivers/net/can/dev/can-dev.ko drivers/net/can/vcan.ko net/can/can.ko net/can/can-raw.ko
-      drivers/input/misc/uinput.ko drivers/input/joydev.ko)
+      drivers/input/misc/uinput.ko drivers/input/joydev.ko
+      drivers/net/can/sja1000/sja1000.ko drivers/net/can/sja1000/kvaser_pci.ko)
 mkdir -p "$cache"
 have_kernel() {
   [ -f "$cache/vmlinuz" ] || return 1
@@ -114,6 +115,9 @@ for g in "${guests[@]}"; do
   i=$((i + 1))
   cp "$g" "$root/tests/$(printf '%02d' $i)-$(basename "$g")"
 done
+# iproute2's ip (busybox's cannot configure CAN bit timing)
+iproute_ip=$(command -v ip || true)
+[ -n "$iproute_ip" ] && host_bins+=("$(readlink -f "$iproute_ip")")
 for h in "${host_bins[@]}"; do
   cp "$h" "$root/usr/bin/"
   # the loader and libraries the tool needs, at the same paths as on the host
@@ -130,9 +134,18 @@ mount -t sysfs sys /sys
 mount -t devtmpfs dev /dev 2>/dev/null
 echo "WBC_VM_BOOTED $(uname -r)"
 ok=1
-for m in can-dev vcan can can-raw uinput joydev; do
+for m in can-dev vcan can can-raw uinput joydev sja1000 kvaser_pci; do
   insmod /lib/modules/$m.ko || { echo "WBC_VM_ERROR insmod $m"; ok=0; }
 done
+# can0, can1: two emulated Kvaser PCIcan (SJA1000) controllers on one qemu CAN bus,
+# driven by the kernel's real sja1000 driver; bit rate set with iproute2's ip
+if [ -x /usr/bin/ip ]; then
+  for c in can0 can1; do
+    /usr/bin/ip link set $c type can bitrate 1000000 && ip link set up $c || { echo "WBC_VM_ERROR $c set-up"; ok=0; }
+  done
+else
+  echo "WBC_VM_ERROR iproute2 ip not in the guest (run_can_vm.sh copies /bin/ip)"; ok=0
+fi
 ip link add dev vcan0 type vcan && ip link set vcan0 mtu 72 && ip link set up vcan0 || ok=0
 ip link add dev vcan1 type vcan && ip link set vcan1 mtu 16 && ip link set up vcan1 || ok=0
 [ $ok = 1 ] || echo "WBC_VM_ERROR vcan set-up failed"
@@ -160,6 +173,7 @@ start=$(date +%s.%N)
 set +e
 timeout --kill-after=5 "$timeout_s" qemu-system-x86_64 "${accel[@]}" -m 512 -smp 1 \
   -nodefaults -no-reboot -display none -serial stdio -monitor none \
+  -object can-bus,id=canbus0 -device kvaser_pci,canbus=canbus0 -device kvaser_pci,canbus=canbus0 \
   -kernel "$cache/vmlinuz" -initrd "$initrd" \
   -append "console=ttyS0 panic=-1 loglevel=3 rdinit=/init" </dev/null >"$log" 2>&1
 qrc=$?
