@@ -94,9 +94,105 @@ int netlinkRestart(int ifindex) {
   const nlmsgerr* e = reinterpret_cast<const nlmsgerr*>(reply + NLMSG_LENGTH(0));
   return -e->error;  // 0 = acknowledged
 }
+/// Finds attribute `type` in [p, p + len) (rtattr list); nullptr if absent or malformed.
+const rtattr* findAttr(const char* p, std::size_t len, unsigned short type) {
+  std::size_t at = 0;
+  while (at + sizeof(rtattr) <= len) {
+    rtattr a{};
+    std::memcpy(&a, p + at, sizeof a);
+    if (a.rta_len < sizeof(rtattr) || at + a.rta_len > len) return nullptr;
+    if (a.rta_type == type) return reinterpret_cast<const rtattr*>(p + at);
+    at += RTA_ALIGN(a.rta_len);
+  }
+  return nullptr;
+}
+const char* attrData(const rtattr* a) { return reinterpret_cast<const char*>(a) + RTA_LENGTH(0); }
+std::size_t attrLen(const rtattr* a) { return a->rta_len - RTA_LENGTH(0); }
+
+/// RTM_GETLINK of `ifindex`: IFLA_LINKINFO/IFLA_INFO_DATA/IFLA_CAN_STATE. 0 and the
+/// state, or an errno (EOPNOTSUPP: not a CAN controller, e.g. vcan).
+int netlinkCanState(int ifindex, std::uint32_t& state) {
+  const int s = ::socket(AF_NETLINK, SOCK_RAW | SOCK_CLOEXEC, NETLINK_ROUTE);
+  if (s < 0) return errno;
+  alignas(nlmsghdr) char req[NLMSG_SPACE(sizeof(ifinfomsg))] = {};
+  nlmsghdr* n = reinterpret_cast<nlmsghdr*>(req);
+  n->nlmsg_len = NLMSG_LENGTH(sizeof(ifinfomsg));
+  n->nlmsg_type = RTM_GETLINK;
+  n->nlmsg_flags = NLM_F_REQUEST;
+  n->nlmsg_seq = 2;
+  ifinfomsg* ifi = reinterpret_cast<ifinfomsg*>(req + NLMSG_LENGTH(0));
+  ifi->ifi_family = AF_UNSPEC;
+  ifi->ifi_index = ifindex;
+  sockaddr_nl kernel{};
+  kernel.nl_family = AF_NETLINK;
+  if (::sendto(s, req, n->nlmsg_len, 0, reinterpret_cast<sockaddr*>(&kernel), sizeof kernel) < 0) {
+    const int e = errno;
+    ::close(s);
+    return e;
+  }
+  timeval tv{1, 0};
+  setsockopt(s, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  alignas(nlmsghdr) static thread_local char reply[32768];  // a link message with stats
+  const ssize_t r = ::recv(s, reply, sizeof reply, 0);
+  const int recv_err = errno;
+  ::close(s);
+  if (r < 0) return recv_err;
+  const nlmsghdr* h = reinterpret_cast<const nlmsghdr*>(reply);
+  if (static_cast<std::size_t>(r) < NLMSG_LENGTH(0) || h->nlmsg_len > static_cast<std::size_t>(r))
+    return EPROTO;
+  if (h->nlmsg_type == NLMSG_ERROR) {
+    if (h->nlmsg_len < NLMSG_LENGTH(sizeof(nlmsgerr))) return EPROTO;
+    const nlmsgerr* e = reinterpret_cast<const nlmsgerr*>(reply + NLMSG_LENGTH(0));
+    return e->error != 0 ? -e->error : EPROTO;
+  }
+  if (h->nlmsg_type != RTM_NEWLINK || h->nlmsg_len < NLMSG_LENGTH(sizeof(ifinfomsg))) return EPROTO;
+  const std::size_t attrs_at = NLMSG_LENGTH(0) + NLMSG_ALIGN(sizeof(ifinfomsg));
+  const rtattr* info = findAttr(reply + attrs_at, h->nlmsg_len - attrs_at, IFLA_LINKINFO);
+  if (info == nullptr) return EOPNOTSUPP;
+  const rtattr* kind = findAttr(attrData(info), attrLen(info), IFLA_INFO_KIND);
+  if (kind == nullptr || attrLen(kind) < 3 || std::memcmp(attrData(kind), "can", 3) != 0 ||
+      (attrLen(kind) > 3 && attrData(kind)[3] != '\0'))
+    return EOPNOTSUPP;  // vcan, vxcan: no controller
+  const rtattr* data = findAttr(attrData(info), attrLen(info), IFLA_INFO_DATA);
+  if (data == nullptr) return EOPNOTSUPP;
+  const rtattr* st = findAttr(attrData(data), attrLen(data), IFLA_CAN_STATE);
+  if (st == nullptr || attrLen(st) < sizeof(std::uint32_t)) return EOPNOTSUPP;
+  std::memcpy(&state, attrData(st), sizeof state);
+  return 0;
+}
 }  // namespace
 
 SocketCan::~SocketCan() { close(); }
+
+CanResult SocketCan::queryCtrlState(CtrlState& out) {
+  if (!opened()) return CanResult::kNotOpen;
+  std::uint32_t st = 0;
+  const int err = netlinkCanState(ifindex_, st);
+  if (err != 0) {
+    stats_.last_errno = err;
+    return CanResult::kIoError;
+  }
+  switch (st) {
+    case CAN_STATE_ERROR_ACTIVE:
+      out = CtrlState::kErrorActive;
+      return CanResult::kOk;
+    case CAN_STATE_ERROR_WARNING:
+      out = CtrlState::kErrorWarning;
+      return CanResult::kOk;
+    case CAN_STATE_ERROR_PASSIVE:
+      out = CtrlState::kErrorPassive;
+      return CanResult::kOk;
+    case CAN_STATE_BUS_OFF:
+      out = CtrlState::kBusOff;
+      if (!stats_.bus_off) ++stats_.bus_off_events;
+      stats_.bus_off = true;  // latched like an error frame's report
+      state_ = CtrlState::kBusOff;
+      return CanResult::kOk;
+    default:  // stopped (interface down) or sleeping
+      stats_.last_errno = ENETDOWN;
+      return CanResult::kIoError;
+  }
+}
 
 OpenResult SocketCan::open(const SocketCanConfig& cfg) {
   close();
@@ -162,6 +258,10 @@ OpenResult SocketCan::open(const SocketCanConfig& cfg) {
   last_ovfl_ = 0;
   restart_errno_ = 0;
   setName("", cfg.ifname);
+  // a controller that is bus-off already at start-up is latched too (vcan has no state)
+  CtrlState st = CtrlState::kErrorActive;
+  if (queryCtrlState(st) == CanResult::kOk) state_ = st;
+  stats_.last_errno = 0;
   return OpenResult{};
 }
 

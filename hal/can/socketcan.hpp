@@ -6,8 +6,9 @@
 // (SO_TIMESTAMPNS), kernel drop counts (SO_RXQ_OVFL). One object per bus;
 // BusPoller (frame_socket.hpp) waits on several.
 //
-// Bus-off: an error frame with CAN_ERR_BUSOFF (the controller state, see
-// classifyError()) latches BusStats::bus_off; send() then returns kBusOff until
+// Bus-off: an error frame with CAN_ERR_BUSOFF (see classifyError()), or the
+// controller state bus-off reported by the kernel (queryCtrlState(), asked at open())
+// latches BusStats::bus_off; send() then returns kBusOff until
 // recover(), which asks the kernel to restart the controller (netlink
 // IFLA_CAN_RESTART, needs CAP_NET_ADMIN) and clears the latch. The backend never
 // restarts anything by itself.
@@ -46,6 +47,12 @@ class SocketCan final : public FrameSocketBus {
   /// bus-off (EBUSY) only clear the latch. Any other failure (EPERM without
   /// CAP_NET_ADMIN) returns kIoError, errno in stats().last_errno, the latch stays.
   CanResult recover() override;
+  /// Asks the kernel for the controller state (netlink IFLA_CAN_STATE). kOk with the
+  /// state (bus-off also latches stats().bus_off); kIoError with last_errno
+  /// EOPNOTSUPP for an interface without a CAN controller (vcan), ENETDOWN when the
+  /// controller is stopped (interface down). open() asks once. Not for the tick path
+  /// (a netlink round trip).
+  CanResult queryCtrlState(CtrlState& out);
   int ifindex() const { return ifindex_; }
   /// MTU of the interface at open() [bytes]: 16 classic, 72 FD.
   int mtu() const { return mtu_; }

@@ -440,6 +440,26 @@ TEST(SocketCanController, FramesCrossTheBusBetweenTwoControllers) {
   EXPECT_EQ(c1.stats().rx_frames, 5u);
 }
 
+TEST(SocketCanController, ControllerStateFromTheKernel) {
+  SocketCan c0, v0;
+  ASSERT_TRUE(c0.open(on("can0")).ok());
+  ASSERT_TRUE(v0.open(on("vcan0")).ok());
+  CtrlState st = CtrlState::kBusOff;
+  ASSERT_EQ(c0.queryCtrlState(st), CanResult::kOk);
+  EXPECT_EQ(st, CtrlState::kErrorActive);
+  EXPECT_FALSE(c0.stats().bus_off);
+  EXPECT_EQ(v0.queryCtrlState(st), CanResult::kIoError);  // vcan: no controller
+  EXPECT_EQ(v0.stats().last_errno, EOPNOTSUPP);
+  ASSERT_EQ(system("ip link set down can1"), 0);
+  SocketCan c1;
+  ASSERT_TRUE(c1.open(on("can1")).ok());
+  EXPECT_EQ(c1.queryCtrlState(st), CanResult::kIoError);  // stopped
+  EXPECT_EQ(c1.stats().last_errno, ENETDOWN);
+  ASSERT_EQ(system("ip link set up can1"), 0);
+  ASSERT_EQ(c1.queryCtrlState(st), CanResult::kOk);
+  EXPECT_EQ(st, CtrlState::kErrorActive);
+}
+
 TEST(SocketCanController, RecoverSendsAWellFormedRestartRequest) {
   // A CAN netdev that is not bus-off answers IFLA_CAN_RESTART with EBUSY (a malformed
   // request would be EINVAL, a non-CAN device EOPNOTSUPP as on vcan): the latch clears.
