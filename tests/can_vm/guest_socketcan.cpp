@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 
@@ -179,7 +180,7 @@ TEST(SocketCanVm, KernelTimestampsAreReceiveTimes) {
   EXPECT_GE(a.stamp, t0 - 1e-3);
   EXPECT_LE(b.stamp, t1 + 1e-3);
   EXPECT_GT(b.stamp - a.stamp, 0.020);
-  EXPECT_LT(b.stamp - a.stamp, 0.200);
+  EXPECT_LT(b.stamp - a.stamp, 1.0);  // generous: the emulated guest may be preempted
   EXPECT_LT(b.stamp, monotonicNow() - 0.020);
 }
 
@@ -320,6 +321,26 @@ std::string readFile(const char* path) {
   return out;
 }
 
+/// Waits (bounded, 10 s: the guest may be slow under load) until process `pid` has a
+/// socket open, plus a margin for its bind().
+bool waitForSocket(const std::string& pid_text) {
+  const int pid = std::atoi(pid_text.c_str());
+  if (pid <= 0) return false;
+  for (int i = 0; i < 1000; ++i) {
+    for (int fd = 0; fd < 16; ++fd) {
+      char link[64], target[128] = {};
+      std::snprintf(link, sizeof link, "/proc/%d/fd/%d", pid, fd);
+      const ssize_t n = readlink(link, target, sizeof target - 1);
+      if (n > 0 && std::strncmp(target, "socket:", 7) == 0) {
+        usleep(100000);
+        return true;
+      }
+    }
+    usleep(10000);
+  }
+  return false;
+}
+
 // Interop with the standard tools (can-utils, copied into the guest by
 // run_can_vm.sh --host-bin): frames from cansend arrive decoded, frames we send
 // show in candump -L (the log format the firmware's own CAN log uses).
@@ -345,8 +366,10 @@ TEST(SocketCanVm, CanUtilsInterop) {
   ASSERT_EQ(in.len, 12);
   EXPECT_EQ(in.data[11], 0xBB);
 
-  ASSERT_EQ(system("candump -L -n 3 -T 5000 vcan0 > /tmp/candump.log 2>&1 &"), 0);
-  usleep(500000);  // candump is up
+  ASSERT_EQ(system("candump -L -n 3 -T 10000 vcan0 > /tmp/candump.log 2>&1 & "
+                   "echo $! > /tmp/candump.pid"),
+            0);
+  ASSERT_TRUE(waitForSocket(readFile("/tmp/candump.pid"))) << "candump did not start";
   SocketCan tx;
   ASSERT_TRUE(tx.open(on("vcan0")).ok());
   CanFrame ext = frame(0x18FF0001, 2);
