@@ -6,7 +6,7 @@ if(CMAKE_CROSSCOMPILING OR NOT WBC_HOST_TOOLS)
   return()
 endif()
 set(WBC_FUZZ_SECONDS 20 CACHE STRING "Time each fuzz target runs in CTest [s]")
-set(WBC_FUZZ_TARGETS fuzz_can_wire fuzz_command_packet fuzz_js_event)
+set(WBC_FUZZ_TARGETS fuzz_can_wire fuzz_command_packet fuzz_js_event fuzz_userspace_rx)
 
 find_program(WBC_FUZZ_CLANGXX NAMES clang++-14 clang++)
 set(fuzz_bin ${CMAKE_CURRENT_BINARY_DIR}/targets)

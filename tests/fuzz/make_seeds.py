@@ -65,3 +65,12 @@ write("fuzz_js_event", "init_state",
 write("fuzz_js_event", "sticks", js(10, -32767, 2, 1) + js(11, 32767, 2, 0) + js(12, -32768, 2, 3))
 write("fuzz_js_event", "buttons", js(20, 1, 1, 0) + js(21, 0, 1, 0) + js(22, 1, 1, 2) + js(23, 1, 1, 3))
 write("fuzz_js_event", "out_of_range", js(30, 5, 2, 200) + js(31, 1, 1, 255) + js(32, 2, 1, 0))
+
+# fuzz_userspace_rx: datagrams (each prefixed by its length) after a config byte (bit 0: FD)
+def chunks(*ds):
+    return b"".join(bytes([len(x)]) + x for x in ds)
+
+
+write("fuzz_userspace_rx", "classic_fd", b"\x01" + chunks(can(0x123, b"\x01\x02"), canfd(0x42, bytes(12), 1)))
+write("fuzz_userspace_rx", "busoff", b"\x00" + chunks(can(ERR | 0x40, bytes(8)), can(0x5, b"")))
+write("fuzz_userspace_rx", "junk", b"\x01" + chunks(b"abc", bytes(16), canfd(0x1, bytes(13))))

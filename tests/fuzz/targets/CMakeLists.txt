@@ -33,3 +33,6 @@ wbc_fuzz_target(fuzz_js_event fuzz_js_event.cpp
                 ${WBC_ROOT}/firmware/app/operator/command_packet.cpp)
 # the harness's self-check (must crash on its seed)
 wbc_fuzz_target(fuzz_selftest fuzz_selftest.cpp)
+# the userspace transport's receive path (recvmsg, cmsg, decode, bus-off) on a socketpair
+wbc_fuzz_target(fuzz_userspace_rx fuzz_userspace_rx.cpp ${WBC_ROOT}/hal/can/can_wire.cpp
+                ${WBC_ROOT}/hal/can/frame_socket.cpp ${WBC_ROOT}/hal/can/userspace_can.cpp)
