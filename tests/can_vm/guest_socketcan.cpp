@@ -1,8 +1,8 @@
 // tests/can_vm — the SocketCAN backend (hal/can/socketcan.hpp) against the real
 // kernel CAN stack: runs INSIDE the VM (run_can_vm.sh) on vcan0 (CAN FD, MTU 72)
 // and vcan1 (classic, MTU 16), and on can0/can1: two emulated SJA1000 controllers
-// (qemu kvaser_pci) on one CAN bus with the kernel's real driver. Statically linked; gtest prints
-// the details, the exit code is the result the host checks.
+// (qemu kvaser_pci) on one CAN bus with the kernel's real driver. Statically
+// linked; gtest prints the details, the exit code is the result the host checks.
 //
 // Room: tests (guest side). May use anything; touches only vcan0/1 and can0/1.
 #include <gtest/gtest.h>

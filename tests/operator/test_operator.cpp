@@ -349,6 +349,7 @@ TEST_F(UdpFixture, WbcCommandCliEndToEnd) {
   EXPECT_EQ(runCli("--port 70000"), 2);
   EXPECT_EQ(runCli("--port " + port + " --host localhost"), 2);
   EXPECT_EQ(runCli("--port " + port + " --count 1 --duration 1"), 2);
+  EXPECT_EQ(runCli("--port " + port + " --duration -1"), 2);
   EXPECT_EQ(runCli("--bogus 1"), 2);
   usleep(20000);
   src_.poll(1.3, out);

@@ -106,9 +106,10 @@ int main(int argc, char** argv) {
       p.height = static_cast<float>(number(a, v));
     else if (a == "--rate")
       rate = number(a, v);
-    else if (a == "--duration")
+    else if (a == "--duration") {
       duration = number(a, v);
-    else if (a == "--count")
+      if (duration < 0) usage("--duration: must be >= 0 s");
+    } else if (a == "--count")
       count = static_cast<long>(integer(a, v, 100000000));
     else if (a == "--session")
       p.session = static_cast<std::uint32_t>(integer(a, v, 0xFFFFFFFFul));
