@@ -4,7 +4,7 @@
 add_executable(test_can_transport test_can_wire.cpp test_userspace_can.cpp)
 target_link_libraries(test_can_transport PRIVATE wbc_can GTest::gtest_main)
 wbc_warnings(test_can_transport)
-gtest_discover_tests(test_can_transport DISCOVERY_TIMEOUT 30 PROPERTIES LABELS "hal;can")
+gtest_discover_tests(test_can_transport DISCOVERY_TIMEOUT 30 PROPERTIES LABELS can)
 
 if(WBC_BUILD_BENCHMARKS)
   add_executable(bench_can_transport bench_can_transport.cpp)
