@@ -79,9 +79,16 @@ if ! have_kernel; then
   dl="$cache/download"
   rm -rf "$dl" && mkdir -p "$dl"
   if ! (cd "$dl" && apt-get download "$pkg" >"$dl/apt.log" 2>&1); then
-    cat "$dl/apt.log" >&2
-    echo "FAIL: apt-get download $pkg failed" >&2
-    exit 1
+    # stale package lists name a kernel the mirror no longer has: refresh once, re-resolve
+    if [ "$(id -u)" -eq 0 ] && apt-get update -qq >/dev/null 2>&1; then
+      pkg=$(apt-cache depends linux-image-amd64 2>/dev/null | awk '/Depends: linux-image-[0-9]/{print $2; exit}')
+      echo "run_can_vm: retrying with $pkg after apt-get update"
+    fi
+    if [ -z "$pkg" ] || ! (cd "$dl" && apt-get download "$pkg" >"$dl/apt.log" 2>&1); then
+      cat "$dl/apt.log" >&2
+      echo "FAIL: apt-get download ${pkg:-linux-image-amd64} failed" >&2
+      exit 1
+    fi
   fi
   deb=$(ls "$dl"/*.deb)
   x="$dl/x"
