@@ -28,6 +28,11 @@ configure_file(wbc-plot.in ${CMAKE_BINARY_DIR}/wbc-plot @ONLY
 add_executable(wbc-table3 tools/wbc_table3.cpp)
 wbc_warnings(wbc-table3)
 
+# wbc-suite: the rough-terrain scenario suite (issue 8) over wbc-sim runs; table + md + JSON.
+add_executable(wbc-suite tools/wbc_suite.cpp)
+wbc_warnings(wbc-suite)
+add_dependencies(wbc-suite wbc-sim)
+
 # The joint-driver emulator (issue 9): MuJoCo robot behind MIT-mode CAN drivers.
 if(TARGET wbc_can AND TARGET wbc_app_hardware)
   add_subdirectory(can_emulator)

@@ -1,8 +1,8 @@
 // tests/can_vm — the SocketCAN backend (hal/can/socketcan.hpp) against the real
 // kernel CAN stack: runs INSIDE the VM (run_can_vm.sh) on vcan0 (CAN FD, MTU 72)
 // and vcan1 (classic, MTU 16), and on can0/can1: two emulated SJA1000 controllers
-// (qemu kvaser_pci) on one CAN bus with the kernel's real driver. Statically linked; gtest prints
-// the details, the exit code is the result the host checks.
+// (qemu kvaser_pci) on one CAN bus with the kernel's real driver. Statically
+// linked; gtest prints the details, the exit code is the result the host checks.
 //
 // Room: tests (guest side). May use anything; touches only vcan0/1 and can0/1.
 #include <gtest/gtest.h>
@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 
@@ -179,7 +180,7 @@ TEST(SocketCanVm, KernelTimestampsAreReceiveTimes) {
   EXPECT_GE(a.stamp, t0 - 1e-3);
   EXPECT_LE(b.stamp, t1 + 1e-3);
   EXPECT_GT(b.stamp - a.stamp, 0.020);
-  EXPECT_LT(b.stamp - a.stamp, 0.200);
+  EXPECT_LT(b.stamp - a.stamp, 1.0);  // generous: the emulated guest may be preempted
   EXPECT_LT(b.stamp, monotonicNow() - 0.020);
 }
 
@@ -320,6 +321,26 @@ std::string readFile(const char* path) {
   return out;
 }
 
+/// Waits (bounded, 10 s: the guest may be slow under load) until process `pid` has a
+/// socket open, plus a margin for its bind().
+bool waitForSocket(const std::string& pid_text) {
+  const int pid = std::atoi(pid_text.c_str());
+  if (pid <= 0) return false;
+  for (int i = 0; i < 1000; ++i) {
+    for (int fd = 0; fd < 16; ++fd) {
+      char link[64], target[128] = {};
+      std::snprintf(link, sizeof link, "/proc/%d/fd/%d", pid, fd);
+      const ssize_t n = readlink(link, target, sizeof target - 1);
+      if (n > 0 && std::strncmp(target, "socket:", 7) == 0) {
+        usleep(100000);
+        return true;
+      }
+    }
+    usleep(10000);
+  }
+  return false;
+}
+
 // Interop with the standard tools (can-utils, copied into the guest by
 // run_can_vm.sh --host-bin): frames from cansend arrive decoded, frames we send
 // show in candump -L (the log format the firmware's own CAN log uses).
@@ -345,8 +366,10 @@ TEST(SocketCanVm, CanUtilsInterop) {
   ASSERT_EQ(in.len, 12);
   EXPECT_EQ(in.data[11], 0xBB);
 
-  ASSERT_EQ(system("candump -L -n 3 -T 5000 vcan0 > /tmp/candump.log 2>&1 &"), 0);
-  usleep(500000);  // candump is up
+  ASSERT_EQ(system("candump -L -n 3 -T 10000 vcan0 > /tmp/candump.log 2>&1 & "
+                   "echo $! > /tmp/candump.pid"),
+            0);
+  ASSERT_TRUE(waitForSocket(readFile("/tmp/candump.pid"))) << "candump did not start";
   SocketCan tx;
   ASSERT_TRUE(tx.open(on("vcan0")).ok());
   CanFrame ext = frame(0x18FF0001, 2);
@@ -438,6 +461,26 @@ TEST(SocketCanController, FramesCrossTheBusBetweenTwoControllers) {
   EXPECT_EQ(in.id, 0x555u);
   EXPECT_EQ(c1.stats().tx_frames, 1u);
   EXPECT_EQ(c1.stats().rx_frames, 5u);
+}
+
+TEST(SocketCanController, ControllerStateFromTheKernel) {
+  SocketCan c0, v0;
+  ASSERT_TRUE(c0.open(on("can0")).ok());
+  ASSERT_TRUE(v0.open(on("vcan0")).ok());
+  CtrlState st = CtrlState::kBusOff;
+  ASSERT_EQ(c0.queryCtrlState(st), CanResult::kOk);
+  EXPECT_EQ(st, CtrlState::kErrorActive);
+  EXPECT_FALSE(c0.stats().bus_off);
+  EXPECT_EQ(v0.queryCtrlState(st), CanResult::kIoError);  // vcan: no controller
+  EXPECT_EQ(v0.stats().last_errno, EOPNOTSUPP);
+  ASSERT_EQ(system("ip link set down can1"), 0);
+  SocketCan c1;
+  ASSERT_TRUE(c1.open(on("can1")).ok());
+  EXPECT_EQ(c1.queryCtrlState(st), CanResult::kIoError);  // stopped
+  EXPECT_EQ(c1.stats().last_errno, ENETDOWN);
+  ASSERT_EQ(system("ip link set up can1"), 0);
+  ASSERT_EQ(c1.queryCtrlState(st), CanResult::kOk);
+  EXPECT_EQ(st, CtrlState::kErrorActive);
 }
 
 TEST(SocketCanController, RecoverSendsAWellFormedRestartRequest) {

@@ -4,13 +4,19 @@
 add_executable(test_can_transport test_can_wire.cpp test_userspace_can.cpp)
 target_link_libraries(test_can_transport PRIVATE wbc_can GTest::gtest_main)
 wbc_warnings(test_can_transport)
-gtest_discover_tests(test_can_transport DISCOVERY_TIMEOUT 30 PROPERTIES LABELS "hal;can")
+gtest_discover_tests(test_can_transport DISCOVERY_TIMEOUT 30 PROPERTIES LABELS can)
+
+if(WBC_BUILD_BENCHMARKS)
+  add_executable(bench_can_transport bench_can_transport.cpp)
+  target_link_libraries(bench_can_transport PRIVATE wbc_can benchmark::benchmark)
+  wbc_warnings(bench_can_transport)
+endif()
 
 # tests/hal/can: MIT codec, joint map / bus load, CAN Hal (label `can`).
 add_executable(test_mit_codec test_mit_codec.cpp)
 target_link_libraries(test_mit_codec PRIVATE wbc_hal_can_fw GTest::gtest_main)
 wbc_warnings(test_mit_codec)
-gtest_discover_tests(test_mit_codec DISCOVERY_TIMEOUT 30 PROPERTIES LABELS "can;hal")
+gtest_discover_tests(test_mit_codec DISCOVERY_TIMEOUT 30 PROPERTIES LABELS can)
 
 # The same tests with the codec compiled under ASan + UBSan (abort on the first report).
 add_executable(test_mit_codec_ubsan test_mit_codec.cpp ${PROJECT_SOURCE_DIR}/hal/can/mit_codec.cpp)
@@ -24,24 +30,24 @@ wbc_warnings(test_mit_codec_ubsan)
 set_source_files_properties(${PROJECT_SOURCE_DIR}/hal/can/mit_codec.cpp PROPERTIES
                             COMPILE_OPTIONS "-fno-exceptions;-fno-rtti")
 add_test(NAME can.mit_codec_ubsan COMMAND test_mit_codec_ubsan)
-set_tests_properties(can.mit_codec_ubsan PROPERTIES LABELS "can;hal")
+set_tests_properties(can.mit_codec_ubsan PROPERTIES LABELS can)
 
 add_executable(test_can_hal test_can_hal.cpp test_joint_map.cpp)
 target_link_libraries(test_can_hal PRIVATE wbc_hal_can_fw GTest::gtest_main)
 wbc_warnings(test_can_hal)
-gtest_discover_tests(test_can_hal DISCOVERY_TIMEOUT 30 PROPERTIES LABELS "can;hal")
+gtest_discover_tests(test_can_hal DISCOVERY_TIMEOUT 30 PROPERTIES LABELS can)
 
 if(TARGET wbc_app_hardware AND TARGET wbc_robots)
   add_executable(test_hardware_yaml test_hardware_yaml.cpp)
   target_link_libraries(test_hardware_yaml PRIVATE wbc_app_hardware wbc_robots GTest::gtest_main)
   target_compile_definitions(test_hardware_yaml PRIVATE WBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   wbc_warnings(test_hardware_yaml)
-  gtest_discover_tests(test_hardware_yaml DISCOVERY_TIMEOUT 30 PROPERTIES LABELS "can;hal")
+  gtest_discover_tests(test_hardware_yaml DISCOVERY_TIMEOUT 30 PROPERTIES LABELS can)
 endif()
 
 if(TARGET wbc_app_canlog)
   add_executable(test_can_log test_can_log.cpp)
   target_link_libraries(test_can_log PRIVATE wbc_app_canlog GTest::gtest_main)
   wbc_warnings(test_can_log)
-  gtest_discover_tests(test_can_log DISCOVERY_TIMEOUT 30 PROPERTIES LABELS "can;hal")
+  gtest_discover_tests(test_can_log DISCOVERY_TIMEOUT 30 PROPERTIES LABELS can)
 endif()
