@@ -14,6 +14,10 @@ ground truth (JSON summary) and the firmware's own log (CSV):
              delayed by 3 ticks, 2% corrupted): none of them costs 25 ms of data, so the
              robot must keep walking (no fall, no fault, velocity within 15%); every
              injected fault is found in the firmware's log counters.
+  cmd_timeout
+             the operator's UDP stream stops at ~5.5 s: the robot stops walking (|mean vx|
+             < 0.05 m/s over [7.5, 10] s, no fall, no fault but kCommandTimeout) and stands
+             down once the command is 10 x command_timeout old.
   silent, busoff
              a driver stops answering / a leg bus goes bus-off at t = 4 s: the controller
              must reach damping within 3 ticks of its rule firing (firmware/controller
@@ -53,6 +57,9 @@ SCENARIOS = {
     "silent": (["--silent", "LF_KFE"], 7.0, (5.0, 6.5)),
     "busoff": (["--busoff", "leg_RH"], 7.0, (5.0, 6.5)),
     "corrupt": (["--corrupt", "0.02"], 9.0, (5.0, 8.0)),
+    # the operator's packets stop at ~5.5 s (a 3 s trot stream): walking stops, then
+    # (10 x command_timeout later) the controller stands down
+    "cmd_timeout": ([], 12.0, (7.5, 10.0)),
 }
 
 
@@ -169,8 +176,9 @@ def run(name, fw, emu, cmd_tool, canlog_tool):
     # operator: stand up, then trot (a 50 Hz stream, as a joypad bridge would send)
     subprocess.run([cmd_tool, "--port", str(port), "--mode", "stand-up", "--gait", "stand",
                     "--duration", "2.2", "--session", "1"], check=True, stdout=subprocess.DEVNULL)
+    trot_s = 3.0 if name == "cmd_timeout" else duration + 1
     subprocess.run([cmd_tool, "--port", str(port), "--gait", "trot", "--vx", str(TROT_VX),
-                    "--duration", str(duration + 1), "--session", "2"], check=False,
+                    "--duration", str(trot_s), "--session", "2"], check=False,
                    stdout=subprocess.DEVNULL)
     try:
         f.wait(timeout=30)
@@ -244,6 +252,29 @@ def run(name, fw, emu, cmd_tool, canlog_tool):
             if int(r["act_torque"]) != 0:
                 fail(msgs, "torque commanded after the fault at t = %s" % r["t"])
                 break
+    elif name == "cmd_timeout":
+        vx = gt["mean_vx"]
+        print("after the last packet: mean vx %.4f m/s over [%g, %g] s" % (vx, s0, s1))
+        if abs(vx) > 0.05:
+            fail(msgs, "still walking %.3f m/s after the operator went silent" % vx)
+        if gt["fell"]:
+            fail(msgs, "fell at t = %.3f s" % gt["fall_time_s"])
+        walking = [r for r in rows if 2.6 <= n(r, "t") <= 5.0]
+        if not walking or any(int(r["mode"]) != MODE_ACTIVE for r in walking):
+            fail(msgs, "not trotting while the packets came")
+        down = [r for r in rows if int(r["mode"]) == 3]
+        if not down:
+            fail(msgs, "never stood down after the command timed out")
+        else:
+            td = n(down[0], "t")
+            print("stand-down at t = %.3f s, faults 0x%x" % (td, int(down[0]["faults"])))
+            if not (int(down[0]["faults"]) & (1 << 7)):
+                fail(msgs, "stand-down without the command-timeout fault bit")
+            if td < 7.0:
+                fail(msgs, "stood down at %.3f s, before 10 x command_timeout of silence" % td)
+        before = [r for r in rows if n(r, "t") < (n(down[0], "t") if down else 1e9)]
+        if any(int(r["faults"]) & ~(1 << 7) for r in before if int(r["mode"]) != 0):
+            fail(msgs, "a fault other than the command timeout")
     else:
         # kept walking: the trot acceptance
         act = [r for r in rows if 2.6 <= n(r, "t") <= s1]
