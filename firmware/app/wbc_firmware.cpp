@@ -387,6 +387,8 @@ int main(int argc, char** argv) {
     if (canf == nullptr) {
       std::fprintf(stderr, "wbc-firmware: cannot write %s: %s\n", can_part.c_str(),
                    std::strerror(errno));
+      if (logf != nullptr) std::fclose(logf);
+      std::remove(log_part.c_str());  // nothing half-written
       return 3;
     }
   }
@@ -457,7 +459,9 @@ int main(int argc, char** argv) {
     log_done.store(true, std::memory_order_release);
     logger.join();
     if (logf != nullptr) std::fclose(logf);
+    if (canf != nullptr) std::fclose(canf);
     std::remove(log_part.c_str());
+    std::remove(can_part.c_str());
     return 3;
   }
   std::fprintf(stderr, "wbc-firmware: start-up read done, drivers in motor mode (damping)\n");

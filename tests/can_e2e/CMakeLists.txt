@@ -1,6 +1,6 @@
 # tests/can_e2e: wbc-firmware + wbc-can-emulator over the userspace CAN transport (label
-# can_e2e): the trot acceptance and fault injection. Real time (1 kHz): 11-25 s each,
-# ~115 s for the 8 (more when a run is repeated after a measured machine stall).
+# can_e2e): the trot acceptance and fault injection. Real time (1 kHz): 8-25 s each,
+# ~125 s for the 9 (more when a run is repeated after a measured machine stall).
 if(NOT TARGET wbc-firmware OR NOT TARGET wbc-can-emulator OR NOT TARGET wbc-command
    OR NOT TARGET wbc-canlog)
   return()
@@ -10,7 +10,7 @@ if(NOT Python3_Interpreter_FOUND)
   message(WARNING "tests/can_e2e: no python3 (scripts/deps.sh test installs it): can_e2e tests not added")
   return()
 endif()
-foreach(s trot drop1 drop10 delay silent busoff corrupt cmd_timeout)
+foreach(s trot drop1 drop10 delay silent busoff corrupt cmd_timeout sigint)
   add_test(NAME can_e2e.${s}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/can_e2e.py ${s}
                    $<TARGET_FILE:wbc-firmware> $<TARGET_FILE:wbc-can-emulator>

@@ -18,6 +18,8 @@ ground truth (JSON summary) and the firmware's own log (CSV):
              the operator's UDP stream stops at ~5.5 s: the robot stops walking (|mean vx|
              < 0.05 m/s over [7.5, 10] s, no fall, no fault but kCommandTimeout) and stands
              down once the command is 10 x command_timeout old.
+  sigint     SIGINT while trotting: stand-down, damping, every driver told to leave motor
+             mode (FF..FD), exit 0, no fall before the damping.
   silent, busoff
              a driver stops answering / a leg bus goes bus-off at t = 4 s: the controller
              must reach damping within 3 ticks of its rule firing (firmware/controller
@@ -60,6 +62,8 @@ SCENARIOS = {
     # the operator's packets stop at ~5.5 s (a 3 s trot stream): walking stops, then
     # (10 x command_timeout later) the controller stands down
     "cmd_timeout": ([], 12.0, (7.5, 10.0)),
+    # SIGINT while trotting (no --duration): stand down -> damping -> motor mode left -> exit 0
+    "sigint": ([], 0.0, (4.0, 5.0)),
 }
 
 
@@ -176,10 +180,12 @@ def run(name, fw, emu, cmd_tool, canlog_tool):
     # operator: stand up, then trot (a 50 Hz stream, as a joypad bridge would send)
     subprocess.run([cmd_tool, "--port", str(port), "--mode", "stand-up", "--gait", "stand",
                     "--duration", "2.2", "--session", "1"], check=True, stdout=subprocess.DEVNULL)
-    trot_s = 3.0 if name == "cmd_timeout" else duration + 1
+    trot_s = 3.0 if name in ("cmd_timeout", "sigint") else duration + 1
     subprocess.run([cmd_tool, "--port", str(port), "--gait", "trot", "--vx", str(TROT_VX),
                     "--duration", str(trot_s), "--session", "2"], check=False,
                    stdout=subprocess.DEVNULL)
+    if name == "sigint":
+        f.send_signal(signal.SIGINT)
     try:
         f.wait(timeout=30)
     except subprocess.TimeoutExpired:
@@ -252,6 +258,20 @@ def run(name, fw, emu, cmd_tool, canlog_tool):
             if int(r["act_torque"]) != 0:
                 fail(msgs, "torque commanded after the fault at t = %s" % r["t"])
                 break
+    elif name == "sigint":
+        modes = [int(r["mode"]) for r in rows]
+        seq = [m for i, m in enumerate(modes) if i == 0 or m != modes[i - 1]]
+        print("mode sequence", seq, "; driver special frames", gt["specials"])
+        if seq[-3:] != [MODE_ACTIVE, 3, MODE_DAMPING]:
+            fail(msgs, "mode sequence %s does not end active -> stand down -> damping" % seq)
+        if int(rows[-1]["act_damping"]) != 12:
+            fail(msgs, "last command not damping on every joint")
+        if gt["specials"] != 24:
+            fail(msgs, "%d special frames: want 12 enter + 12 exit" % gt["specials"])
+        if any(int(r["faults"]) for r in rows):
+            fail(msgs, "a fault during the run")
+        if gt["fell"]:
+            fail(msgs, "fell at t = %.3f s" % gt["fall_time_s"])
     elif name == "cmd_timeout":
         vx = gt["mean_vx"]
         print("after the last packet: mean vx %.4f m/s over [%g, %g] s" % (vx, s0, s1))
