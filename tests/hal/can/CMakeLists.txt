@@ -51,3 +51,8 @@ if(TARGET wbc_app_canlog)
   wbc_warnings(test_can_log)
   gtest_discover_tests(test_can_log DISCOVERY_TIMEOUT 30 PROPERTIES LABELS can)
 endif()
+
+add_executable(test_can_hal_no_alloc test_can_hal_no_alloc.cpp)
+target_link_libraries(test_can_hal_no_alloc PRIVATE wbc_hal_can_fw GTest::gtest_main)
+wbc_warnings(test_can_hal_no_alloc)
+gtest_discover_tests(test_can_hal_no_alloc DISCOVERY_TIMEOUT 30 PROPERTIES LABELS can)
