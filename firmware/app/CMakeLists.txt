@@ -9,3 +9,12 @@ wbc_warnings(wbc_app_params)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/operator/CMakeLists.txt)
   add_subdirectory(operator)
 endif()
+
+# firmware/app/rt: real-time set-up (mlockall, SCHED_FIFO, affinity, absolute-deadline
+# periodic sleep) shared by wbc-timing and the deployment binary. Built like the
+# firmware core (the periodic wait is on the loop path).
+find_package(Threads REQUIRED)
+add_library(wbc_rt STATIC rt/rt.cpp)
+target_include_directories(wbc_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(wbc_rt PUBLIC Threads::Threads)
+wbc_embedded(wbc_rt)
