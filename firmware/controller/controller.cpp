@@ -155,6 +155,7 @@ void Controller::standTick(stand::StandController& sc, const hal::SensorData& s,
 void Controller::tick(const hal::SensorData& s, const OperatorCommand& cmd,
                       hal::ActuatorCommand& out) {
   const auto t_start = Clock::now();
+  tel_.times = StageTimes{};
   out.stamp = s.stamp;
   if (!configured_) {
     tel_.faults |= fault::kNotConfigured;
@@ -270,6 +271,7 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
   const bool stop = (s.stamp - cmd.stamp) > params_.command_timeout;
 
   // ---- terrain estimator (§3.3, §4.6): footholds of the leg state machines' stance ----
+  tel_.times.wbc = true;
   auto t0 = Clock::now();
   terrain_.update(dt_, kin_.W_p_foot, wpg_out_.stance, base_.yaw);
   const TerrainEstimate& te = terrain_.estimate();

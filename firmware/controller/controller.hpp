@@ -46,10 +46,12 @@ inline constexpr std::uint32_t kCommandTimeout = 1u << 7;  ///< operator silent 
 inline constexpr std::uint32_t kNotConfigured = 1u << 8;   ///< tick before configure()
 }  // namespace fault
 
-/// Per-stage CPU time of the last tick [ns] (DESIGN.md stages).
+/// Per-stage CPU time of the last tick [ns] (DESIGN.md stages). Zeroed at the start
+/// of every tick: a stage that did not run reads 0 (not the last tick that ran it).
 struct StageTimes {
   std::int64_t estimation = 0, model = 0, gait = 0, qp_build = 0, qp_solve = 0, torques = 0,
                total = 0;
+  bool wbc = false;  ///< the whole-body path (gait, QP build/solve, torques) ran this tick
 };
 
 /// Everything worth logging about one tick. Plain data.
