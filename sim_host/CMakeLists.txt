@@ -7,7 +7,7 @@ add_library(wbc_sim STATIC
   terrain.cpp world.cpp sim_hal.cpp scenario.cpp runner.cpp
   controllers.cpp stand_sim_controller.cpp wbc_sim_controller.cpp robot_params.cpp)
 target_include_directories(wbc_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${MUJOCO_INCLUDE_DIR})
-target_link_libraries(wbc_sim PUBLIC wbc_hal wbc_stand wbc_controller wbc_app_params wbc_model_api ${MUJOCO_LIBRARY})
+target_link_libraries(wbc_sim PUBLIC wbc_hal wbc_stand wbc_controller wbc_app_params wbc_sensor_log wbc_model_api ${MUJOCO_LIBRARY})
 target_compile_definitions(wbc_sim PRIVATE WBC_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/robots")
 if(TARGET wbc_robots)
   target_link_libraries(wbc_sim PUBLIC wbc_robots)

@@ -35,6 +35,8 @@ const char* kUsage =
     "  --log FILE.csv          CSV log (ground truth, sensors, command, actuation, telemetry)\n"
     "  --log-every N           log every N-th control tick (default 1)\n"
     "  --json FILE             JSON summary (keys in README)\n"
+    "  --record-sensors FILE   binary log of every tick's controller inputs and answer\n"
+    "                          (firmware/app/sensor_log.hpp; --controller wbc; for wbc-timing)\n"
     "  --fast | --realtime     as fast as possible (default) or paced to wall-clock time\n"
     "  --quiet                 no progress lines\n"
     "  --friction MU           Coulomb friction (default 0.8)\n"
@@ -178,6 +180,9 @@ int main(int argc, char** argv) {
       if (!num(x)) return 2;
       if (x < 1 || x != std::floor(x)) return bad("--log-every needs an integer >= 1");
       cfg.log_every = static_cast<int>(x);
+    } else if (a == "--record-sensors") {
+      if (!val(v)) return bad("--record-sensors needs a value");
+      cfg.sensor_log_path = v;
     } else if (a == "--json") {
       if (!val(v)) return bad("--json needs a value");
       cfg.json_path = v;
@@ -255,6 +260,7 @@ int main(int argc, char** argv) {
     if (command_flags) return bad("--scenario and the constant-command flags exclude each other");
     std::string err;
     if (!wbc::sim::loadScenario(scenario_path, cfg.scenario, err)) return bad(err);
+    cfg.scenario_path = scenario_path;
     if (!terrain_given && !cfg.scenario.terrain.empty()) terrain = cfg.scenario.terrain;
     if (!duration_given && cfg.scenario.duration > 0) cfg.duration = cfg.scenario.duration;
   } else {

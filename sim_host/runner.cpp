@@ -145,6 +145,17 @@ RunSummary runSim(const RunConfig& cfg, std::ostream& out, std::ostream& err) {
   ctx.control_period = hcfg.control_period;
   ctx.stack = cfg.stack.c_str();
   ctx.params_file = cfg.params_file.c_str();
+  ctx.sensor_log = cfg.sensor_log_path.c_str();
+  char description[224];
+  std::snprintf(description, sizeof description,
+                "wbc-sim terrain=%s scenario=%s stack=%s seed=%llu duration=%g pushes=%zu",
+                cfg.world.terrain.text.empty() ? "flat" : cfg.world.terrain.text.c_str(),
+                cfg.scenario_path.empty() ? "-" : cfg.scenario_path.c_str(), cfg.stack.c_str(),
+                static_cast<unsigned long long>(cfg.world.seed), cfg.duration,
+                cfg.scenario.pushes.size());
+  ctx.run_description = description;
+  if (!cfg.sensor_log_path.empty() && cfg.controller != "wbc")
+    return failWith(2, "--record-sensors needs --controller wbc (it records Controller::tick)");
   if (!controller->reset(ctx, sensors, error)) return failWith(2, error);
 
   CsvLog log;
@@ -341,6 +352,7 @@ RunSummary runSim(const RunConfig& cfg, std::ostream& out, std::ostream& err) {
           << " times (see mjtWarning in mjdata.h)\n";
   }
   if (log.isOpen() && !log.commit()) return failWith(3, "cannot finish log '" + cfg.log_path + "'");
+  if (!controller->finish(error)) return failWith(3, error);
 
   char buf[512];
   out << "wbc-sim summary: robot " << cfg.world.robot << ", controller " << cfg.controller

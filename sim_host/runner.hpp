@@ -22,13 +22,16 @@ struct RunConfig {
   std::string stack = "S1";          ///< --stack (passed through to the controller)
   std::string params_file;           ///< --params (passed through)
   Scenario scenario{};               ///< command schedule (a constant command is one event)
+  std::string scenario_path;         ///< --scenario file ("" = command flags), for the record
   double duration = 10;              ///< [s]
-  std::string log_path;       ///< CSV log ("" = none); written to a temp file, renamed at the end
-  int log_every = 1;          ///< log every N-th control tick [-]
-  std::string json_path;      ///< JSON summary ("" = none)
-  bool realtime = false;      ///< pace to wall-clock time (else as fast as possible)
-  bool progress = true;       ///< progress lines on stderr for long runs
-  bool spawn_nominal = true;  ///< spawn in the stand controller's nominal posture
+  std::string log_path;         ///< CSV log ("" = none); written to a temp file, renamed at the end
+  int log_every = 1;            ///< log every N-th control tick [-]
+  std::string json_path;        ///< JSON summary ("" = none)
+  std::string sensor_log_path;  ///< --record-sensors: binary log of the controller's inputs
+                                ///< (firmware/app/sensor_log.hpp; controller wbc only)
+  bool realtime = false;        ///< pace to wall-clock time (else as fast as possible)
+  bool progress = true;         ///< progress lines on stderr for long runs
+  bool spawn_nominal = true;    ///< spawn in the stand controller's nominal posture
   bool spawn_crouch =
       false;  ///< spawn crouched (HFE, KFE 1.5x nominal, within limits): stand-up test
   double fall_height =

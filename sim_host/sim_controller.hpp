@@ -26,6 +26,10 @@ struct ControllerContext {
   double control_period = 0.001;      ///< tick period [s]
   const char* stack = "S1";           ///< --stack (S1|S3), for the whole-body controller
   const char* params_file = "";       ///< --params FILE, or "" for the robot's default
+  /// --record-sensors FILE ("" = none): the controller writes every tick's inputs there
+  /// (firmware/app/sensor_log.hpp); one that cannot record fails reset() when it is set.
+  const char* sensor_log = "";
+  const char* run_description = "";  ///< free text for the sensor log header
 };
 
 class SimController {
@@ -37,6 +41,8 @@ class SimController {
   /// One control tick: sensors + command in, actuation out.
   virtual void tick(const hal::SensorData& sensors, const OperatorCommand& command,
                     hal::ActuatorCommand& out) = 0;
+  /// End of a run (also after a fall): completes what reset() opened (the sensor log).
+  virtual bool finish(std::string& /*error*/) { return true; }
   /// Telemetry columns (fixed for a run once reset() has returned).
   virtual int telemetryCount() const { return 0; }
   virtual const char* telemetryName(int /*i*/) const { return ""; }
@@ -50,7 +56,7 @@ std::string controllerNames();
 
 // Built-in controllers (constructors used by the table in controllers.cpp).
 std::unique_ptr<SimController> makeStandSimController();  ///< stand_sim_controller.cpp
-std::unique_ptr<SimController> makeWbcSimController();  ///< wbc_sim_controller.cpp
+std::unique_ptr<SimController> makeWbcSimController();    ///< wbc_sim_controller.cpp
 std::unique_ptr<SimController> makePassiveSimController(hal::JointMode mode);  ///< controllers.cpp
 
 }  // namespace wbc::sim

@@ -1,11 +1,14 @@
 // sim_host — the `wbc` SimController: the whole-body locomotion controller
 // (firmware/controller) in the simulator, through the same hal structs it has on
 // the robot. The scenario plays the operator: its command is fresh every tick and
-// the first tick asks for StandUp (idle -> stand up -> active).
+// the first tick asks for StandUp (idle -> stand up -> active). With --record-sensors
+// every tick's inputs, exactly as handed to Controller::tick (after that rewrite),
+// and its answer go to a sensor log (firmware/app/sensor_log.hpp) for wbc-timing.
 #include <array>
 #include <cmath>
 #include <string>
 
+#include "app/sensor_log.hpp"
 #include "controller/controller.hpp"
 #include "robot_params.hpp"
 #include "sim_controller.hpp"
@@ -35,7 +38,29 @@ class WbcSimController final : public SimController {
       return false;
     }
     requested_ = false;
+    if (ctx.sensor_log != nullptr && ctx.sensor_log[0] != '\0') {
+      const std::string file =
+          robotParamsFile(ctx.robot, ctx.params_file != nullptr ? ctx.params_file : "");
+      app::SensorLogHeader h;
+      h.robot = ctx.robot;
+      h.params_file = file;
+      h.description = ctx.run_description != nullptr ? ctx.run_description : "";
+      h.dt_s = ctx.control_period;
+      h.use_s3 = params_.use_s3;
+      h.recorder_scalar_bytes = static_cast<std::uint8_t>(sizeof(Scalar));
+      if (!app::hashFile(file, h.params_hash, error) || !recorder_.open(ctx.sensor_log, h, error)) {
+        error = "--record-sensors: " + error;
+        return false;
+      }
+    }
     return true;
+  }
+
+  bool finish(std::string& error) override {
+    if (!recorder_.isOpen()) return true;
+    if (recorder_.commit(error)) return true;
+    error = "--record-sensors: " + error;
+    return false;
   }
 
   void tick(const hal::SensorData& s, const OperatorCommand& command,
@@ -47,6 +72,13 @@ class WbcSimController final : public SimController {
       requested_ = true;
     }
     ctrl_.tick(s, c, out);
+    if (recorder_.isOpen()) {
+      rec_.sensors = s;
+      rec_.command = c;
+      rec_.actuation = out;
+      rec_.mode_after = static_cast<std::uint8_t>(ctrl_.mode());
+      (void)recorder_.append(rec_);  // an I/O error surfaces in finish()
+    }
   }
 
   int telemetryCount() const override { return kCount; }
@@ -116,6 +148,8 @@ class WbcSimController final : public SimController {
   ControllerParams params_{};
   Controller ctrl_{};
   bool requested_ = false;
+  app::SensorLogWriter recorder_;
+  app::SensorLogRecord rec_{};
 };
 
 }  // namespace

@@ -18,3 +18,10 @@ add_library(wbc_rt STATIC rt/rt.cpp)
 target_include_directories(wbc_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(wbc_rt PUBLIC Threads::Threads)
 wbc_embedded(wbc_rt)
+
+# firmware/app/sensor_log: the recorded controller inputs (format in sensor_log.hpp),
+# written by wbc-sim --record-sensors, read by wbc-timing. Host and robot computer.
+add_library(wbc_sensor_log STATIC sensor_log.cpp)
+target_include_directories(wbc_sensor_log PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(wbc_sensor_log PUBLIC wbc_hal wbc_model_api)
+wbc_warnings(wbc_sensor_log)
