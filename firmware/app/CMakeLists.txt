@@ -25,3 +25,11 @@ add_library(wbc_sensor_log STATIC sensor_log.cpp)
 target_include_directories(wbc_sensor_log PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(wbc_sensor_log PUBLIC wbc_hal wbc_model_api)
 wbc_warnings(wbc_sensor_log)
+
+# wbc-timing: worst-case timing of the tick on recorded sensor logs, cyclictest-style
+# wake-up latency, static memory figures (firmware/app/timing/). No MuJoCo, no urdfdom:
+# part of the cross build. valgrind/callgrind.h is used when found (host: package valgrind).
+add_executable(wbc-timing timing/wbc_timing.cpp)
+target_link_libraries(wbc-timing PRIVATE wbc_controller wbc_robots wbc_app_params wbc_sensor_log
+                                         wbc_rt)
+wbc_warnings(wbc-timing)
