@@ -4,6 +4,7 @@ option(WBC_BUILD_TESTS "Build the test suite" ON)
 option(WBC_BUILD_BENCHMARKS "Build Google Benchmark targets" ON)
 option(WBC_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(WBC_USE_FLOAT "Firmware scalar is float instead of double" OFF)
+option(WBC_STACK_USAGE "Firmware libraries also write -fstack-usage (.su) and -fcallgraph-info=su (.ci) files (scripts/tick_stack.sh)" OFF)
 set(WBC_CODEGEN_EXECUTABLE "" CACHE FILEPATH
     "Host-built wbc-codegen to use instead of building one (cross builds)")
 
@@ -27,6 +28,10 @@ endfunction()
 function(wbc_embedded target)
   wbc_warnings(${target})
   target_compile_options(${target} PRIVATE -fno-exceptions -fno-rtti)
+  if(WBC_STACK_USAGE)
+    # Per-function frame sizes and the static call graph, next to each object file.
+    target_compile_options(${target} PRIVATE -fstack-usage -fcallgraph-info=su)
+  endif()
   if(WBC_USE_FLOAT)
     target_compile_definitions(${target} PUBLIC WBC_USE_FLOAT=1)
   endif()
