@@ -8,7 +8,8 @@
 #  2. cross configure + build: build-cross/ (toolchain/aarch64-linux-gnu.cmake,
 #     WBC_HOST_TOOLS=OFF: no MuJoCo, no urdfdom, no DART; benchmarks off)
 #  3. ctest in build-cross/: every test binary runs under qemu-aarch64; the test
-#     cross.elf_machine reads the ELF headers and fails unless they are aarch64
+#     cross.elf_machine reads the ELF headers and fails unless they are aarch64;
+#     then a wbc-timing smoke run on the committed tiny sensor log
 #  4. float build (WBC_USE_FLOAT=ON) on the host: build-float/, firmware unit tests
 #
 # Environment: WBC_CROSS_JOBS (build/test parallelism, default nproc),
@@ -49,6 +50,16 @@ echo "== cross-test: unit tests under qemu-aarch64"
 # every solve optimal): a property of the test data, not of the solver (tests/qp owner).
 ctest --test-dir build-cross --output-on-failure -j "$jobs" --timeout 600 \
   -E '^qp\.QpS1\.StandSequence1000$'
+
+echo "== cross-test: wbc-timing smoke run under qemu-aarch64 (committed 850-tick log)"
+# Timing under qemu means nothing: this proves the tool runs on the target (params
+# loading, log reading, replay, report); CTest's timing.* tests above ran it too.
+timing=build-cross/firmware/app/wbc-timing
+file -b "$timing" | grep -q 'ELF 64-bit LSB .*ARM aarch64' ||
+  { echo "cross-test: not an aarch64 binary: $timing" >&2; exit 1; }
+qemu-aarch64 -L /usr/aarch64-linux-gnu "$timing" --passes 1 \
+  --params tests/data/timing/hyq_fast_standup.yaml tests/data/timing/hyq_trot_short.wbclog \
+  --sizes | grep -E '^wbc-timing|bitwise|all ticks|whole-body|qp_solve|Controller '
 
 if [ "${WBC_CROSS_SKIP_FLOAT:-0}" != 1 ]; then
   echo "== cross-test: float firmware build (build-float, WBC_USE_FLOAT=ON)"
