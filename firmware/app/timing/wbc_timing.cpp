@@ -143,6 +143,20 @@ std::string readFirstLine(const char* path) {
   return s;
 }
 
+/// Hypervisor steal time of all CPUs so far [ms] (/proc/stat "cpu" line, 8th value;
+/// USER_HZ resolution, typically 10 ms), -1 if unknown. On a VM, time the vCPU was
+/// runnable but the host ran something else: no guest priority prevents it.
+double stealMs() {
+  std::ifstream f("/proc/stat");
+  std::string cpu;
+  long long v[8] = {0, 0, 0, 0, 0, 0, 0, -1};
+  f >> cpu;
+  for (long long& x : v) f >> x;
+  const long hz = sysconf(_SC_CLK_TCK);
+  if (!f || cpu != "cpu" || v[7] < 0 || hz <= 0) return -1;
+  return static_cast<double>(v[7]) * 1000.0 / static_cast<double>(hz);
+}
+
 std::string cpuModel() {
   std::ifstream f("/proc/cpuinfo");
   std::string line;
@@ -568,11 +582,14 @@ int runReplay(const Options& o, std::vector<LoadedLog>& logs, const RtState& rts
   if (o.pace_us > 0) pace.start(o.pace_us * 1000);
   std::int64_t burst0 = wall0;
   // Between ticks, never inside the timed window: the robot loop's sleep (see --burst-ms).
-  auto rest = [&] {
-    if (o.pace_us > 0) {
+  // `timed` false: an untimed replay tick (to reach a candidate), never paced, only
+  // interrupted by the burst sleeps (5 ms in --pace-us mode) against RT throttling.
+  auto rest = [&](bool timed = true) {
+    const long long burst_ms = o.pace_us > 0 ? 5 : o.burst_ms;
+    if (o.pace_us > 0 && timed) {
       (void)pace.wait();
-    } else if (o.burst_ms > 0 && rt::monotonicNs() - burst0 >= o.burst_ms * 1000000) {
-      const timespec ts{0, static_cast<long>(o.burst_ms * 1000000)};
+    } else if (burst_ms > 0 && rt::monotonicNs() - burst0 >= burst_ms * 1000000) {
+      const timespec ts{0, static_cast<long>(burst_ms * 1000000)};
       (void)clock_nanosleep(CLOCK_MONOTONIC, 0, &ts, nullptr);
       burst0 = rt::monotonicNs();
     }
@@ -668,17 +685,78 @@ int runReplay(const Options& o, std::vector<LoadedLog>& logs, const RtState& rts
                   tick_iter[t.log][t.tick], toString(static_cast<Mode>(tick_mode[t.log][t.tick])));
     return std::string(b);
   };
+  // Candidates: the kCandMin slowest by min over passes and the kCandIter with the most
+  // QP iterations. A preemption can hit the same tick in every pass (a periodic
+  // disturbance in phase with the replay), so each candidate is then timed alone
+  // (state restored before it, kAloneRepeats times, the minimum kept): the worst tick
+  // is the candidate slowest alone.
+  constexpr std::size_t kCandMin = 10, kCandIter = 3;
+  constexpr int kAloneRepeats = 30;
+  struct Cand {
+    TickRef ref;
+    const char* why;
+    std::int64_t alone_min_ns = 0;
+  };
+  std::vector<Cand> cands;
+  auto addCand = [&](const TickRef& t, const char* why) {
+    for (const Cand& c : cands)
+      if (c.ref.log == t.log && c.ref.tick == t.tick) return;
+    cands.push_back({t, why, 0});
+  };
+  for (std::size_t i = 0; i < std::min(kCandMin, by_min.size()); ++i)
+    addCand(by_min[i], "min_over_passes");
+  for (std::size_t i = 0; i < std::min(kCandIter, by_iter.size()); ++i)
+    addCand(by_iter[i], "qp_iterations");
+  std::vector<std::size_t> cand_order(cands.size());
+  for (std::size_t i = 0; i < cands.size(); ++i) cand_order[i] = i;
+  std::sort(cand_order.begin(), cand_order.end(), [&](std::size_t x, std::size_t y) {
+    return cands[x].ref.log != cands[y].ref.log ? cands[x].ref.log < cands[y].ref.log
+                                                : cands[x].ref.tick < cands[y].ref.tick;
+  });
+  {
+    std::unique_ptr<Controller> ctrl, snap;
+    std::size_t cur_log = SIZE_MAX, next = 0;  // next tick of the current log to replay
+    for (std::size_t ci : cand_order) {
+      Cand& c = cands[ci];
+      const auto& recs = logs[c.ref.log].log.records;
+      if (c.ref.log != cur_log) {
+        ctrl = freshController(logs[c.ref.log]);
+        cur_log = c.ref.log;
+        next = 0;
+      }
+      for (; next < c.ref.tick; ++next) {
+        rest(false);
+        ctrl->tick(recs[next].sensors, recs[next].command, out);
+      }
+      if (!snap)
+        snap = std::make_unique<Controller>(*ctrl);
+      else
+        *snap = *ctrl;
+      std::int64_t best = INT64_MAX;
+      for (int r = 0; r < kAloneRepeats; ++r) {
+        *ctrl = *snap;  // same object: its internal pointers stay valid
+        rest();
+        const std::int64_t t0 = rt::monotonicNs();
+        ctrl->tick(recs[next].sensors, recs[next].command, out);
+        best = std::min(best, rt::monotonicNs() - t0);
+      }
+      c.alone_min_ns = best;
+      ++next;  // the state is now the one after the candidate tick
+    }
+  }
   std::vector<std::string> cand;
-  std::vector<TickRef> cand_ref;
-  for (std::size_t i = 0; i < std::min<std::size_t>(5, by_min.size()); ++i) {
-    cand.push_back(tickJson(by_min[i], "min_over_passes"));
-    cand_ref.push_back(by_min[i]);
+  TickRef worst{};
+  std::int64_t worst_alone = -1;
+  for (const Cand& c : cands) {
+    std::string j = tickJson(c.ref, c.why);
+    j.pop_back();
+    cand.push_back(j + ", \"alone_min_us\": " + jnum(static_cast<double>(c.alone_min_ns) * 1e-3) +
+                   "}");
+    if (c.alone_min_ns > worst_alone) {
+      worst_alone = c.alone_min_ns;
+      worst = c.ref;
+    }
   }
-  for (std::size_t i = 0; i < std::min<std::size_t>(3, by_iter.size()); ++i) {
-    cand.push_back(tickJson(by_iter[i], "qp_iterations"));
-    cand_ref.push_back(by_iter[i]);
-  }
-  const TickRef worst = by_min.empty() ? TickRef{} : by_min.front();
 
   // ---- text
   char b[512];
@@ -727,7 +805,13 @@ int runReplay(const Options& o, std::vector<LoadedLog>& logs, const RtState& rts
   text += b;
   text += "latency histogram, all ticks (log-scale bars):\n" + textHist(all, s_all);
   text += "worst ticks:\n";
-  text += tickText(worst, "by min over passes:");
+  text += tickText(worst, "slowest alone:");
+  std::snprintf(b, sizeof b,
+                "  %-22s %.2f us (min of %d runs alone, state restored; %zu candidates: %zu "
+                "slowest by min over passes + %zu most QP iterations)\n",
+                "", static_cast<double>(worst_alone) * 1e-3, kAloneRepeats, cands.size(), kCandMin,
+                kCandIter);
+  text += b;
   text += tickText(raw_worst, "largest single sample:");
   if (!by_iter.empty()) text += tickText(by_iter.front(), "most QP iterations:");
   text += "  (replay one alone: wbc-timing --replay-tick " + std::to_string(worst.tick) + " " +
@@ -751,35 +835,41 @@ int runReplay(const Options& o, std::vector<LoadedLog>& logs, const RtState& rts
   // ---- json
   JFields stages_j;
   for (int s = 0; s < kStages; ++s) stages_j.emplace_back(stage_names[s], jsummary(s_stage[s]));
-  json = jobj({{"tool", jstr("wbc-timing")},
-               {"mode", jstr("replay")},
-               {"scalar_bytes", jint(static_cast<long long>(sizeof(Scalar)))},
-               {"conditions", rts.json},
-               {"logs", jarr(jlogs)},
-               {"passes", jint(passes)},
-               {"ticks_timed", jint(static_cast<long long>(all.size()))},
-               {"wall_s", jnum(wall_s)},
-               {"tick", jsummary(s_all)},
-               {"tick_wbc", jsummary(s_wbc)},
-               {"tick_internal", jsummary(s_int)},
-               {"stages", jobj(stages_j)},
-               {"qp_iterations", jobj({{"median", jint(s_iter.median_ns)},
-                                       {"p999", jint(s_iter.p999_ns)},
-                                       {"max", jint(s_iter.max_ns)}})},
-               {"worst", tickJson(worst, "min_over_passes")},
-               {"worst_raw", tickJson(raw_worst, "largest_single_sample")},
-               {"candidates", jarr(cand)},
-               {"targets", jobj({{"median_us", jnum(25)},
-                                 {"p999_us", jnum(60)},
-                                 {"max_us", jnum(150)},
-                                 {"median_met", jbool(s_all.median_ns <= 25000)},
-                                 {"p999_met", jbool(s_all.p999_ns <= 60000)},
-                                 {"max_met", jbool(s_all.max_ns <= 150000)}})}});
+  json = jobj(
+      {{"tool", jstr("wbc-timing")},
+       {"mode", jstr("replay")},
+       {"scalar_bytes", jint(static_cast<long long>(sizeof(Scalar)))},
+       {"conditions", rts.json},
+       {"logs", jarr(jlogs)},
+       {"passes", jint(passes)},
+       {"ticks_timed", jint(static_cast<long long>(all.size()))},
+       {"wall_s", jnum(wall_s)},
+       {"tick", jsummary(s_all)},
+       {"tick_wbc", jsummary(s_wbc)},
+       {"tick_internal", jsummary(s_int)},
+       {"stages", jobj(stages_j)},
+       {"qp_iterations", jobj({{"median", jint(s_iter.median_ns)},
+                               {"p999", jint(s_iter.p999_ns)},
+                               {"max", jint(s_iter.max_ns)}})},
+       {"worst",
+        [&] {
+          std::string j = tickJson(worst, "slowest_alone");
+          j.pop_back();
+          return j + ", \"alone_min_us\": " + jnum(static_cast<double>(worst_alone) * 1e-3) + "}";
+        }()},
+       {"worst_raw", tickJson(raw_worst, "largest_single_sample")},
+       {"candidates", jarr(cand)},
+       {"targets", jobj({{"median_us", jnum(25)},
+                         {"p999_us", jnum(60)},
+                         {"max_us", jnum(150)},
+                         {"median_met", jbool(s_all.median_ns <= 25000)},
+                         {"p999_met", jbool(s_all.p999_ns <= 60000)},
+                         {"max_met", jbool(s_all.max_ns <= 150000)}})}});
 
   // ---- worst-tick dump: the log prefix up to and including the worst tick
   std::string dump = o.dump_worst;
   if (dump.empty() && !o.out_dir.empty()) dump = o.out_dir + "/worst_tick.wbclog";
-  if (!dump.empty() && !by_min.empty()) {
+  if (!dump.empty() && !cands.empty()) {
     app::SensorLog d;
     d.header = logs[worst.log].log.header;
     char desc[220];
@@ -1058,12 +1148,14 @@ int main(int argc, char** argv) {
   std::string text, json;
   std::vector<std::int64_t> hist_ns;
   int rc = 0;
+  const double steal0 = stealMs();
   if (cyclic)
     rc = runCyclic(o, rts, text, json, hist_ns);
   else if (one_tick)
     rc = runReplayTick(o, logs[0], rts, text, json, hist_ns);
   else
     rc = runReplay(o, logs, rts, text, json, hist_ns);
+  const double steal1 = stealMs();
   load.stop();
   if (rc != 0) {
     std::fputs(text.c_str(), stderr);
@@ -1075,11 +1167,25 @@ int main(int argc, char** argv) {
       cyclic ? "wbc-timing: cyclic wake-up latency" : "wbc-timing: Controller::tick latency",
       png_status);
   if (o.png.empty()) text += "  histogram PNG: not requested (--png FILE or --out DIR)\n";
+  // A hypervisor that does not account steal time leaves the counter at 0 since boot.
+  const double steal = steal0 >= 0 && steal1 > 0 ? steal1 - steal0 : -1;
+  if (steal < 0) {
+    text +=
+        "  hypervisor steal time: not reported by this machine (/proc/stat steal = 0 since "
+        "boot): a VM's descheduling cannot be told apart from the tick's own time\n";
+  } else {
+    char b[200];
+    std::snprintf(b, sizeof b,
+                  "  hypervisor steal time during the run: %.0f ms summed over the CPUs "
+                  "(/proc/stat, 1/USER_HZ resolution)\n",
+                  steal);
+    text += b;
+  }
   text += sizes_text;
   // Close the JSON object with the histogram status and the sizes.
   json.pop_back();
-  json += ", \"png\": " + jstr(o.png) + ", \"png_status\": " + jstr(png_status) +
-          ", \"sizes\": " + sizes_json + "}\n";
+  json += ", \"steal_ms\": " + jnum(steal) + ", \"png\": " + jstr(o.png) +
+          ", \"png_status\": " + jstr(png_status) + ", \"sizes\": " + sizes_json + "}\n";
   std::FILE* text_out = o.json == "-" ? stderr : stdout;
   std::fputs(text.c_str(), text_out);
   std::string err;
