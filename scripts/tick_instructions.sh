@@ -14,7 +14,8 @@
 #     CALLGRIND_TOGGLE_COLLECT, valgrind --instr-atstart=no --collect-atstart=no)
 #  3. prints Ir per candidate, the maximum, and the top functions of the maximum
 # Only the candidates are counted, not every tick (callgrind is ~50x slower). The count
-# includes the controller's own stage timestamps (clock_gettime through the vDSO).
+# includes the controller's own stage timestamps (clock_gettime through the vDSO) and
+# repeats to +-1 instruction between runs.
 # Output: OUT_DIR/instructions.json, OUT_DIR/callgrind.*.out, OUT_DIR/instructions_top.txt
 set -euo pipefail
 src=$(cd "$(dirname "$0")/.." && pwd)
@@ -71,7 +72,8 @@ print("worst counted tick: %d instructions (%s tick %d, %d QP iterations); targe
          "MISSED by %d (%.0f%%)" % (worst["instructions"] - 300000,
                                     100.0 * (worst["instructions"] - 300000) / 300000)))
 print(worst["callgrind_out"])
-' "$out/instructions.json" | tee "$out/instructions_summary.txt" | head -1
+' "$out/instructions.json" >"$out/instructions_summary.txt"
+head -1 "$out/instructions_summary.txt"
 worst_out=$out/$(tail -1 "$out/instructions_summary.txt")
 callgrind_annotate --inclusive=no "$worst_out" 2>/dev/null | sed -n '/^Ir/,$p' | head -25 \
   >"$out/instructions_top.txt" || true
