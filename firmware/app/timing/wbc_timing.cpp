@@ -278,7 +278,8 @@ RtState setUpRealTime(const Options& o, LoadGenerator& load) {
                   "); loadavg at start " + loadavg);
   lines.push_back("  RT throttling: sched_rt_runtime_us " + rt_runtime + " of sched_rt_period_us " +
                   rt_period + "; replay pacing: " +
-                  (o.pace_us > 0    ? "one tick per " + std::to_string(o.pace_us) + " us deadline"
+                  (o.cyclic_s > 0   ? std::string("n/a (cyclic mode)")
+                   : o.pace_us > 0  ? "one tick per " + std::to_string(o.pace_us) + " us deadline"
                    : o.burst_ms > 0 ? "bursts of " + std::to_string(o.burst_ms) + " ms + " +
                                           std::to_string(o.burst_ms) + " ms sleep"
                                     : std::string("back to back")));
