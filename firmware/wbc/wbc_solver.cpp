@@ -60,8 +60,10 @@ void setCost(const HessQ& Hqq, const GradQ& fq, qp::Real lambda, Problem& qp) {
 }  // namespace
 
 void WbcStack::reset() {
-  s1_ws_ = qp::S1Workspace{};
-  for (auto& w : s3_ws_) w = qp::S3Workspace{};
+  // In place: assigning a fresh Workspace{} built a 55 kB temporary on the tick's stack
+  // (scripts/tick_stack.sh) on every stand-up -> active transition and stack switch.
+  qp::resetWorkspace(s1_ws_);
+  for (auto& w : s3_ws_) qp::resetWorkspace(w);
 }
 
 void WbcStack::solveS1(const WbcTasks& t, const ControllerParams& p, VecX& x, WbcSolveInfo& info) {
