@@ -53,6 +53,7 @@ if(TARGET wbc_app_canlog)
 endif()
 
 add_executable(test_can_hal_no_alloc test_can_hal_no_alloc.cpp)
-target_link_libraries(test_can_hal_no_alloc PRIVATE wbc_hal_can_fw GTest::gtest_main)
+target_link_libraries(test_can_hal_no_alloc PRIVATE wbc_hal_can_fw wbc_test_alloc_guard
+                                                    GTest::gtest_main)
 wbc_warnings(test_can_hal_no_alloc)
 gtest_discover_tests(test_can_hal_no_alloc DISCOVERY_TIMEOUT 30 PROPERTIES LABELS can)

@@ -1,48 +1,16 @@
 // tests/hal/can — the CAN Hal's tick path (read + write, with replies, IMU frames, a
 // missing reply, a corrupt frame and an error frame every few ticks) makes no heap
-// allocation: global operator new/delete and malloc-family calls are counted and must not
-// move after start-up. The bus double is fixed-size (a ring), so any count is the Hal's.
+// allocation: global operator new/delete and malloc-family calls are counted
+// (tests/common/alloc_guard) around the ticks and must stay at zero. The bus double is fixed-size
+// (a ring), so any count is the Hal's.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstdlib>
 #include <new>
 
+#include "alloc_guard.hpp"
 #include "hal/can/can_hal.hpp"
 #include "hal/can/can_hal_imu.hpp"
-
-namespace {
-std::atomic<long> g_allocs{0};
-}  // namespace
-
-// Counting replacements of the global allocation functions (each one calls malloc/free
-// itself, so no replacement calls another through a mismatched pair).
-void* operator new(std::size_t n) {
-  ++g_allocs;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-  ++g_allocs;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  if (p != nullptr) ++g_allocs;
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  if (p != nullptr) ++g_allocs;
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  if (p != nullptr) ++g_allocs;
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  if (p != nullptr) ++g_allocs;
-  std::free(p);
-}
 
 namespace wbc::hal::can {
 namespace {
@@ -104,26 +72,30 @@ TEST(CanHalNoAlloc, TickPathMakesNoHeapAllocation) {
   static SensorData s;
   static ActuatorCommand cmd;
   cmd.setAll(JointMode::kTorque);
-  const long before = g_allocs.load();
-  for (int k = 0; k < 5000; ++k) {
-    for (auto& b : buses) b.tick = k;
-    const double q[4] = {1, 0, 0, 0}, w[3] = {0, 0, 0.1}, a[3] = {0, 0, 9.81};
-    CanFrame imu_frames[3];
-    imu::encode(0x7A0, q, w, a, static_cast<std::uint16_t>(k), imu_frames);
-    for (auto& f : imu_frames) buses[4].push(f);
-    if (k % 13 == 0) {
-      CanFrame e;
-      e.error = true;
-      e.id = 0x4;  // CAN_ERR_CRTL
-      e.len = 8;
-      buses[1].push(e);
+  long heap_calls = 0;
+  {
+    wbc::test::CountAllocations counting;
+    for (int k = 0; k < 5000; ++k) {
+      for (auto& b : buses) b.tick = k;
+      const double q[4] = {1, 0, 0, 0}, w[3] = {0, 0, 0.1}, a[3] = {0, 0, 9.81};
+      CanFrame imu_frames[3];
+      imu::encode(0x7A0, q, w, a, static_cast<std::uint16_t>(k), imu_frames);
+      for (auto& f : imu_frames) buses[4].push(f);
+      if (k % 13 == 0) {
+        CanFrame e;
+        e.error = true;
+        e.id = 0x4;  // CAN_ERR_CRTL
+        e.len = 8;
+        buses[1].push(e);
+      }
+      cmd.tau_ff.setConstant(k % 2 ? 5 : -5);
+      (void)hal.write(cmd);
+      g_now += 1e-3;
+      (void)hal.read(s);
     }
-    cmd.tau_ff.setConstant(k % 2 ? 5 : -5);
-    (void)hal.write(cmd);
-    g_now += 1e-3;
-    (void)hal.read(s);
+    heap_calls = wbc::test::allocations() + wbc::test::frees();
   }
-  EXPECT_EQ(g_allocs.load() - before, 0);
+  EXPECT_EQ(heap_calls, 0);
   EXPECT_GT(hal.stats().replies, 5000u * 10u);
   EXPECT_GT(hal.stats().missing_replies, 0u);
   EXPECT_GT(hal.stats().wrong_length, 0u);
@@ -135,9 +107,13 @@ int* volatile g_escape = nullptr;
 
 // The counter itself sees an allocation (so the test above can fail).
 TEST(CanHalNoAlloc, CounterSeesAnAllocation) {
-  const long before = g_allocs.load();
-  g_escape = new int(7);
-  EXPECT_GE(g_allocs.load() - before, 1);
+  long seen = 0;
+  {
+    wbc::test::CountAllocations counting;
+    g_escape = new int(7);
+    seen = wbc::test::allocations();
+  }
+  EXPECT_GE(seen, 1);
   delete g_escape;
 }
 
