@@ -144,6 +144,10 @@ ControllerParams read(const Reader& r) {
   if (p.f_min_z > p.f_max_z) throw ParamError{"wbc.f_min_z", "larger than wbc.f_max_z"};
   p.qdd_max = r.number("wbc.qdd_max", 1e-3, kBig);
   p.base_acc_max = r.number("wbc.base_acc_max", 1e-3, kBig);
+  p.qdd_limit_margin = r.number("wbc.qdd_limit_margin", 0, 0.5);
+  p.qdd_limit_horizon = r.number("wbc.qdd_limit_horizon", 0, 1);
+  if (p.qdd_limit_horizon > 0 && p.qdd_limit_horizon < 1e-3)
+    throw ParamError{"wbc.qdd_limit_horizon", "must be 0 (off) or at least 0.001 s"};
   p.load_ramp_time = r.number("wbc.load_ramp_time", 0, 1);
 
   p.trot = readGait(r, "gait.trot");

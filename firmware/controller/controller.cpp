@@ -320,6 +320,10 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
   wbc_in_.min_load = wpg_out_.min_load;
   wbc_in_.W_n_terrain = use_terrain ? te.W_n : Vec3::UnitZ();  // friction cones, eq. 10
   wbc_in_.friction_mu = params_.friction_mu;
+  for (int j = 0; j < kNj; ++j) {  // joint ranges for the qdd bounds (eq. 12 addition)
+    wbc_in_.q_min[j] = rc.q_min[j];
+    wbc_in_.q_max[j] = rc.q_max[j];
+  }
   buildTasks(wbc_in_, params_, tasks_);
   tel_.times.qp_build = nsSince(t0);
 

@@ -54,6 +54,12 @@ struct ControllerParams {
   Scalar f_max_z = 1000;      ///< upper F_z bound in stance (Table 2) [N]
   Scalar qdd_max = 500;       ///< joint acceleration bound of eq. 12 (Table 2) [rad/s^2]
   Scalar base_acc_max = 500;  ///< bound on base linear [m/s^2] and angular [rad/s^2] acceleration
+  /// Addition to eq. 12 (not in the paper): each joint's qdd box is tightened so that, at
+  /// constant acceleration over qdd_limit_horizon, the joint stays within
+  /// [q_min + qdd_limit_margin, q_max - qdd_limit_margin]. Margin [rad]; horizon [s]
+  /// (0 = off, the paper's plain |qdd| <= qdd_max).
+  Scalar qdd_limit_margin = 0.0;
+  Scalar qdd_limit_horizon = 0.0;
   Scalar load_ramp_time = 0.05;  ///< smooth loading/unloading of F_z bounds (§4.2, §6) [s]
 
   // ---- walking pattern generator (§3) -------------------------------------------------------

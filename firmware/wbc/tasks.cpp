@@ -8,6 +8,25 @@
 
 namespace wbc {
 
+void jointQddBounds(Scalar q, Scalar qd, Scalar q_min, Scalar q_max, Scalar qdd_max, Scalar margin,
+                    Scalar T, Scalar& lb, Scalar& ub) {
+  lb = -qdd_max;
+  ub = qdd_max;
+  if (!(T > 0)) return;
+  const Scalar lo = q_min + margin, hi = q_max - margin;
+  const Scalar k = Scalar(2) / (T * T);
+  const Scalar drift = q + qd * T;  // where the joint is after T at qdd = 0
+  const auto clamp = [qdd_max](Scalar a) { return std::fmin(qdd_max, std::fmax(-qdd_max, a)); };
+  if (lo > hi) {  // range narrower than 2 margin: aim at its middle
+    lb = ub = clamp(k * (Scalar(0.5) * (lo + hi) - drift));
+    return;
+  }
+  // +-inf limits give +-inf here and the plain box after the clamp. hi - drift >=
+  // lo - drift and the clamp is monotone, so lb <= ub.
+  ub = clamp(k * (hi - drift));
+  lb = clamp(k * (lo - drift));
+}
+
 void buildTasks(const WbcInput& in, const ControllerParams& p, WbcTasks& t) {
   const ModelDynamics& d = *in.dyn;
   const BaseState& base = *in.base;
@@ -78,8 +97,12 @@ void buildTasks(const WbcInput& in, const ControllerParams& p, WbcTasks& t) {
   // ---- C_qdd (eq. 12) and C_Fc (eq. 11), with the loading ramp of §4.2 ----
   t.lb.template head<6>().setConstant(-p.base_acc_max);
   t.ub.template head<6>().setConstant(p.base_acc_max);
-  t.lb.template segment<kNj>(6).setConstant(-p.qdd_max);
-  t.ub.template segment<kNj>(6).setConstant(p.qdd_max);
+  // Eq. 12 per joint, tightened near the URDF limits (jointQddBounds: an addition to the
+  // paper, whose QP knows nothing of joint ranges, so a stance leg stretched by a late
+  // touch-down would run into its limit and trip the safety into damping).
+  for (int j = 0; j < kNj; ++j)
+    jointQddBounds(in.q[j], in.qd[j], in.q_min[j], in.q_max[j], p.qdd_max, p.qdd_limit_margin,
+                   p.qdd_limit_horizon, t.lb[6 + j], t.ub[6 + j]);
   for (int i = 0; i < kNFeet; ++i) {
     const int c = kNv + 3 * i;
     const Scalar s =

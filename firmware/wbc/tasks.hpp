@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 
 #include "common/types.hpp"
 #include "controller/params.hpp"
@@ -38,7 +39,11 @@ struct WbcInput {
   std::array<Scalar, kNFeet> load_scale{};  ///< 0..1 scale of F_z bounds (§4.2)
   std::array<Scalar, kNFeet> min_load{};    ///< extra lower F_z bound (§6 stability margin) [N]
   Vec3 W_n_terrain = Vec3::UnitZ();         ///< terrain normal for the friction cones
-  Scalar friction_mu = 0.8;                 ///< [-]
+  /// URDF joint limits [rad] for the position-aware qdd bounds (addition to eq. 12);
+  /// +-inf = unbounded (the paper's plain eq. 12).
+  VecJ q_min = VecJ::Constant(-std::numeric_limits<Scalar>::infinity());
+  VecJ q_max = VecJ::Constant(std::numeric_limits<Scalar>::infinity());
+  Scalar friction_mu = 0.8;  ///< [-]
 };
 
 /// The three tasks as least-squares rows ||A x - b||^2 (eq. 6-9) and the constraints
@@ -64,6 +69,16 @@ struct WbcTasks {
   VecX lb = VecX::Zero();  ///< eq. 11-12 (swing feet: forces fixed at 0)
   VecX ub = VecX::Zero();
 };
+
+/// Addition to eq. 12 (issue 8; the paper bounds |qdd| <= qdd_max only): the box of one
+/// joint, tightened so that at constant qdd over the braking horizon T [s] the joint ends
+/// inside [q_min + margin, q_max - margin] [rad]:
+///   ub = min(qdd_max, 2 (q_max - margin - q - qd T) / T^2), lb symmetric,
+/// both clamped to [-qdd_max, qdd_max] [rad/s^2]. lb <= ub always (a range narrower than
+/// 2 margin gives lb = ub at its middle), so the QP stays feasible: eq. 4 can always be
+/// met by the base accelerations. T <= 0 leaves the plain box.
+void jointQddBounds(Scalar q, Scalar qd, Scalar q_min, Scalar q_max, Scalar qdd_max, Scalar margin,
+                    Scalar T, Scalar& lb, Scalar& ub);
 
 /// Fills `t` from the input (paper eq. 4, 7-12). `gains` selects the swing/stance
 /// postural gains per leg (§5); `M` leg blocks are used for the inertia scaling (App. A).

@@ -24,6 +24,10 @@ wbc:
   f_max_z: 1000             # Table 2 [N]
   qdd_max: 500              # Table 2 [rad/s^2]
   base_acc_max: 500         # same bound on the base [m/s^2, rad/s^2]
+  # Addition to eq. 12 (issue 8): qdd box per joint so that q + qd T + qdd T^2/2 stays
+  # inside [q_min + m, q_max - m] (T = horizon); the QP has no other joint-limit awareness.
+  qdd_limit_margin: 0.02    # m, inside the URDF limits [rad]
+  qdd_limit_horizon: 0.05   # T [s] (0 = off)
   load_ramp_time: 0.05      # smooth (un)loading of F_z bounds (§4.2, §6) [s]
 gait:
   trot:  {swing_frequency: 2.0, duty_factor: 0.5,  liftoff_phase: [0.0, 0.5, 0.5, 0.0],   step_height: 0.1}

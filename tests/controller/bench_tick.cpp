@@ -18,6 +18,10 @@
 // controller's own per-stage split from telemetry().times (median and mean
 // per stage, in us), the fraction of timed ticks that were active + trotting,
 // and replay_exact (1 if the replay reproduced the recorded commands).
+//
+// The *_no_qdd_limits variants replay the same recording with the joint-position-aware
+// qdd bounds (addition to eq. 12, wbc.qdd_limit_*) off: the before/after of that change in
+// one run (replay_exact 1 there too means the bounds never changed a flat-trot command).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -99,7 +103,7 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? 0 : s / static_cast<double>(v.size());
 }
 
-void BM_ControllerTick(benchmark::State& state, const char* robot) {
+void BM_ControllerTick(benchmark::State& state, const char* robot, bool qdd_limits) {
   const Recording& rec = recording(robot);
   if (!rec.error.empty()) {
     state.SkipWithError(rec.error.c_str());
@@ -122,7 +126,9 @@ void BM_ControllerTick(benchmark::State& state, const char* robot) {
   for (auto _ : state) {
     if (k == kRecordTicks) {  // fresh controller, untimed replay up to the trot
       ctrl = std::make_unique<Controller>();
-      if (!ctrl->configure(*rec.model, rec.params, Scalar(0.001))) {
+      ControllerParams params = rec.params;
+      if (!qdd_limits) params.qdd_limit_horizon = 0;
+      if (!ctrl->configure(*rec.model, params, Scalar(0.001))) {
         state.SkipWithError("configure failed");
         return;
       }
@@ -170,11 +176,19 @@ void BM_ControllerTick(benchmark::State& state, const char* robot) {
   state.counters["replay_exact"] = mismatches == 0 ? 1 : 0;
 }
 
-BENCHMARK_CAPTURE(BM_ControllerTick, hyq, "hyq")
+BENCHMARK_CAPTURE(BM_ControllerTick, hyq, "hyq", true)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond)
     ->Iterations((kRecordTicks - kWarmTicks) * kPasses);
-BENCHMARK_CAPTURE(BM_ControllerTick, anymal, "anymal")
+BENCHMARK_CAPTURE(BM_ControllerTick, hyq_no_qdd_limits, "hyq", false)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations((kRecordTicks - kWarmTicks) * kPasses);
+BENCHMARK_CAPTURE(BM_ControllerTick, anymal, "anymal", true)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations((kRecordTicks - kWarmTicks) * kPasses);
+BENCHMARK_CAPTURE(BM_ControllerTick, anymal_no_qdd_limits, "anymal", false)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond)
     ->Iterations((kRecordTicks - kWarmTicks) * kPasses);

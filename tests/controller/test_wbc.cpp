@@ -1,8 +1,11 @@
 // Whole-body QP on the generated HyQ/ANYmal models: static stance checks against
-// Newton's laws (independent of the QP), and the priority property of S3 vs S1.
+// Newton's laws (independent of the QP), the priority property of S3 vs S1, and the
+// joint-position-aware qdd bounds (addition to eq. 12) checked by integrating the motion.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
+#include <type_traits>
 
 #include "app/params_yaml.hpp"
 #include "registry.hpp"
@@ -128,6 +131,180 @@ TEST_P(WbcStatic, S3LevelOneResidualIsAtMostS1s) {
     EXPECT_LE(r3.contact * r3.contact, bound2 * (1 + 1e-6) + 1e-16) << "state " << k;
   }
   EXPECT_GT(n, 40);
+}
+
+// ---- joint-limit-aware eq. 12 (jointQddBounds) ----
+
+/// Where a joint ends after T at constant acceleration a, by explicit steps in double
+/// (1000 of them; an independent reference for the closed form q + qd T + a T^2 / 2).
+double integrateJoint(double q, double qd, double a, double T) {
+  constexpr int kSteps = 1000;
+  const double h = T / kSteps;
+  for (int k = 0; k < kSteps; ++k) {
+    q += h * (qd + 0.5 * h * a);
+    qd += h * a;
+  }
+  return q;
+}
+
+/// Position tolerance [rad] and relative tolerance [-] of the bound checks: the float build
+/// (WBC_USE_FLOAT) computes the bounds and the QP output in float.
+constexpr double kPosTol = std::is_same_v<Scalar, float> ? 1e-5 : 1e-9;
+constexpr double kRelTol = std::is_same_v<Scalar, float> ? 1e-4 : 1e-9;
+
+TEST(JointQddBounds, FarFromTheLimitsThePlainBox) {
+  // The box is untouched where even qdd_max for T stays inside: distance to q_max - m
+  // of at least qd T + qdd_max T^2 / 2 (here 0.025 + 0.625 < 0.98).
+  Scalar lb = 0, ub = 0;
+  jointQddBounds(0.0, 0.5, -1.0, 1.0, 500, 0.02, 0.05, lb, ub);
+  EXPECT_EQ(lb, -500);
+  EXPECT_EQ(ub, 500);
+  jointQddBounds(0.9, 5.0, -1.0, 1.0, 500, 0.02, 0.0, lb, ub);  // T = 0: off
+  EXPECT_EQ(lb, -500);
+  EXPECT_EQ(ub, 500);
+  const Scalar inf = std::numeric_limits<Scalar>::infinity();
+  jointQddBounds(3.0, 10.0, -inf, inf, 500, 0.02, 0.1, lb, ub);  // no limits
+  EXPECT_EQ(lb, -500);
+  EXPECT_EQ(ub, 500);
+}
+
+TEST(JointQddBounds, NearALimitTheJointEndsInsideTheMargin) {
+  const Scalar q_min = -0.3, q_max = 1.22, m = 0.02, T = 0.05, qdd_max = 500;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> uq(q_min - 0.06, q_max + 0.06), uv(-8, 8);
+  int tightened = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const Scalar q = uq(rng), qd = uv(rng);
+    Scalar lb = 0, ub = 0;
+    jointQddBounds(q, qd, q_min, q_max, qdd_max, m, T, lb, ub);
+    ASSERT_LE(lb, ub) << "q " << q << " qd " << qd;  // the QP stays feasible
+    ASSERT_GE(lb, -qdd_max);
+    ASSERT_LE(ub, qdd_max);
+    // Wherever ub is not clamped at -qdd_max, accelerating at ub ends exactly at
+    // q_max - m after T (and anything below ub ends inside); likewise lb at q_min + m.
+    if (ub > -qdd_max && ub < qdd_max) {
+      ++tightened;
+      EXPECT_NEAR(integrateJoint(q, qd, ub, T), q_max - m, kPosTol);
+    }
+    if (ub == qdd_max) {
+      EXPECT_LE(integrateJoint(q, qd, qdd_max, T), q_max - m + kPosTol);
+    }
+    if (lb < qdd_max && lb > -qdd_max) {
+      EXPECT_NEAR(integrateJoint(q, qd, lb, T), q_min + m, kPosTol);
+    }
+    if (lb == -qdd_max) {
+      EXPECT_GE(integrateJoint(q, qd, -qdd_max, T), q_min + m - kPosTol);
+    }
+  }
+  EXPECT_GT(tightened, 100);
+  // At rest 1 cm short of q_max - m: ub = 2 * 0.01 / T^2 = 8 rad/s^2.
+  Scalar lb = 0, ub = 0;
+  jointQddBounds(q_max - m - 0.01, 0, q_min, q_max, qdd_max, m, T, lb, ub);
+  EXPECT_NEAR(ub, 8.0, 1e3 * kPosTol);
+  EXPECT_EQ(lb, -qdd_max);
+  // Past the limit and still moving out: ub < 0 (pushed back), lb <= ub.
+  jointQddBounds(q_max + 0.03, 1.0, q_min, q_max, qdd_max, m, T, lb, ub);
+  EXPECT_LT(ub, 0);
+  EXPECT_LE(lb, ub);
+  // A range narrower than 2 m: lb = ub, aiming at the middle.
+  jointQddBounds(0.0, 0.0, -0.01, 0.01, qdd_max, m, T, lb, ub);
+  EXPECT_EQ(lb, ub);
+  EXPECT_NEAR(ub, 0, 1e3 * kPosTol);
+}
+
+/// In the QP: a joint driven by the posture task past its limit stops at the bound, the
+/// QP stays optimal in swing and in stance, and far from the limits the solution is the
+/// same as without the bounds (bit for bit).
+TEST_P(WbcStatic, QddBoundsHoldAJointAtItsLimitAndChangeNothingElsewhere) {
+  Fixture f(GetParam());
+  ASSERT_NE(f.model, nullptr);
+  const RobotConstants& rc = *f.model->constants;
+  ASSERT_GT(f.params.qdd_limit_horizon, 0);
+  ASSERT_GT(f.params.qdd_limit_margin, 0);
+  for (int j = 0; j < kNj; ++j) {
+    f.wi.q_min[j] = rc.q_min[j];
+    f.wi.q_max[j] = rc.q_max[j];
+  }
+  const std::array<std::array<bool, 4>, 2> stances = {
+      {{false, true, true, true}, {true, true, true, true}}};
+  for (const auto& stance : stances) {
+    for (int j = 0; j < 3; ++j) {  // the LF leg's HAA, HFE, KFE
+      // The limit nearer the nominal posture, 0.01 rad inside the margin band, moving
+      // towards it at 1 rad/s; the posture reference 0.3 rad beyond it.
+      const Scalar q0 = f.params.q_nominal[j];
+      const bool up = rc.q_max[j] - q0 < q0 - rc.q_min[j];
+      const Scalar sgn = up ? 1 : -1;
+      const Scalar lim = up ? rc.q_max[j] : rc.q_min[j];
+      f.in.q = f.params.q_nominal;
+      f.in.qd.setZero();
+      f.in.q[j] = lim - sgn * (f.params.qdd_limit_margin + 0.01);
+      f.in.qd[j] = sgn * 1.0;
+      f.build(stance);
+      f.wi.q_des[j] = lim + sgn * 0.3;
+      buildTasks(f.wi, f.params, f.tasks);
+      const Scalar lb = f.tasks.lb[6 + j], ub = f.tasks.ub[6 + j];
+      ASSERT_LE(lb, ub);
+      const Scalar bound = up ? ub : lb;
+      EXPECT_LT(sgn * bound, 0) << "joint " << j;  // must decelerate: 0.1 rad of drift > 0.01
+      WbcStack stack;
+      VecX x = VecX::Zero();
+      WbcSolveInfo info;
+      stack.solveS1(f.tasks, f.params, x, info);
+      ASSERT_EQ(info.status, WbcStatus::kOk) << "joint " << j << " stance " << stance[0];
+      const Scalar qdd = x[6 + j];
+      EXPECT_LE(qdd, ub + kRelTol * (1 + std::abs(ub)));
+      EXPECT_GE(qdd, lb - kRelTol * (1 + std::abs(lb)));
+      // Then the joint ends no further than q_lim - m after T (integrated, not the formula).
+      const Scalar q_T = integrateJoint(f.in.q[j], f.in.qd[j], qdd, f.params.qdd_limit_horizon);
+      EXPECT_LE(sgn * (q_T - (lim - sgn * f.params.qdd_limit_margin)), kPosTol) << "joint " << j;
+      if (!stance[0]) {
+        // Without the limits the swing joint accelerates towards the reference (past it).
+        ControllerParams off = f.params;
+        off.qdd_limit_horizon = 0;
+        buildTasks(f.wi, off, f.tasks);
+        WbcStack s_off;
+        VecX x_off = VecX::Zero();
+        s_off.solveS1(f.tasks, off, x_off, info);
+        ASSERT_EQ(info.status, WbcStatus::kOk);
+        EXPECT_GT(sgn * x_off[6 + j], 0) << "joint " << j;
+      }
+    }
+  }
+  // Far from the limits (near the nominal posture, moderate rates): wherever a joint is
+  // further from q_lim - m than qd T + qdd_max T^2 / 2 its box is the plain one, and the
+  // QP solution equals the one without the bounds (none of them is active).
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const Scalar T = f.params.qdd_limit_horizon, m = f.params.qdd_limit_margin;
+  int plain = 0;
+  for (int k = 0; k < 10; ++k) {
+    f.in.q = f.params.q_nominal;
+    for (int j = 0; j < kNj; ++j) f.in.q[j] += 0.05 * u(rng);
+    for (int j = 0; j < kNj; ++j) f.in.qd[j] = 0.5 * u(rng);
+    f.build(k % 2 ? std::array<bool, 4>{true, false, false, true}
+                  : std::array<bool, 4>{true, true, true, true});
+    for (int j = 0; j < kNj; ++j) {
+      const Scalar reach = std::abs(f.in.qd[j]) * T + Scalar(0.5) * f.params.qdd_max * T * T;
+      if (rc.q_max[j] - m - f.in.q[j] >= reach && f.in.q[j] - (rc.q_min[j] + m) >= reach) {
+        ++plain;
+        EXPECT_EQ(f.tasks.lb[6 + j], -f.params.qdd_max);
+        EXPECT_EQ(f.tasks.ub[6 + j], f.params.qdd_max);
+      }
+    }
+    WbcStack s_on, s_off;
+    VecX x_on = VecX::Zero(), x_off = VecX::Zero();
+    WbcSolveInfo i_on, i_off;
+    s_on.solveS1(f.tasks, f.params, x_on, i_on);
+    ControllerParams off = f.params;
+    off.qdd_limit_horizon = 0;
+    WbcTasks t_off;
+    buildTasks(f.wi, off, t_off);
+    s_off.solveS1(t_off, off, x_off, i_off);
+    ASSERT_EQ(i_on.status, WbcStatus::kOk);
+    ASSERT_EQ(i_off.status, WbcStatus::kOk);
+    EXPECT_LT((x_on - x_off).norm(), kRelTol * (1 + x_off.norm())) << "state " << k;
+  }
+  EXPECT_GT(plain, 10);  // the check above ran (knees, mostly)
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, WbcStatic, ::testing::Values("hyq", "anymal"));
