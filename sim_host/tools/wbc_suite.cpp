@@ -9,8 +9,9 @@
 // trunk tilt stayed below --pass-tilt (0.5 rad) from t = 1 s on.
 //
 // Usage: wbc-suite [--out DIR] [--jobs N] [--seeds N] [--robots hyq,anymal]
-//                  [--gaits trot,crawl] [--only SUBSTR[,SUBSTR..]] [--params ROBOT=FILE] [--wbc-sim
-//                  PATH]
+//                  [--gaits trot,crawl] [--crawl-vx M_S] [--only SUBSTR[,SUBSTR..]] [--params
+//                  ROBOT=FILE]
+//                  [--wbc-sim PATH]
 //                  [--require SCENARIO/ROBOT/GAIT>=K ...] [--list]
 // Exit: 0 done (and every --require met), 1 a --require not met, 2 bad input, 3 a run could
 // not be started or gave no summary.
@@ -98,6 +99,11 @@ struct Options {
   bool list = false;
   double pass_distance = 3.0, pass_tilt = 0.5;
   double vx = 0.25;  ///< commanded forward speed [m/s]
+  /// Crawl speed [m/s]: a crawl steps each leg once per cycle 1 / (f_sw (1 - D)), so its
+  /// speed is at most max_step_length f_sw (1 - D): HyQ 0.3 * 2.5 * 0.25 = 0.19, ANYmal
+  /// 0.3 * 2.5 * 0.2 = 0.15 m/s (params.yaml). 0.2 m/s is past both; the suite crawls at
+  /// 0.15 (the 0.2-0.3 m/s is a trot speed at these gait timings).
+  double crawl_vx = 0.15;
 };
 
 struct Run {
@@ -235,7 +241,8 @@ pid_t start(Run& r) {
 int usage(const std::string& msg) {
   std::cerr << "wbc-suite: error: " << msg
             << "\nusage: wbc-suite [--out DIR] [--jobs N] [--seeds N] [--robots A,B] "
-               "[--gaits trot,crawl] [--only SUBSTR,..] [--params ROBOT=FILE] [--wbc-sim PATH] "
+               "[--gaits trot,crawl] [--crawl-vx M_S] [--only SUBSTR,..] [--params ROBOT=FILE] "
+               "[--wbc-sim PATH] "
                "[--require SCENARIO/ROBOT/GAIT>=K] [--list]\n";
   return 2;
 }
@@ -255,6 +262,13 @@ int main(int argc, char** argv) {
       const long n = std::strtol(v.c_str(), &end, 10);
       if (v.empty() || *end != '\0' || n < 1 || n > 100) return usage(a + " needs 1..100");
       (a == "--jobs" ? o.jobs : o.seeds) = static_cast<int>(n);
+    } else if (a == "--crawl-vx") {
+      const std::string v = val();
+      char* end = nullptr;
+      const double x = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !(x > 0.01) || !(x <= 1.0))
+        return usage("--crawl-vx needs a speed in (0.01, 1] m/s, got '" + v + "'");
+      o.crawl_vx = x;
     } else if (a == "--robots") {
       o.robots = split(val(), ',');
       for (const auto& r : o.robots)
@@ -320,8 +334,8 @@ int main(int argc, char** argv) {
           std::string terrain = replaceAll(sc.terrain, "%S", std::to_string(seed));
           terrain = replaceAll(terrain, "%H", fmt("%.3f", sc.step_m * ri.leg_scale));
           // Walk: stand to 2 s, then the gait at vx; long enough to cover 3 m with 15% to spare
-          // (crawl: 0.2 m/s, the trot's 0.25 is past its step length).
-          const double vx = gait == "crawl" ? 0.2 : o.vx;
+          // (crawl: --crawl-vx, the trot's 0.25 is past its step length).
+          const double vx = gait == "crawl" ? o.crawl_vx : o.vx;
           const double walk = o.pass_distance * 1.15 / vx;
           const std::string stem = sc.name + "_" + robot + "_" + gait + "_s" + std::to_string(seed);
           r.json = (fs::path(o.out) / "runs" / (stem + ".json")).string();

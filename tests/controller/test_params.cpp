@@ -82,6 +82,16 @@ TEST(Params, WrongLengthAndTypeAreNamed) {
   expectError(replaceLine(readFile(kHyq), "  f_max_z:", "  f_max_z: lots"), "wbc.f_max_z");
 }
 
+TEST(Params, QddLimitKeysAreChecked) {
+  // The joint-limit-aware eq. 12 bounds: a horizon too short to mean anything (2 / T^2
+  // blows up) and a negative margin are named.
+  expectError(replaceLine(readFile(kHyq), "  qdd_limit_horizon:", "  qdd_limit_horizon: 0.0001"),
+              "wbc.qdd_limit_horizon");
+  expectError(replaceLine(readFile(kHyq), "  qdd_limit_margin:", "  qdd_limit_margin: -0.1"),
+              "wbc.qdd_limit_margin");
+  expectError(replaceLine(readFile(kHyq), "  qdd_limit_margin:", ""), "wbc.qdd_limit_margin");
+}
+
 TEST(Params, MalformedYaml) { expectError("wbc: [1, 2", "malformed YAML"); }
 
 }  // namespace

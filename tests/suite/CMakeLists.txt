@@ -11,10 +11,13 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
     --require step_down_5cm/hyq/trot>=1 --require step_down_5cm/anymal/trot>=1
     --require slope_up_10deg/hyq/trot>=1 --require slope_down_10deg/hyq/trot>=1
     --require push_0.2bw/hyq/trot>=1 --require push_0.2bw/anymal/trot>=1
-    --require sensor_noise_bias/hyq/trot>=2 --require sensor_noise_bias/anymal/trot>=2)
+    --require sensor_noise_bias/hyq/trot>=2 --require sensor_noise_bias/anymal/trot>=2
+    --require flat/hyq/crawl>=1 --require flat/anymal/crawl>=1
+    --require step_up_5cm/hyq/crawl>=1 --require step_up_5cm/anymal/crawl>=1
+    --require step_down_5cm/hyq/crawl>=1 --require step_down_5cm/anymal/crawl>=1)
   add_test(NAME suite_rough_terrain_short
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_short
-                   --seeds 2 --jobs 2 --gaits trot
+                   --seeds 2 --jobs 2 --gaits trot,crawl
                    --only flat,rough_3cm,step_up_5cm,step_down_5cm,slope_up_10deg,slope_down_10deg,push_0.2bw,sensor_noise
                    ${_req})
   set_tests_properties(suite_rough_terrain_short PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
