@@ -1,7 +1,7 @@
-# tests/suite: the shortened rough-terrain suite of issue 8 (wbc-suite, trot, seeds 1-2,
+# tests/suite: the shortened rough-terrain suite of issue 8 (wbc-suite, trot and crawl, seeds 1-2,
 # both robots) with asserted pass counts, so a regression shows. The full suite and its
-# table: README "Rough terrain". Runs 20 wbc-sim runs on 2 jobs (about 20 s on the dev
-# machine). Counts are the measured ones (README table, seeds 1-2); the scenarios that
+# table: README "Rough terrain". Runs 26 wbc-sim runs (20 trot, 6 crawl at 0.15 m/s) on 2 jobs
+# (about 17 s on the dev machine). Counts are the measured ones (README table, seeds 1-2); the scenarios that
 # miss the issue's targets are left out here (they would only assert a failure).
 if(TARGET wbc-suite AND TARGET wbc-sim)
   set(_req
