@@ -213,16 +213,23 @@ struct Workspace {
   int n_dense = 0;  ///< leading dense block of Hr; the rest is diagonal
   // J is kept implicitly as J = J0 T_1 ... T_m (T_k a Householder reflector or a 2x2
   // rotation, all symmetric orthogonal) while that is cheaper than the explicit n x n
-  // matrix; it is materialised into J when m reaches kMaxOps or the cost exceeds n^2.
-  static constexpr int kMaxOps = N;
+  // matrix; it is materialised into J when m reaches kMaxOps (or kMaxRefl reflectors) or
+  // the cost of one product exceeds 2 n^2. Materialising costs ~2 n (n - i) per reflector
+  // (tens of n^2 after a dozen additions), more than the remaining iterations of a solve
+  // lose by staying implicit: the worst S1 ticks (18-31 iterations, many drops) run
+  // ~15 % fewer instructions with these limits than with m <= n, cost <= n^2.
+  static constexpr int kMaxOps = 2 * N;
+  static constexpr int kMaxRefl = N;
   int n_ops = 0;
+  int n_refl = 0;  ///< reflectors among the ops (each owns a column of op_v)
   bool j_explicit = false;
   int impl_cost = 0;  ///< multiply-adds of one implicit J^T v (or J v) product
   std::array<std::int8_t, kMaxOps> op_kind{};  ///< 0: reflector, 1: rotation
   std::array<int, kMaxOps> op_index{};
-  std::array<Real, kMaxOps> op_a{};  ///< reflector beta | rotation cos
-  std::array<Real, kMaxOps> op_b{};  ///< rotation sin
-  MatN op_v = MatN::Zero();          ///< reflector k's vector in column k (rows index..n-1)
+  std::array<Real, kMaxOps> op_a{};    ///< reflector beta | rotation cos
+  std::array<Real, kMaxOps> op_b{};    ///< rotation sin
+  std::array<int, kMaxOps> op_slot{};  ///< reflector: its column of op_v
+  MatN op_v = MatN::Zero();            ///< reflector vectors, one per column (rows index..n-1)
   VecN t2 = VecN::Zero();
   bool factor_valid = false;
   std::array<std::uint8_t, N> factor_fixed{};  ///< fixed mask the factorisation was made for
@@ -690,7 +697,7 @@ class Engine {
   void applyOp(int k, Real* v) const {
     const int i = w_.op_index[k];
     if (w_.op_kind[k] == 0) {
-      const Real* h = &w_.op_v(0, k);
+      const Real* h = &w_.op_v(0, w_.op_slot[k]);
       const int len = nf_ - i;
       const Real sc = w_.op_a[k] * dotN(h + i, v + i, len);
       axpyN(v + i, h + i, -sc, len);
@@ -727,7 +734,7 @@ class Engine {
     const int n = nf_, i = w_.op_index[k];
     auto& J = w_.J;
     if (w_.op_kind[k] == 0) {
-      const Real* h = &w_.op_v(0, k);
+      const Real* h = &w_.op_v(0, w_.op_slot[k]);
       auto& wv = w_.t2;
       for (int r = 0; r < n; ++r) wv(r) = 0;
       for (int j = i; j < n; ++j)
@@ -744,20 +751,35 @@ class Engine {
     }
   }
   void materializeJ() {
-    const int n = nf_;
-    for (int c = 0; c < n; ++c) {  // J0 = U^-1, column by column
-      for (int i = 0; i < n; ++i) w_.t2(i) = i == c ? 1 : 0;
-      j0mul(w_.t2.data(), &w_.J(0, c));
+    const int n = nf_, nd = w_.n_dense;
+    // J0 = U^-1: upper triangular on the dense block (column c has rows 0..c only, so
+    // the back substitution of e_c starts at row c: nd^3 / 6 multiply-adds instead of the
+    // n nd^2 / 2 of n full solves), diagonal after it.
+    auto& J = w_.J;
+    for (int c = 0; c < n; ++c) {
+      Real* col = &J(0, c);
+      for (int i = 0; i < n; ++i) col[i] = 0;
+      col[c] = w_.u_inv_diag(c);
+      if (c >= nd) continue;
+      for (int j = c; j > 0; --j) {
+        // col[j] is final; eliminate it from rows 0..j-1 (axpy down the contiguous column).
+        axpyN(col, &w_.U(0, j), -col[j], j);
+        col[j - 1] *= w_.u_inv_diag(j - 1);
+      }
     }
     for (int k = 0; k < w_.n_ops; ++k) applyOpToJ(k);
     w_.n_ops = 0;
+    w_.n_refl = 0;
     w_.j_explicit = true;
   }
-  /// Room for one more implicit op, else switch to the explicit J.
-  bool implicitHasRoom(int extra_cost) {
+  /// Room for one more implicit op (a reflector if `reflector`), else switch to the
+  /// explicit J.
+  bool implicitHasRoom(int extra_cost, bool reflector) {
     if (w_.j_explicit) return false;
     const int n = nf_;
-    if (w_.n_ops < W::kMaxOps && w_.impl_cost + extra_cost <= n * n) return true;
+    if (w_.n_ops < W::kMaxOps && (!reflector || w_.n_refl < W::kMaxRefl) &&
+        w_.impl_cost + extra_cost <= 2 * n * n)
+      return true;
     materializeJ();
     return false;
   }
@@ -776,13 +798,14 @@ class Engine {
     const Real d0 = d(q);
     const Real nrm = std::sqrt(d2n2);
     const Real sigma = d0 >= 0 ? nrm : -nrm;
-    if (q + 1 < n && implicitHasRoom(2 * (n - q))) {
+    if (q + 1 < n && implicitHasRoom(2 * (n - q), true)) {
       // Implicit: just record P = I - beta v v^T, v = d2 + sigma e_q.
       const int k = w_.n_ops++;
       w_.op_kind[k] = 0;
       w_.op_index[k] = q;
       w_.op_a[k] = 1.0 / (sigma * (sigma + d0));
-      Real* h = &w_.op_v(0, k);
+      w_.op_slot[k] = w_.n_refl++;
+      Real* h = &w_.op_v(0, w_.op_slot[k]);
       h[q] = d0 + sigma;
       for (int j = q + 1; j < n; ++j) h[j] = d(j);
       w_.impl_cost += 2 * (n - q);
@@ -845,7 +868,7 @@ class Engine {
         R(j + 1, k) = xny * (a + na) - b;
       }
       // J <- J [[cc, ss], [ss, -cc]] on columns j, j+1 (the qpgen2 update, in closed form).
-      if (implicitHasRoom(3)) {
+      if (implicitHasRoom(3, false)) {
         const int o = w_.n_ops++;
         w_.op_kind[o] = 1;
         w_.op_index[o] = j;
@@ -1083,6 +1106,7 @@ class Engine {
     w_.q_eq = 0;
     // J starts as J0, implicitly (no copy); R needs no clearing: adds write whole columns.
     w_.n_ops = 0;
+    w_.n_refl = 0;
     w_.j_explicit = false;
     w_.impl_cost = w_.n_dense * (w_.n_dense + 1) / 2 + n;
     if (!constantRowsFeasible()) {
