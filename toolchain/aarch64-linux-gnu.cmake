@@ -43,5 +43,11 @@ set(ENV{PKG_CONFIG_LIBDIR}
 # Run target binaries (tests, gtest_discover_tests) under qemu-user.
 find_program(WBC_CROSS_EMULATOR NAMES qemu-aarch64 qemu-aarch64-static)
 if(WBC_CROSS_EMULATOR)
-  set(CMAKE_CROSSCOMPILING_EMULATOR ${WBC_CROSS_EMULATOR} -L ${WBC_CROSS_SYSROOT})
+  # -E LD_LIBRARY_PATH: the guest's ld.so is the cross sysroot's (libc6-arm64-cross), but
+  # without it libc.so.6 resolves through the ld.so.cache to the multiarch libc6:arm64
+  # (another 2.36 build, installed for libgtest-dev:arm64): with that mix every
+  # pthread_create of a dynamically linked binary hangs (seen with a 5-line std::thread
+  # program; static binaries and the sysroot's own libc work).
+  set(CMAKE_CROSSCOMPILING_EMULATOR ${WBC_CROSS_EMULATOR} -E
+      LD_LIBRARY_PATH=${WBC_CROSS_SYSROOT}/lib -L ${WBC_CROSS_SYSROOT})
 endif()

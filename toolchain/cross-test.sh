@@ -64,9 +64,39 @@ echo "== cross-test: wbc-timing smoke run under qemu-aarch64 (committed 850-tick
 timing=build-cross/firmware/app/wbc-timing
 file -b "$timing" | grep -q 'ELF 64-bit LSB .*ARM aarch64' ||
   { echo "cross-test: not an aarch64 binary: $timing" >&2; exit 1; }
-qemu-aarch64 -L /usr/aarch64-linux-gnu "$timing" --passes 1 \
+# The sysroot's libc, not the multiarch one (toolchain/aarch64-linux-gnu.cmake says why).
+qemu=(qemu-aarch64 -E LD_LIBRARY_PATH=/usr/aarch64-linux-gnu/lib -L /usr/aarch64-linux-gnu)
+"${qemu[@]}" "$timing" --passes 1 \
   --params tests/data/timing/hyq_fast_standup.yaml tests/data/timing/hyq_trot_short.wbclog \
   --sizes | grep -E '^wbc-timing|bitwise|all ticks|whole-body|qp_solve|Controller '
+
+echo "== cross-test: aarch64 wbc-firmware over CAN frames against the host emulator"
+# The deployment binary itself on the target ISA: start-up read of every driver, motor
+# mode, the 1 kHz loop with its logger thread, clean exit after --duration. Under qemu the
+# tick cannot keep 1 kHz (deadlines are missed and the sensor timeout puts the robot in
+# damping), so this checks that it runs, not how it walks (can_e2e does that natively).
+emu=build/sim_host/can_emulator/wbc-can-emulator
+if [ -x "$emu" ]; then
+  fw=build-cross/firmware/app/wbc-firmware
+  dir=$(mktemp -d)
+  "$emu" --robot hyq --hardware robots/hyq/hardware.yaml --socket-dir "$dir" >"$dir/emu.log" 2>&1 &
+  emu_pid=$!
+  for _ in $(seq 50); do [ -S "$dir/imu.sock" ] && break; sleep 0.1; done
+  rc=0
+  timeout 120 "${qemu[@]}" "$fw" --robot hyq --no-rt --transport "unix:$dir" --duration 2 \
+    --log "$dir/fw.csv" >"$dir/fw.log" 2>&1 || rc=$?
+  wait "$emu_pid" || true
+  cat "$dir/fw.log" | grep -E 'start-up read|stopped' || true
+  ticks=$(($(wc -l <"$dir/fw.csv" 2>/dev/null || echo 1) - 1))
+  if [ "$rc" != 0 ] || ! grep -q 'start-up read done' "$dir/fw.log" || [ "$ticks" -lt 200 ]; then
+    echo "cross-test: aarch64 wbc-firmware failed (exit $rc, $ticks ticks logged)" >&2
+    cat "$dir/fw.log" "$dir/emu.log" >&2
+    exit 1
+  fi
+  rm -rf "$dir"
+else
+  echo "cross-test: $emu not built (host build first: scripts/test.sh): skipped"
+fi
 
 if [ "${WBC_CROSS_SKIP_FLOAT:-0}" != 1 ]; then
   echo "== cross-test: float firmware build (build-float, WBC_USE_FLOAT=ON)"
