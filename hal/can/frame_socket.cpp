@@ -14,11 +14,12 @@
 #include <cstdio>
 #include <cstring>
 
-#ifndef SO_RXQ_OVFL
-#define SO_RXQ_OVFL 40
-#endif
-
 namespace wbc::hal::can {
+
+OpenResult openFailure(int fd, const char* reason, int err) {
+  if (fd >= 0) ::close(fd);
+  return OpenResult{CanResult::kIoError, err, reason};
+}
 
 double monotonicNow() {
   timespec ts{};

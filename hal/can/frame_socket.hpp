@@ -12,11 +12,17 @@
 // the two clock reads, well below 1 us).
 #pragma once
 
+#include <sys/socket.h>
+
 #include <cstddef>
 #include <cstdint>
 
 #include "hal/can/can_iface.hpp"
 #include "hal/can/can_wire.hpp"
+
+#ifndef SO_RXQ_OVFL
+#define SO_RXQ_OVFL 40  // Linux value (asm-generic/socket.h); older libc headers lack it
+#endif
 
 namespace wbc::hal::can {
 
@@ -27,6 +33,9 @@ struct OpenResult {
   const char* reason = "ok";  ///< which step failed (static storage)
   bool ok() const { return result == CanResult::kOk; }
 };
+
+/// Closes `fd` (if >= 0) and returns the kIoError result of a failed open step.
+OpenResult openFailure(int fd, const char* reason, int err);
 
 /// Error frames pass to the caller only if their class bits intersect this mask.
 inline constexpr std::uint32_t kAllErrors = 0x1FFFFFFFu;  ///< CAN_ERR_MASK

@@ -16,17 +16,9 @@
 
 #include <cstring>
 
-#ifndef SO_RXQ_OVFL
-#define SO_RXQ_OVFL 40
-#endif
-
 namespace wbc::hal::can {
 
 namespace {
-OpenResult fail(int fd, const char* reason, int err) {
-  if (fd >= 0) ::close(fd);
-  return OpenResult{CanResult::kIoError, err, reason};
-}
 
 /// Appends one rtattr to a netlink message buffer; false when it does not fit.
 bool addAttr(nlmsghdr* n, std::size_t cap, unsigned short type, const void* data, std::size_t len) {
@@ -201,21 +193,23 @@ OpenResult SocketCan::open(const SocketCanConfig& cfg) {
   if (cfg.filters.count > kMaxFilters)
     return OpenResult{CanResult::kInvalidFrame, EINVAL, "too many filters"};
   const int s = ::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW);
-  if (s < 0) return fail(-1, "socket(PF_CAN, SOCK_RAW, CAN_RAW): kernel without CAN?", errno);
+  if (s < 0)
+    return openFailure(-1, "socket(PF_CAN, SOCK_RAW, CAN_RAW): kernel without CAN?", errno);
   ifreq ifr{};
   std::memcpy(ifr.ifr_name, cfg.ifname, std::strlen(cfg.ifname));
-  if (::ioctl(s, SIOCGIFINDEX, &ifr) != 0) return fail(s, "SIOCGIFINDEX: no such interface", errno);
+  if (::ioctl(s, SIOCGIFINDEX, &ifr) != 0)
+    return openFailure(s, "SIOCGIFINDEX: no such interface", errno);
   const int ifindex = ifr.ifr_ifindex;
-  if (::ioctl(s, SIOCGIFMTU, &ifr) != 0) return fail(s, "SIOCGIFMTU", errno);
+  if (::ioctl(s, SIOCGIFMTU, &ifr) != 0) return openFailure(s, "SIOCGIFMTU", errno);
   const int mtu = ifr.ifr_mtu;
   const bool fd_capable = mtu == static_cast<int>(CANFD_MTU);
   if (cfg.require_fd && !fd_capable)
-    return fail(s, "interface is not CAN FD capable (MTU 16)", EOPNOTSUPP);
+    return openFailure(s, "interface is not CAN FD capable (MTU 16)", EOPNOTSUPP);
   const bool use_fd = cfg.fd_frames && fd_capable;
   const int on = 1;
   const int off = 0;
   if (use_fd && setsockopt(s, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &on, sizeof on) != 0)
-    return fail(s, "setsockopt(CAN_RAW_FD_FRAMES)", errno);
+    return openFailure(s, "setsockopt(CAN_RAW_FD_FRAMES)", errno);
   if (cfg.filters.count > 0) {
     can_filter k[kMaxFilters];
     for (std::size_t i = 0; i < cfg.filters.count; ++i) {
@@ -224,27 +218,27 @@ OpenResult SocketCan::open(const SocketCanConfig& cfg) {
     }
     if (setsockopt(s, SOL_CAN_RAW, CAN_RAW_FILTER, k,
                    static_cast<socklen_t>(sizeof(can_filter) * cfg.filters.count)) != 0)
-      return fail(s, "setsockopt(CAN_RAW_FILTER)", errno);
+      return openFailure(s, "setsockopt(CAN_RAW_FILTER)", errno);
   }
   const can_err_mask_t err_mask = cfg.err_mask & CAN_ERR_MASK;
   if (setsockopt(s, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) != 0)
-    return fail(s, "setsockopt(CAN_RAW_ERR_FILTER)", errno);
+    return openFailure(s, "setsockopt(CAN_RAW_ERR_FILTER)", errno);
   if (setsockopt(s, SOL_CAN_RAW, CAN_RAW_LOOPBACK, cfg.loopback ? &on : &off, sizeof on) != 0)
-    return fail(s, "setsockopt(CAN_RAW_LOOPBACK)", errno);
+    return openFailure(s, "setsockopt(CAN_RAW_LOOPBACK)", errno);
   if (setsockopt(s, SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, cfg.recv_own ? &on : &off, sizeof on) != 0)
-    return fail(s, "setsockopt(CAN_RAW_RECV_OWN_MSGS)", errno);
+    return openFailure(s, "setsockopt(CAN_RAW_RECV_OWN_MSGS)", errno);
   if (setsockopt(s, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on) != 0)
-    return fail(s, "setsockopt(SO_TIMESTAMPNS)", errno);
+    return openFailure(s, "setsockopt(SO_TIMESTAMPNS)", errno);
   if (setsockopt(s, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) != 0)
-    return fail(s, "setsockopt(SO_RXQ_OVFL)", errno);
+    return openFailure(s, "setsockopt(SO_RXQ_OVFL)", errno);
   if (cfg.rcvbuf_bytes > 0 &&
       setsockopt(s, SOL_SOCKET, SO_RCVBUF, &cfg.rcvbuf_bytes, sizeof cfg.rcvbuf_bytes) != 0)
-    return fail(s, "setsockopt(SO_RCVBUF)", errno);
+    return openFailure(s, "setsockopt(SO_RCVBUF)", errno);
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
   addr.can_ifindex = ifindex;
   if (::bind(s, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0)
-    return fail(s, "bind(AF_CAN)", errno);
+    return openFailure(s, "bind(AF_CAN)", errno);
   fd_ = s;
   ifindex_ = ifindex;
   mtu_ = mtu;

@@ -15,17 +15,9 @@
 #include <cstdlib>
 #include <cstring>
 
-#ifndef SO_RXQ_OVFL
-#define SO_RXQ_OVFL 40
-#endif
-
 namespace wbc::hal::can {
 
 namespace {
-OpenResult fail(int fd, const char* reason, int err) {
-  if (fd >= 0) ::close(fd);
-  return OpenResult{CanResult::kIoError, err, reason};
-}
 OpenResult bad(const char* reason) { return OpenResult{CanResult::kInvalidFrame, EINVAL, reason}; }
 
 bool setNonblocking(int fd) {
@@ -123,9 +115,9 @@ OpenResult UserspaceCan::open(const UserspaceCanConfig& cfg) {
       int type = 0;
       socklen_t len = sizeof type;
       if (getsockopt(cfg.fd, SOL_SOCKET, SO_TYPE, &type, &len) != 0)
-        return fail(-1, "getsockopt(SO_TYPE) of the adopted descriptor", errno);
+        return openFailure(-1, "getsockopt(SO_TYPE) of the adopted descriptor", errno);
       if (type != SOCK_SEQPACKET) return bad("adopted descriptor is not SOCK_SEQPACKET");
-      if (!setNonblocking(cfg.fd)) return fail(-1, "fcntl(O_NONBLOCK)", errno);
+      if (!setNonblocking(cfg.fd)) return openFailure(-1, "fcntl(O_NONBLOCK)", errno);
       fd_ = cfg.fd;
       setup(fd_, cfg, true);
       setName("seqpacket:", cfg.name ? cfg.name : "fd");
@@ -135,16 +127,16 @@ OpenResult UserspaceCan::open(const UserspaceCanConfig& cfg) {
       sockaddr_un a{};
       if (!unixAddress(cfg.path, a)) return bad("unix socket path empty or too long");
       const int s = ::socket(AF_UNIX, SOCK_SEQPACKET | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-      if (s < 0) return fail(-1, "socket(AF_UNIX, SOCK_SEQPACKET)", errno);
+      if (s < 0) return openFailure(-1, "socket(AF_UNIX, SOCK_SEQPACKET)", errno);
       struct stat st {};
       // a stale socket file from an earlier run is replaced; any other file is not touched
       if (lstat(cfg.path, &st) == 0) {
-        if (!S_ISSOCK(st.st_mode)) return fail(s, "path exists and is not a socket", EEXIST);
+        if (!S_ISSOCK(st.st_mode)) return openFailure(s, "path exists and is not a socket", EEXIST);
         ::unlink(cfg.path);
       }
       if (::bind(s, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0)
-        return fail(s, "bind(unix socket path)", errno);
-      if (::listen(s, 1) != 0) return fail(s, "listen()", errno);
+        return openFailure(s, "bind(unix socket path)", errno);
+      if (::listen(s, 1) != 0) return openFailure(s, "listen()", errno);
       listen_fd_ = s;
       listening_ = true;
       unlink_on_close_ = true;
@@ -157,10 +149,10 @@ OpenResult UserspaceCan::open(const UserspaceCanConfig& cfg) {
       sockaddr_un a{};
       if (!unixAddress(cfg.path, a)) return bad("unix socket path empty or too long");
       const int s = ::socket(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0);
-      if (s < 0) return fail(-1, "socket(AF_UNIX, SOCK_SEQPACKET)", errno);
+      if (s < 0) return openFailure(-1, "socket(AF_UNIX, SOCK_SEQPACKET)", errno);
       if (::connect(s, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0)
-        return fail(s, "connect(unix socket path): is the other end listening?", errno);
-      if (!setNonblocking(s)) return fail(s, "fcntl(O_NONBLOCK)", errno);
+        return openFailure(s, "connect(unix socket path): is the other end listening?", errno);
+      if (!setNonblocking(s)) return openFailure(s, "fcntl(O_NONBLOCK)", errno);
       fd_ = s;
       setup(fd_, cfg, true);
       setName("unix:", cfg.name ? cfg.name : cfg.path);
@@ -169,13 +161,13 @@ OpenResult UserspaceCan::open(const UserspaceCanConfig& cfg) {
     case Kind::kUdp: {
       if (cfg.local_port == 0 || cfg.remote_port == 0) return bad("udp ports must be 1..65535");
       const int s = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-      if (s < 0) return fail(-1, "socket(AF_INET, SOCK_DGRAM)", errno);
+      if (s < 0) return openFailure(-1, "socket(AF_INET, SOCK_DGRAM)", errno);
       const sockaddr_in local = loopback(cfg.local_port);
       const sockaddr_in remote = loopback(cfg.remote_port);
       if (::bind(s, reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0)
-        return fail(s, "bind(127.0.0.1:local_port)", errno);
+        return openFailure(s, "bind(127.0.0.1:local_port)", errno);
       if (::connect(s, reinterpret_cast<const sockaddr*>(&remote), sizeof remote) != 0)
-        return fail(s, "connect(127.0.0.1:remote_port)", errno);
+        return openFailure(s, "connect(127.0.0.1:remote_port)", errno);
       fd_ = s;
       setup(fd_, cfg, false);
       setName("udp:", cfg.name ? cfg.name : "loopback");
@@ -211,7 +203,7 @@ OpenResult UserspaceCan::makePair(UserspaceCan& a, UserspaceCan& b, bool fd_fram
                                   const char* name_a, const char* name_b) {
   int sv[2] = {-1, -1};
   if (::socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_NONBLOCK | SOCK_CLOEXEC, 0, sv) != 0)
-    return fail(-1, "socketpair(AF_UNIX, SOCK_SEQPACKET)", errno);
+    return openFailure(-1, "socketpair(AF_UNIX, SOCK_SEQPACKET)", errno);
   UserspaceCanConfig c;
   c.kind = UserspaceCanConfig::Kind::kAdoptFd;
   c.fd_frames = fd_frames;

@@ -31,6 +31,10 @@ set_source_files_properties(${PROJECT_SOURCE_DIR}/hal/can/mit_codec.cpp PROPERTI
                             COMPILE_OPTIONS "-fno-exceptions;-fno-rtti")
 add_test(NAME can.mit_codec_ubsan COMMAND test_mit_codec_ubsan)
 set_tests_properties(can.mit_codec_ubsan PROPERTIES LABELS can)
+if(CMAKE_CROSSCOMPILING_EMULATOR)
+  # LeakSanitizer cannot run under qemu-user ("does not work under ptrace"); ASan and UBSan do.
+  set_tests_properties(can.mit_codec_ubsan PROPERTIES ENVIRONMENT ASAN_OPTIONS=detect_leaks=0)
+endif()
 
 add_executable(test_can_hal test_can_hal.cpp test_joint_map.cpp)
 target_link_libraries(test_can_hal PRIVATE wbc_hal_can_fw GTest::gtest_main)
