@@ -8,12 +8,18 @@
 #include <array>
 #include <cmath>
 #include <random>
+#include <type_traits>
 
 #include "estimation/terrain_estimator.hpp"
 #include "gait/rough_terrain.hpp"
 
 namespace wbc {
 namespace {
+
+// Exactness the checks can expect of the firmware's Scalar (double, or float in the
+// float build of toolchain/cross-test.sh).
+constexpr double kExact = std::is_same_v<Scalar, float> ? 2e-5 : 1e-12;
+constexpr double kLoose = std::is_same_v<Scalar, float> ? 1e-4 : 1e-9;
 
 /// The plane z = a x + b y + c at (x, y).
 Vec3 onPlane(Scalar a, Scalar b, Scalar c, Scalar x, Scalar y) {
@@ -31,9 +37,9 @@ TEST(TerrainPlane, ExactPlaneThroughFootholds) {
                            onPlane(a, b, c, 0.52, 0.30),  onPlane(a, b, c, -0.20, -0.36)};
   TerrainPlane pl;
   ASSERT_TRUE(fitTerrainPlane(p.data(), 6, 0.04, 0.05, pl));
-  EXPECT_NEAR(pl.a, a, 1e-12);
-  EXPECT_NEAR(pl.b, b, 1e-12);
-  EXPECT_NEAR(pl.c, c, 1e-12);
+  EXPECT_NEAR(pl.a, a, kExact);
+  EXPECT_NEAR(pl.b, b, kExact);
+  EXPECT_NEAR(pl.c, c, kExact);
   EXPECT_EQ(pl.used, 6);
   EXPECT_EQ(pl.rejected, -1);
 }
@@ -67,8 +73,8 @@ TEST(TerrainPlane, RejectsOneOutlier) {
   ASSERT_TRUE(fitTerrainPlane(p.data(), 8, 0.04, 0.05, pl));
   EXPECT_EQ(pl.rejected, 5);
   EXPECT_EQ(pl.used, 7);
-  EXPECT_NEAR(pl.a, a, 1e-12);
-  EXPECT_NEAR(pl.b, b, 1e-12);
+  EXPECT_NEAR(pl.a, a, kExact);
+  EXPECT_NEAR(pl.b, b, kExact);
   // Without rejection the stone would tilt the plane: the test can tell the difference.
   TerrainPlane raw;
   ASSERT_TRUE(fitTerrainPlane(p.data(), 8, 1.0, 0.05, raw));
@@ -99,14 +105,14 @@ TEST(TerrainRollPitch, MatchesRotationOfTheVertical) {
           Vec3::UnitZ();
       Scalar rr = 0, pp = 0;
       terrainRollPitch(n, rr, pp);
-      EXPECT_NEAR(rr, r, 1e-12);
-      EXPECT_NEAR(pp, p, 1e-12);
+      EXPECT_NEAR(rr, r, kExact);
+      EXPECT_NEAR(pp, p, kExact);
     }
   // A plane rising along +x (uphill ahead) has a negative pitch: nose up.
   Scalar r = 0, p = 0;
   terrainRollPitch(planeNormal(std::tan(0.2), 0), r, p);
-  EXPECT_NEAR(p, -0.2, 1e-12);
-  EXPECT_NEAR(r, 0, 1e-12);
+  EXPECT_NEAR(p, -0.2, kExact);
+  EXPECT_NEAR(r, 0, kExact);
 }
 
 /// Four feet of a standing robot on the plane, relative to the base (base `h` above the
@@ -133,14 +139,14 @@ TEST(TerrainEstimator, StandingOnASlopeGivesItsNormal) {
       a, b, 0, 0.5, {Vec2(0.37, 0.33), Vec2(0.37, -0.33), Vec2(-0.37, 0.33), Vec2(-0.37, -0.33)});
   te.update(0.001, feet, {true, true, true, true}, 0.0);
   ASSERT_TRUE(te.estimate().valid);
-  EXPECT_NEAR((te.estimate().W_n - planeNormal(a, b)).norm(), 0, 1e-12);
+  EXPECT_NEAR((te.estimate().W_n - planeNormal(a, b)).norm(), 0, kExact);
   EXPECT_EQ(te.estimate().points, 4);
   // H rotated by yaw: the same normal seen from a heading of 90 deg.
   te.update(0.001, feet, {true, true, true, true}, Scalar(1.5707963267948966));
   EXPECT_NEAR((te.estimate().H_n -
                Eigen::AngleAxis<Scalar>(-1.5707963267948966, Vec3::UnitZ()) * planeNormal(a, b))
                   .norm(),
-              0, 1e-12);
+              0, kExact);
 }
 
 TEST(TerrainEstimator, TrotKeepsOldFootholdsByLegOdometryAndHoldsWithTwoFeet) {
@@ -174,7 +180,7 @@ TEST(TerrainEstimator, TrotKeepsOldFootholdsByLegOdometryAndHoldsWithTwoFeet) {
     for (int i = 0; i < kNFeet; ++i)
       if (!st[static_cast<std::size_t>(i)]) world[static_cast<std::size_t>(i)].x() += 0.1;
     te.update(0.001, feetOn(a, b, base_x, 0.5, world), {true, true, true, true}, 0);
-    EXPECT_NEAR((te.estimate().W_n - planeNormal(a, b)).norm(), 0, 1e-9) << "step " << step;
+    EXPECT_NEAR((te.estimate().W_n - planeNormal(a, b)).norm(), 0, kLoose) << "step " << step;
   }
   EXPECT_EQ(te.footholds(), kTerrainRing);
 
@@ -183,7 +189,7 @@ TEST(TerrainEstimator, TrotKeepsOldFootholdsByLegOdometryAndHoldsWithTwoFeet) {
   fresh.reset();
   fresh.update(0.001, feetOn(a, b, 0, 0.5, world), {true, false, false, true}, 0);
   EXPECT_FALSE(fresh.estimate().valid);
-  EXPECT_NEAR((fresh.estimate().W_n - Vec3::UnitZ()).norm(), 0, 1e-15);
+  EXPECT_NEAR((fresh.estimate().W_n - Vec3::UnitZ()).norm(), 0, kExact);
 }
 
 TEST(TerrainEstimator, FilterAndBound) {
@@ -202,9 +208,9 @@ TEST(TerrainEstimator, FilterAndBound) {
   // measurements): the fit is the plane at once, the estimate follows it by first order.
   const Scalar a = std::tan(0.1745), alpha = 0.001 / (0.2 + 0.001);
   te.update(0.001, feetOn(a, 0, 0, 0.5, world), all, 0);
-  EXPECT_NEAR(te.estimate().slope_x, alpha * a, 1e-12);
+  EXPECT_NEAR(te.estimate().slope_x, alpha * a, kExact);
   for (int k = 1; k < 200; ++k) te.update(0.001, feetOn(a, 0, 0, 0.5, world), all, 0);
-  EXPECT_NEAR(te.estimate().slope_x, a * (1 - std::pow(1 - alpha, 200)), 1e-9);
+  EXPECT_NEAR(te.estimate().slope_x, a * (1 - std::pow(1 - alpha, 200)), kLoose);
   // A 40 deg plane is bounded to 0.3 rad.
   TerrainEstimatorParams p0 = p;
   p0.filter_time = 0;
@@ -212,39 +218,39 @@ TEST(TerrainEstimator, FilterAndBound) {
   te3.configure(p0);
   te3.reset();
   te3.update(0.001, feetOn(std::tan(0.7), 0, 0, 0.5, world), all, 0);
-  EXPECT_NEAR(std::atan(std::hypot(te3.estimate().slope_x, te3.estimate().slope_y)), 0.3, 1e-12);
+  EXPECT_NEAR(std::atan(std::hypot(te3.estimate().slope_x, te3.estimate().slope_y)), 0.3, kExact);
 }
 
 TEST(SwingFrame, OnTerrainHasNormalZAndHeadingInThePlane) {
   const Vec3 n = planeNormal(std::tan(0.3), std::tan(-0.15));
   for (const Scalar psi : {0.0, 0.7, -2.0}) {
     const Mat3 R = swingFrameOnTerrain(psi, n);
-    EXPECT_NEAR((R.col(2) - n).norm(), 0, 1e-12);  // z along the normal
-    EXPECT_NEAR(R.col(0).dot(n), 0, 1e-12);        // x in the plane
-    EXPECT_NEAR(R.col(0).y() * std::cos(psi) - R.col(0).x() * std::sin(psi), 0, 1e-12);  // heading
+    EXPECT_NEAR((R.col(2) - n).norm(), 0, kExact);  // z along the normal
+    EXPECT_NEAR(R.col(0).dot(n), 0, kExact);        // x in the plane
+    EXPECT_NEAR(R.col(0).y() * std::cos(psi) - R.col(0).x() * std::sin(psi), 0, kExact);  // heading
     EXPECT_GT(R.col(0).x() * std::cos(psi) + R.col(0).y() * std::sin(psi), 0);
-    EXPECT_NEAR((R.transpose() * R - Mat3::Identity()).norm(), 0, 1e-12);
+    EXPECT_NEAR((R.transpose() * R - Mat3::Identity()).norm(), 0, kExact);
   }
   // Flat: exactly the flat swing frame of eq. 27.
   EXPECT_EQ(swingFrameOnTerrain(0.4, Vec3::UnitZ()), rotZ(0.4));
 }
 
 TEST(PushRecovery, GainAndWorkspaceBounds) {
-  EXPECT_EQ(pushFootholdGain(0.25, 0.0, 1.0, 0.15), 0.25);             // off
-  EXPECT_EQ(pushFootholdGain(0.25, 0.45, 0.10, 0.15), 0.25);           // below the threshold
-  EXPECT_NEAR(pushFootholdGain(0.25, 0.45, 0.30, 0.15), 0.45, 1e-15);  // twice past it
+  EXPECT_EQ(pushFootholdGain(0.25, 0.0, 1.0, 0.15), 0.25);              // off
+  EXPECT_EQ(pushFootholdGain(0.25, 0.45, 0.10, 0.15), 0.25);            // below the threshold
+  EXPECT_NEAR(pushFootholdGain(0.25, 0.45, 0.30, 0.15), 0.45, kExact);  // twice past it
   const Scalar mid = pushFootholdGain(0.25, 0.45, 0.225, 0.15);
-  EXPECT_NEAR(mid, 0.35, 1e-12);  // smoothstep midpoint
+  EXPECT_NEAR(mid, 0.35, kExact);  // smoothstep midpoint
   const Vec2 vf(0.37, 0.33);
   EXPECT_EQ(boundToWorkspace(Vec2(0.40, 0.30), vf, 0.2), Vec2(0.40, 0.30));
   const Vec2 b = boundToWorkspace(Vec2(0.37, 0.93), vf, 0.2);
-  EXPECT_NEAR((b - Vec2(0.37, 0.53)).norm(), 0, 1e-12);
+  EXPECT_NEAR((b - Vec2(0.37, 0.53)).norm(), 0, kExact);
   // Stance sweep: stopped outward at the radius, free inward and tangential.
   const Vec2 ref(0.37, 0.33 - 0.25);  // 0.25 m inside of x_f^0 in y
   EXPECT_EQ(boundStanceSweep(Vec2(-0.2, 0.0), ref, vf, 0.3), Vec2(-0.2, 0.0));
   const Vec2 out = boundStanceSweep(Vec2(-0.2, -0.1), ref, vf, 0.2);
-  EXPECT_NEAR(out.y(), 0, 1e-12);
-  EXPECT_NEAR(out.x(), -0.2, 1e-12);
+  EXPECT_NEAR(out.y(), 0, kExact);
+  EXPECT_NEAR(out.x(), -0.2, kExact);
   EXPECT_EQ(boundStanceSweep(Vec2(0.0, 0.1), ref, vf, 0.2), Vec2(0.0, 0.1));
 }
 
