@@ -46,6 +46,10 @@ bool Controller::configure(const RobotModel& model, const ControllerParams& para
   shaper_.configure(params_);
   wpg_.configure(model, params_);
   terrain_.configure(params_.terrain);
+  for (int j = 0; j < kNj; ++j) {  // joint ranges of the qdd bounds (eq. 12 addition): constants
+    wbc_in_.q_min[j] = model.constants->q_min[j];
+    wbc_in_.q_max[j] = model.constants->q_max[j];
+  }
   stand::StandParams sp = standUpParams(params_);
   if (!stand_up_.configure(model, sp)) return false;
   // Crouch: hips and knees folded further than nominal (inside the joint limits), so the
@@ -286,8 +290,12 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
   wi.H_v_des = sc.H_v;
   wi.H_v_kin = base_.H_v_kin.head<2>();
   wi.yaw_rate_des = sc.wz;
-  wi.W_omega_offset_des = omegaFromRpyRates(sc.pitch, sc.yaw_integrated + sc.yaw_offset,
-                                            sc.roll_rate, sc.pitch_rate, sc.yaw_offset_rate);
+  // Angular velocity of the orientation reference from the roll/pitch/yaw offsets; with the
+  // commanded yaw rate it is omega_d of eq. 8 below.
+  const Scalar yaw_des = sc.yaw_integrated + sc.yaw_offset;
+  const Vec3 W_omega_offset =
+      omegaFromRpyRates(sc.pitch, yaw_des, sc.roll_rate, sc.pitch_rate, sc.yaw_offset_rate);
+  wi.W_omega_offset_des = W_omega_offset;
   wi.height_des = sc.height;
   wi.gait = sc.gait;
   wi.contact = contacts_.contact;
@@ -297,7 +305,6 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
 
   // ---- whole-body QP (§2) ----
   t0 = Clock::now();
-  const Scalar yaw_des = sc.yaw_integrated + sc.yaw_offset;
   // §4.6: on a slope the trunk reference follows the terrain inclination (in H).
   const Scalar k_t = use_terrain ? params_.terrain.trunk_alignment : Scalar(0);
   const Scalar roll_des = sc.roll + k_t * te.roll;
@@ -312,18 +319,13 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
   wbc_in_.W_q_B_des = Quat(W_R_des);
   // omega_d of eq. 8: the rate of the shaped reference (commanded yaw rate plus the
   // rates of the roll/pitch/yaw offsets), so a reference ramp is tracked without lag.
-  wbc_in_.W_omega_des =
-      omegaFromRpyRates(sc.pitch, yaw_des, sc.roll_rate, sc.pitch_rate, sc.wz + sc.yaw_offset_rate);
+  wbc_in_.W_omega_des = W_omega_offset + Vec3(0, 0, sc.wz);
   wbc_in_.W_omegadot_des.setZero();
   wbc_in_.stance = wpg_out_.stance;
   wbc_in_.load_scale = wpg_out_.load_scale;
   wbc_in_.min_load = wpg_out_.min_load;
   wbc_in_.W_n_terrain = use_terrain ? te.W_n : Vec3::UnitZ();  // friction cones, eq. 10
   wbc_in_.friction_mu = params_.friction_mu;
-  for (int j = 0; j < kNj; ++j) {  // joint ranges for the qdd bounds (eq. 12 addition)
-    wbc_in_.q_min[j] = rc.q_min[j];
-    wbc_in_.q_max[j] = rc.q_max[j];
-  }
   buildTasks(wbc_in_, params_, tasks_);
   tel_.times.qp_build = nsSince(t0);
 

@@ -42,10 +42,7 @@ inline Foothold planFoothold(const Vec2& H_v_des, Scalar yaw_rate_des, Scalar f_
   return f;
 }
 
-/// Swing-frame rotation R_S for heading psi (about z) and terrain roll/pitch.
-inline Mat3 swingFrameRotation(Scalar psi, Scalar terrain_roll, Scalar terrain_pitch) {
-  return rotZ(psi) * rotRpy(terrain_roll, terrain_pitch, 0);
-}
+/// The swing-frame rotation H_R_S of eq. 27 is swingFrameOnTerrain() (gait/rough_terrain.hpp).
 
 /// Point of the swing in the swing frame S at time t since lift-off [s] (eq. 26) and its
 /// time derivative (eq. 29). Beyond t = T_sw the foot keeps reaching down at the

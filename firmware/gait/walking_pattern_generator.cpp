@@ -219,10 +219,7 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
                        l.H_p_liftoff.head<2>(), p.max_step_length);
       Vec3 S_p, S_v;
       swingPoint(fh.step_length, gp.step_height, f_sw, l.t_swing, p.max_reach_depth, S_p, S_v);
-      const Mat3 H_R_S =
-          in.H_n_terrain == Vec3::UnitZ()
-              ? swingFrameRotation(fh.step_heading, in.terrain_roll, in.terrain_pitch)
-              : swingFrameOnTerrain(fh.step_heading, in.H_n_terrain);
+      const Mat3 H_R_S = swingFrameOnTerrain(fh.step_heading, in.H_n_terrain);
       const Vec3 H_pd = l.H_p_liftoff + H_R_S * S_p;
       W_pd = base.W_R_H * H_pd;                            // eq. 27
       const Vec3 W_vd = base.W_R_H * (H_R_S * S_v) +       // eq. 28: W_R_S S_xdot

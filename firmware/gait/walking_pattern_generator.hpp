@@ -40,10 +40,8 @@ struct WpgInput {
   Vec3 W_omega_offset_des = Vec3::Zero();
   Scalar height_des = 0.5;   ///< desired base height [m]
   Gait gait = Gait::kStand;  ///< requested gait
-  Scalar terrain_roll = 0;   ///< terrain inclination for the swing frame [rad]
-  Scalar terrain_pitch = 0;  ///< [rad]
-  /// Terrain normal in H from the terrain estimator; when not e_z it defines the swing
-  /// frame instead of terrain_roll/pitch (z along the normal, x along the step heading).
+  /// Terrain normal in H (terrain estimator; e_z on flat ground or when it is off): the
+  /// swing frame of eq. 27 has z along it and x along the step heading.
   Vec3 H_n_terrain = Vec3::UnitZ();
   std::array<bool, kNFeet> contact{};  ///< haptic contact from eq. 18
 };
