@@ -15,7 +15,7 @@ target_link_libraries(test_tick_no_alloc PRIVATE wbc_controller wbc_robots wbc_a
 target_compile_definitions(test_tick_no_alloc PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 wbc_warnings(test_tick_no_alloc)
 if(CMAKE_CROSSCOMPILING_EMULATOR)
-  target_compile_definitions(test_tick_no_alloc PRIVATE WBC_TEST_EMULATED=1)  # no death tests
+  target_compile_definitions(test_tick_no_alloc PRIVATE WBC_TEST_EMULATED=1)  # death-test style
 endif()
 gtest_discover_tests(test_tick_no_alloc TEST_PREFIX "firmware." DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 300 LABELS firmware)

@@ -129,13 +129,17 @@ TEST(NoAllocGuard, SeesEveryAllocatorEntryWhileArmed) {
 }
 
 // Armed without probe mode the guard kills the process with its message. Death tests
-// fork; qemu-user 7.2 hangs in a forked child, so the emulated cross build skips this
-// one (the host build runs it; SeesEveryAllocatorEntryWhileArmed runs everywhere).
+// fork: under qemu-user this needs the sysroot's libc (the emulator's LD_LIBRARY_PATH in
+// toolchain/aarch64-linux-gnu.cmake; with the multiarch libc a forked child hung). The
+// "threadsafe" style re-executes the test binary, which the kernel cannot do for an
+// aarch64 binary without binfmt_misc, so the emulated build forks only ("fast": this
+// test starts no threads before it).
 TEST(NoAllocGuardDeathTest, AbortsWhileArmed) {
 #if defined(WBC_TEST_EMULATED) && WBC_TEST_EMULATED
-  GTEST_SKIP() << "fork() hangs under qemu-user: death test runs in the host build only";
+  GTEST_FLAG_SET(death_test_style, "fast");
 #else
   GTEST_FLAG_SET(death_test_style, "threadsafe");
+#endif
   EXPECT_DEATH(
       {
         Armed a;
@@ -158,7 +162,6 @@ TEST(NoAllocGuardDeathTest, AbortsWhileArmed) {
       },
       "wbc-no-alloc: free after start-up");
   std::free(p);
-#endif
 }
 
 /// The HyQ controller at start-up (outside the armed window).
