@@ -126,13 +126,17 @@ class WbcSimController final : public SimController {
         return double(t.qp.solve_ns[1]) * 1e-3;
       case 7:
         return double(t.qp.solve_ns[2]) * 1e-3;
+      case 8:
+        return double(t.roughness);
+      case 9:
+        return double(t.trot_frequency);
       default:
         return 0.0;
     }
   }
 
  private:
-  static constexpr int kCount = 2 + 2 + 4 + 4 + 4 + 4 + 3 + 2 + 12 + 3 + 8;
+  static constexpr int kCount = 2 + 2 + 4 + 4 + 4 + 4 + 3 + 2 + 12 + 3 + 8 + 2;
   static constexpr std::array<const char*, kCount> kNames = {
       "wbc_mode",       "wbc_faults",     "wbc_gait",      "wbc_phase",      "leg_state_LF",
       "leg_state_RF",   "leg_state_LH",   "leg_state_RH",  "est_contact_LF", "est_contact_RF",
@@ -143,7 +147,7 @@ class WbcSimController final : public SimController {
       "ref_RF_z",       "ref_LH_x",       "ref_LH_y",      "ref_LH_z",       "ref_RH_x",
       "ref_RH_y",       "ref_RH_z",       "cmd_vx_shaped", "cmd_vy_shaped",  "cmd_wz_shaped",
       "qp_status",      "qp_iterations",  "qp_solve_us",   "tick_us",        "tau_saturations",
-      "qp_level1_us",   "qp_level2_us",   "qp_level3_us"};
+      "qp_level1_us",   "qp_level2_us",   "qp_level3_us",  "wpg_roughness",  "wpg_trot_f_sw"};
 
   ControllerParams params_{};
   Controller ctrl_{};

@@ -154,6 +154,14 @@ ControllerParams read(const Reader& r) {
   p.crawl = readGait(r, "gait.crawl");
   p.clik_gain = r.number("gait.clik_gain", 0, 1000);
   p.contact_threshold = r.number("gait.contact_threshold", 0, kBig);
+  p.rough_trot_frequency = r.number("gait.rough_trot_frequency", 0, 20);
+  if (p.rough_trot_frequency > 0 && p.rough_trot_frequency < 0.1)
+    throw ParamError{"gait.rough_trot_frequency", "must be 0 (off) or at least 0.1 Hz"};
+  p.roughness_low = r.number("gait.roughness_low", 0, 1);
+  p.roughness_high = r.number("gait.roughness_high", 0, 1);
+  if (!(p.roughness_high > p.roughness_low))
+    throw ParamError{"gait.roughness_high", "must be larger than gait.roughness_low"};
+  p.roughness_filter = r.number("gait.roughness_filter", 0, 1);
   p.max_reach_depth = r.number("gait.max_reach_depth", 0, 1);
   p.max_step_length = r.number("gait.max_step_length", 0, 2);
   p.foothold_velocity_gain = r.number("gait.foothold_velocity_gain", 0, 2);

@@ -373,6 +373,8 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
   tel_.gait = wpg_out_.schedule.gait;
   tel_.phase = wpg_out_.schedule.phase;
   tel_.leg_state = wpg_out_.state;
+  tel_.roughness = wpg_out_.roughness;
+  tel_.trot_frequency = wpg_out_.trot_frequency;
   tel_.stance = wpg_out_.stance;
   tel_.q_des = wpg_out_.q_des;
   tel_.rpy_des = Vec3(roll_des, pitch_des, wrapAngle(yaw_des));

@@ -79,6 +79,8 @@ struct ControllerTelemetry {
   TaskResiduals residuals{};
   TerrainEstimate terrain{};   ///< terrain estimator output (flat when disabled)
   int torque_saturations = 0;  ///< joints clipped this tick
+  Scalar roughness = 0;        ///< WPG's terrain roughness (touch-down height error) [m]
+  Scalar trot_frequency = 0;   ///< trot swing frequency in use (rough-terrain timing) [Hz]
   StageTimes times{};
 };
 

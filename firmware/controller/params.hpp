@@ -67,6 +67,18 @@ struct ControllerParams {
   GaitParams crawl{2.0, 0.75, {0.25, 0.75, 0.0, 0.5}, 0.1};  ///< LH, LF, RH, RF sequence
   Scalar clik_gain = 10;                                     ///< P of eq. 30-31 (Table 2) [1/s]
   Scalar contact_threshold = 50;  ///< normal force for haptic touch-down (§4.3) [N]
+  /// Rough-terrain trot timing (issue 8; §7 "the posture may need tuning per terrain"): the
+  /// trot's swing frequency rises from trot.swing_frequency to rough_trot_frequency [Hz]
+  /// (0 = off) as the measured roughness goes from roughness_low to roughness_high [m].
+  /// Roughness: the touch-down height off the terrain plane through the feet already down
+  /// (leg kinematics and the terrain estimator's normal), low-passed with weight
+  /// roughness_filter per touch-down [-]. A two-feet stance is an inverted pendulum across
+  /// its diagonal (time constant sqrt(h/g) = 0.23 s for HyQ): every foothold error grows by
+  /// about exp(T_st / 0.23) over a stance T_st, 9x at 2 Hz, 4.3x at 3 Hz.
+  Scalar rough_trot_frequency = 0;
+  Scalar roughness_low = 0.01;
+  Scalar roughness_high = 0.025;
+  Scalar roughness_filter = 0.2;
   Scalar max_reach_depth = 0.12;  ///< how far below lift-off height a swing may reach (§3.3) [m]
   Scalar max_step_length = 0.3;   ///< bound on L_s of eq. 24 (leg workspace) [m]
   /// k of the foothold velocity correction k (v_kin - v_des) added to x_f^0 [s]; 0 = the

@@ -45,6 +45,9 @@ class GaitScheduler {
               GaitSchedulerOutput& out);
 
   Gait gait() const { return gait_; }
+  /// Sets the trot's swing frequency f_sw [Hz] (rough-terrain timing, issue 8); the clock's
+  /// phase is kept, so the next lift-offs come at the new rate.
+  void setTrotFrequency(Scalar f_sw) { trot_.swing_frequency = f_sw; }
   /// Parameters of a walking gait (trot or crawl).
   const GaitParams& params(Gait g) const { return g == Gait::kCrawl ? crawl_ : trot_; }
 

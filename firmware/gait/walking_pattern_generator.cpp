@@ -49,6 +49,8 @@ void WalkingPatternGenerator::reset(const VecJ& q_measured) {
   for (auto& l : legs_) l = Leg{};
   q_des_ = q_measured;
   switch_wait_ = 0;
+  roughness_ = 0;
+  scheduler_.setTrotFrequency(params_->trot.swing_frequency);
 }
 
 void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
@@ -71,11 +73,18 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   } else {
     switch_wait_ = 0;
   }
+  // Rough-terrain trot timing (issue 8, §7): a shorter stance on rough ground, where the
+  // footholds are off and the diagonal's inverted pendulum amplifies the error over it.
+  if (p.rough_trot_frequency > 0) {
+    const Scalar s =
+        clamp((roughness_ - p.roughness_low) / (p.roughness_high - p.roughness_low), 0, 1);
+    scheduler_.setTrotFrequency(p.trot.swing_frequency +
+                                s * (p.rough_trot_frequency - p.trot.swing_frequency));
+  }
   scheduler_.update(in.dt, request, in_stance, out.schedule);
   const GaitParams& gp =
       scheduler_.params(out.schedule.gait == Gait::kStand ? in.gait : out.schedule.gait);
-  const Scalar f_sw = gp.swing_frequency;
-  const Scalar T_sw = Scalar(1) / f_sw;
+  const Scalar f_now = gp.swing_frequency;  // for the swings that start this tick
 
   // ---- per-leg state machine (Fig. 5) with haptic touch-down (§3.3, §4.3) ----
   for (int i = 0; i < kNFeet; ++i) {
@@ -86,6 +95,7 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       if (out.schedule.liftoff[i]) {
         l.state = LegState::kSwingUp;
         l.t_swing = 0;
+        l.f_sw = f_now;  // a swing keeps its timing to the end (no jump in eq. 26)
         l.H_p_liftoff = base.H_p_foot[i];
         // The swing starts from where the leg is, not from the stance reference (which
         // the contact task may have held away from it): no torque step at lift-off.
@@ -93,6 +103,8 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       }
     } else {
       l.t_swing += in.dt;
+      const Scalar f_sw = l.f_sw;
+      const Scalar T_sw = Scalar(1) / f_sw;
       if (l.state == LegState::kSwingUp && l.t_swing >= T_sw / 2) l.state = LegState::kSwingDown;
       if (l.state == LegState::kSwingDown && l.t_swing >= T_sw) l.state = LegState::kReaching;
       const bool detect = l.state == LegState::kSwingDown || l.state == LegState::kReaching;
@@ -102,6 +114,17 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       const bool give_up = l.t_swing > T_sw + reach_time + T_sw / 2;
       if ((detect && in.contact[i]) || give_up) {
         out.blind_touchdown[i] = give_up && !in.contact[i];
+        // Roughness: this foothold's height off the terrain plane (normal H_n_terrain)
+        // through each foot already down (leg kinematics, H axes, same tick).
+        Scalar e = 0;
+        int n_down = 0;
+        for (int j = 0; j < kNFeet; ++j) {
+          if (j == i || !in_stance[j]) continue;
+          e += in.H_n_terrain.dot(base.H_p_foot[i] - base.H_p_foot[j]) / in.H_n_terrain.z();
+          ++n_down;
+        }
+        if (n_down > 0)
+          roughness_ += p.roughness_filter * (std::abs(e / Scalar(n_down)) - roughness_);
         l.state = LegState::kStance;
         l.t_stance = 0;
         // Terrain-consistent: the reference restarts where the foot touched (§3.3).
@@ -198,6 +221,8 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       //  - k (v - v_d), with v from the stance legs' kinematics (instantaneous, nothing
       //    integrated, nothing drifts): a two-feet support is an inverted pendulum across
       //    its line and only foot placement can catch it.
+      const Scalar f_sw = l.f_sw;
+      const Scalar T_sw = Scalar(1) / f_sw;
       const Scalar T_st = gp.duty_factor / (f_sw * (1 - gp.duty_factor));
       // Three feet down (crawl): the support is a polygon, not a pendulum, and the stance
       // symmetric about x_f^0 needs the kinematic neutral point v_d T_st / 2
@@ -281,6 +306,8 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   }
   out.q_des = q_des_;
   out.qd_des = qd_des;
+  out.roughness = roughness_;
+  out.trot_frequency = scheduler_.params(Gait::kTrot).swing_frequency;
 }
 
 }  // namespace wbc

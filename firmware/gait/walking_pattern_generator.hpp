@@ -57,6 +57,8 @@ struct WpgOutput {
   std::array<Vec3, kNFeet> W_v_foot_des{};     ///< its velocity [m/s]
   std::array<bool, kNFeet> blind_touchdown{};  ///< touch-down forced after max reach (flag)
   GaitSchedulerOutput schedule{};
+  Scalar roughness = 0;       ///< measured terrain roughness (touch-down height error) [m]
+  Scalar trot_frequency = 0;  ///< trot swing frequency for the next swings [Hz]
 };
 
 class WalkingPatternGenerator {
@@ -75,6 +77,7 @@ class WalkingPatternGenerator {
     LegState state = LegState::kStance;
     Scalar t_swing = 0;               ///< time since lift-off [s]
     Scalar t_stance = 10;             ///< time since touch-down [s]
+    Scalar f_sw = 2;                  ///< swing frequency of this swing, set at lift-off [Hz]
     Vec3 H_p_liftoff = Vec3::Zero();  ///< foot at lift-off, in H [m]
   };
 
@@ -85,6 +88,7 @@ class WalkingPatternGenerator {
   std::array<Vec2, kNFeet> H_p_vf_{};  ///< virtual footholds x_f^0
   Scalar tau_lip_ = Scalar(0.22);      ///< sqrt(h/g) at the nominal height [s]
   Scalar switch_wait_ = 0;             ///< time a walking-gait switch has been pending [s]
+  Scalar roughness_ = 0;               ///< low-passed touch-down height error [m]
   VecJ q_des_ = VecJ::Zero();
   ModelInput ref_in_{};
   ModelKinematics ref_kin_{};

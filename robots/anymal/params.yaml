@@ -41,6 +41,10 @@ gait:
   crawl: {swing_frequency: 2.5, duty_factor: 0.8,  liftoff_phase: [0.25, 0.75, 0.0, 0.5], step_height: 0.06}
   clik_gain: 10             # Table 2 P [1/s]
   contact_threshold: 30     # ANYmal: 30 N (a third of the HyQ load per leg)
+  rough_trot_frequency: 0.0    # trot f_sw on rough ground, 0 = off (issue 8, §7) [Hz]
+  roughness_low: 0.005         # roughness where the trot starts to speed up [m]
+  roughness_high: 0.008        # roughness at rough_trot_frequency [m]
+  roughness_filter: 0.1        # low-pass weight of each touch-down's height error [-]
   max_reach_depth: 0.12     # reaching below lift-off height (§3.3) [m]
   max_step_length: 0.3      # ANYmal: 0.3 m (was 0.22) so the crawl step v_d 0.9 T_st is not clipped [m]
   foothold_velocity_gain: 0.3   # ANYmal: 0.3 (was 0.25): catches the crawl->trot switch at 0.1->0.2 m/s [s]

@@ -54,6 +54,13 @@ if(TARGET wbc_qp_testutil)
   gtest_discover_tests(test_s3)
 endif()
 
+# Rough-terrain trot timing (issue 8): roughness from the touch-downs, trot frequency.
+add_executable(test_rough_gait test_rough_gait.cpp)
+target_link_libraries(test_rough_gait PRIVATE wbc_gait wbc_robots wbc_app_params GTest::gtest_main)
+target_compile_definitions(test_rough_gait PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+wbc_warnings(test_rough_gait)
+gtest_discover_tests(test_rough_gait TEST_PREFIX "gait." PROPERTIES LABELS gait)
+
 # Host program (not a test): records S1 instances of a simulated HyQ trot into tests/data/qp
 # (`record_qp tests/data/qp`); the QP tests replay every file there.
 if(TARGET wbc_sim AND TARGET wbc_qp_testutil)
