@@ -36,9 +36,9 @@ gait:
   crawl: {swing_frequency: 2.5, duty_factor: 0.75, liftoff_phase: [0.25, 0.75, 0.0, 0.5], step_height: 0.1}
   clik_gain: 10             # Table 2 P [1/s]
   contact_threshold: 50     # §4.3 [N]
-  rough_trot_frequency: 0.0    # trot f_sw on rough ground, 0 = off (issue 8, §7) [Hz]
-  roughness_low: 0.005         # roughness where the trot starts to speed up [m]
-  roughness_high: 0.008        # roughness at rough_trot_frequency [m]
+  rough_trot_frequency: 3.0    # trot f_sw on rough ground, 0 = off (issue 8, §7) [Hz]
+  roughness_low: 0.0035        # roughness where the trot starts to speed up [m]
+  roughness_high: 0.005        # roughness at rough_trot_frequency [m]
   roughness_filter: 0.1        # low-pass weight of each touch-down's height error [-]
   max_reach_depth: 0.12     # reaching below lift-off height (§3.3) [m]
   max_step_length: 0.3      # leg workspace bound on L_s [m]
