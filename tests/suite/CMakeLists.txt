@@ -1,12 +1,15 @@
 # tests/suite: the shortened rough-terrain suite of issue 8 (wbc-suite, trot and crawl, seeds 1-2,
 # both robots) with asserted pass counts, so a regression shows. The full suite and its
-# table: README "Rough terrain". Runs 26 wbc-sim runs (20 trot, 6 crawl at 0.15 m/s) on 2 jobs
-# (about 17 s on the dev machine). Counts are the measured ones (README table, seeds 1-2); the scenarios that
-# miss the issue's targets are left out here (they would only assert a failure).
+# table: README "Rough terrain". Runs 38 wbc-sim runs (28 trot, 10 crawl at 0.15 m/s) on 2 jobs
+# (30-50 s on the shared dev machine). Counts are the measured ones (README table, seeds 1-2):
+# HyQ +-6 cm and cobbles trot are 2/2 and 1/2 with the rough-terrain trot timing (1/2 and 1/2
+# without); the other scenarios that miss the issue's targets are left out here (they would
+# only assert a failure).
 if(TARGET wbc-suite AND TARGET wbc-sim)
   set(_req
     --require flat/hyq/trot>=1 --require flat/anymal/trot>=1
     --require rough_3cm/hyq/trot>=2 --require rough_3cm/anymal/trot>=1
+    --require rough_6cm/hyq/trot>=2 --require cobbles_8cm/hyq/trot>=1
     --require step_up_5cm/hyq/trot>=1 --require step_up_5cm/anymal/trot>=1
     --require step_down_5cm/hyq/trot>=1 --require step_down_5cm/anymal/trot>=1
     --require slope_up_10deg/hyq/trot>=1 --require slope_down_10deg/hyq/trot>=1
@@ -18,7 +21,7 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   add_test(NAME suite_rough_terrain_short
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_short
                    --seeds 2 --jobs 2 --gaits trot,crawl
-                   --only flat,rough_3cm,step_up_5cm,step_down_5cm,slope_up_10deg,slope_down_10deg,push_0.2bw,sensor_noise
+                   --only flat,rough_3cm,rough_6cm,cobbles_8cm,step_up_5cm,step_down_5cm,slope_up_10deg,slope_down_10deg,push_0.2bw,sensor_noise
                    ${_req})
   set_tests_properties(suite_rough_terrain_short PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
 
