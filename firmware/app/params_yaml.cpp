@@ -148,6 +148,9 @@ ControllerParams read(const Reader& r) {
   p.qdd_limit_horizon = r.number("wbc.qdd_limit_horizon", 0, 1);
   if (p.qdd_limit_horizon > 0 && p.qdd_limit_horizon < 1e-3)
     throw ParamError{"wbc.qdd_limit_horizon", "must be 0 (off) or at least 0.001 s"};
+  p.torque_limit_fraction = r.number("wbc.torque_limit_fraction", 0, 1);
+  if (p.torque_limit_fraction > 0 && p.torque_limit_fraction < 0.1)
+    throw ParamError{"wbc.torque_limit_fraction", "must be 0 (off) or at least 0.1"};
   p.load_ramp_time = r.number("wbc.load_ramp_time", 0, 1);
 
   p.trot = readGait(r, "gait.trot");

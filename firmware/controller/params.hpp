@@ -60,6 +60,11 @@ struct ControllerParams {
   /// (0 = off, the paper's plain |qdd| <= qdd_max).
   Scalar qdd_limit_margin = 0.0;
   Scalar qdd_limit_horizon = 0.0;
+  /// Addition to eq. 4/10-12 (not in the paper, whose QP has no torque rows): the actuated
+  /// rows of eq. 3, tau = M_a qdd + h_a - J_c,a^T F, bounded by +-torque_limit_fraction *
+  /// tau_max (URDF effort) as two-sided inequalities, so the QP redistributes forces and
+  /// accelerations instead of the drives clipping its solution [-] (0 = off).
+  Scalar torque_limit_fraction = 0.0;
   Scalar load_ramp_time = 0.05;  ///< smooth loading/unloading of F_z bounds (§4.2, §6) [s]
 
   // ---- walking pattern generator (§3) -------------------------------------------------------

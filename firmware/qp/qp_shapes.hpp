@@ -7,7 +7,7 @@ namespace wbc::qp {
 
 inline constexpr int kS1Vars = 30;           ///< 18 joint accelerations + 12 contact forces
 inline constexpr int kS1MaxEq = 6;           ///< floating-base dynamics rows (eq. 4)
-inline constexpr int kS1MaxIneq = 16;        ///< 4 friction-pyramid rows per foot (eq. 10)
+inline constexpr int kS1MaxIneq = 16 + 12;   ///< 4 friction rows per foot (eq. 10) + 12 torque rows
 inline constexpr int kS3MaxEq = 6 + 12 + 3;  ///< eq. 4 + contact (12) + orientation (3) priorities
 
 using S1Problem = Problem<kS1Vars, kS1MaxEq, kS1MaxIneq>;

@@ -27,6 +27,26 @@ void jointQddBounds(Scalar q, Scalar qd, Scalar q_min, Scalar q_max, Scalar qdd_
   lb = clamp(k * (lo - drift));
 }
 
+namespace {
+
+void buildTorqueRows(const ModelDynamics& d, const VecJ& tau_max, Scalar fraction, WbcTasks& t) {
+  t.n_tau_rows = 0;
+  if (!(fraction > 0) || !tau_max.allFinite()) return;
+  // tau = M_a qdd + h_a - sum_i J_i,a^T F_i (eq. 3, actuated rows), as rows of x = [qdd; F].
+  // J_i,a^T has non-zeros only in leg i's three joint rows, so the F block is 3 x 3 per leg.
+  t.C_tau.setZero();
+  t.C_tau.template leftCols<kNv>() = d.M.template block<kNj, kNv>(6, 0);
+  for (int i = 0; i < kNFeet; ++i)
+    t.C_tau.template block<3, 3>(3 * i, kNv + 3 * i) =
+        -d.W_J_foot[i].template block<3, 3>(0, 6 + 3 * i).transpose();
+  const VecJ h_a = d.h.template segment<kNj>(6);
+  t.tau_hi = fraction * tau_max - h_a;
+  t.tau_lo = -fraction * tau_max - h_a;
+  t.n_tau_rows = kNtau;
+}
+
+}  // namespace
+
 void buildTasks(const WbcInput& in, const ControllerParams& p, WbcTasks& t) {
   const ModelDynamics& d = *in.dyn;
   const BaseState& base = *in.base;
@@ -117,6 +137,11 @@ void buildTasks(const WbcInput& in, const ControllerParams& p, WbcTasks& t) {
     t.ub[c + 2] = std::fmax(s * p.f_min_z, s * p.f_max_z);
     t.lb[c + 2] = std::fmin(t.ub[c + 2], std::fmax(s * p.f_min_z, in.min_load[i]));
   }
+
+  // ---- torque limits (addition to eq. 4/10-12; the paper's QP has no torque rows) ----
+  // Without them the drives clip an unconstrained solution (40 N m ANYmal drives on rough
+  // ground: 4-6 joints at once), and the clipped torques no longer satisfy eq. 4.
+  buildTorqueRows(d, in.tau_max, p.torque_limit_fraction, t);
 }
 
 VecJ inverseDynamicsTorques(const ModelDynamics& d, const VecX& x) {

@@ -17,9 +17,11 @@
 
 namespace wbc {
 
-inline constexpr int kNx = kNv + 3 * kNFeet;  ///< QP variables (30)
-inline constexpr int kNeqDyn = 6;             ///< eq. 4 rows
-inline constexpr int kNfric = 4 * kNFeet;     ///< eq. 10 rows (4-sided pyramid per foot)
+inline constexpr int kNx = kNv + 3 * kNFeet;   ///< QP variables (30)
+inline constexpr int kNeqDyn = 6;              ///< eq. 4 rows
+inline constexpr int kNfric = 4 * kNFeet;      ///< eq. 10 rows (4-sided pyramid per foot)
+inline constexpr int kNtau = kNj;              ///< torque rows (addition: actuated rows of eq. 3)
+inline constexpr int kNineq = kNfric + kNtau;  ///< all two-sided inequality rows
 
 using VecX = Eigen::Matrix<Scalar, kNx, 1>;
 using MatX = Eigen::Matrix<Scalar, kNx, kNx>;
@@ -43,6 +45,8 @@ struct WbcInput {
   /// +-inf = unbounded (the paper's plain eq. 12).
   VecJ q_min = VecJ::Constant(-std::numeric_limits<Scalar>::infinity());
   VecJ q_max = VecJ::Constant(std::numeric_limits<Scalar>::infinity());
+  /// URDF effort limits [N m] for the torque rows (addition to the paper's QP); +inf = none.
+  VecJ tau_max = VecJ::Constant(std::numeric_limits<Scalar>::infinity());
   Scalar friction_mu = 0.8;  ///< [-]
 };
 
@@ -66,6 +70,13 @@ struct WbcTasks {
   Eigen::Matrix<Scalar, kNfric, kNx> C_fric = decltype(C_fric)::Zero();  ///< eq. 10
   Eigen::Matrix<Scalar, kNfric, 1> c_lo = decltype(c_lo)::Zero();
   Eigen::Matrix<Scalar, kNfric, 1> c_hi = decltype(c_hi)::Zero();
+  /// Torque rows (addition to the paper, whose QP has no torque limits): the actuated rows
+  /// of eq. 3, tau_lo - h_a <= [M_a  -J_c,a^T] x <= tau_hi - h_a. n_tau_rows is 0 (off, or
+  /// no finite tau_max) or kNtau.
+  Eigen::Matrix<Scalar, kNtau, kNx> C_tau = decltype(C_tau)::Zero();
+  Eigen::Matrix<Scalar, kNtau, 1> tau_lo = decltype(tau_lo)::Zero();
+  Eigen::Matrix<Scalar, kNtau, 1> tau_hi = decltype(tau_hi)::Zero();
+  int n_tau_rows = 0;
   VecX lb = VecX::Zero();  ///< eq. 11-12 (swing feet: forces fixed at 0)
   VecX ub = VecX::Zero();
 };

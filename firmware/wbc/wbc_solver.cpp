@@ -12,9 +12,12 @@ namespace {
 using HessQ = Eigen::Matrix<qp::Real, kNv, kNv>;
 using GradQ = Eigen::Matrix<qp::Real, kNv, 1>;
 
-/// Common constraint block of every level: eq. 4 (first rows), eq. 10, eq. 11-12.
+static_assert(kNineq <= qp::kS1MaxIneq, "the QP shapes must hold the friction and torque rows");
+
+/// Common constraint block of every level: eq. 4 (first rows), eq. 10, the torque rows
+/// (addition, after eq. 10's; `with_torque` false leaves them out), eq. 11-12.
 template <class Problem>
-void setConstraints(const WbcTasks& t, Problem& qp) {
+void setConstraints(const WbcTasks& t, bool with_torque, Problem& qp) {
   qp.n_eq = kNeqDyn;
   qp.A_eq.template topRows<kNeqDyn>() = t.A_dyn.template cast<qp::Real>();
   qp.b_eq.template head<kNeqDyn>() = t.b_dyn.template cast<qp::Real>();
@@ -22,6 +25,12 @@ void setConstraints(const WbcTasks& t, Problem& qp) {
   qp.C.template topRows<kNfric>() = t.C_fric.template cast<qp::Real>();
   qp.c_lo.template head<kNfric>() = t.c_lo.template cast<qp::Real>();
   qp.c_hi.template head<kNfric>() = t.c_hi.template cast<qp::Real>();
+  if (with_torque && t.n_tau_rows == kNtau) {
+    qp.n_ineq = kNineq;
+    qp.C.template middleRows<kNtau>(kNfric) = t.C_tau.template cast<qp::Real>();
+    qp.c_lo.template segment<kNtau>(kNfric) = t.tau_lo.template cast<qp::Real>();
+    qp.c_hi.template segment<kNtau>(kNfric) = t.tau_hi.template cast<qp::Real>();
+  }
   qp.lb = t.lb.template cast<qp::Real>();
   qp.ub = t.ub.template cast<qp::Real>();
 }
@@ -73,15 +82,27 @@ void WbcStack::solveS1(const WbcTasks& t, const ControllerParams& p, VecX& x, Wb
   addOrientation(t, p.w_orientation, Hqq, fq);        // eq. 8, weight w_bl
   addPosture(t, p.w_posture, Hqq, fq);                // eq. 9
   setCost(Hqq, fq, qp::Real(p.regularization), s1_);  // + lambda ||x||^2 (eq. 13)
-  setConstraints(t, s1_);
+  setConstraints(t, true, s1_);
+  info.torque_rows = s1_.n_ineq > kNfric;
+  info.torque_rows_dropped = false;
   const auto t0 = std::chrono::steady_clock::now();
-  const qp::Status st = qp::solve(s1_, settings_, s1_ws_, s1_res_);
+  qp::Status st = qp::solve(s1_, settings_, s1_ws_, s1_res_);
+  int iterations = s1_res_.iterations;
+  if (st == qp::Status::kInfeasible && info.torque_rows) {
+    // The torque rows can make eq. 4 unreachable (the weight needs more torque than the
+    // drives have): solve the paper's problem instead and let the drives clip, as without
+    // the rows (the safety's torque_limit_time still watches the clipping).
+    s1_.n_ineq = kNfric;
+    info.torque_rows_dropped = true;
+    st = qp::solve(s1_, settings_, s1_ws_, s1_res_);
+    iterations += s1_res_.iterations;
+  }
   info.solve_ns[0] =
       std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0)
           .count();
   info.levels = 1;
   info.qp_status[0] = st;
-  info.iterations[0] = s1_res_.iterations;
+  info.iterations[0] = iterations;
   info.eq_dropped[0] = s1_res_.n_eq_dropped;
   info.primal_residual = Scalar(s1_res_.primal_residual);
   info.objective = Scalar(s1_res_.objective);
@@ -94,6 +115,19 @@ void WbcStack::solveS1(const WbcTasks& t, const ControllerParams& p, VecX& x, Wb
 }
 
 void WbcStack::solveS3(const WbcTasks& t, const ControllerParams& p, VecX& x, WbcSolveInfo& info) {
+  info.torque_rows = t.n_tau_rows == kNtau;
+  info.torque_rows_dropped = false;
+  solveS3Levels(t, p, info.torque_rows, x, info);
+  if (info.status == WbcStatus::kFailed && info.torque_rows) {
+    // As in S1: the torque rows made the first level infeasible; the paper's cascade
+    // instead, the drives clip (torque_limit_time watches that).
+    info.torque_rows_dropped = true;
+    solveS3Levels(t, p, false, x, info);
+  }
+}
+
+void WbcStack::solveS3Levels(const WbcTasks& t, const ControllerParams& p, bool with_torque,
+                             VecX& x, WbcSolveInfo& info) {
   info.levels = 0;
   info.primal_residual = 0;
   info.status = WbcStatus::kFailed;
@@ -104,7 +138,7 @@ void WbcStack::solveS3(const WbcTasks& t, const ControllerParams& p, VecX& x, Wb
     info.eq_dropped[k] = 0;
   }
   qp::S3Problem& qp = s3_;
-  setConstraints(t, qp);
+  setConstraints(t, with_torque, qp);
   Eigen::Matrix<qp::Real, kNx, 1> x_prev = Eigen::Matrix<qp::Real, kNx, 1>::Zero();
   bool have = false;
 

@@ -29,17 +29,20 @@ struct WbcSolveInfo {
   int iterations[3] = {0, 0, 0};                          ///< per level
   int levels = 0;                                         ///< QPs solved this tick
   std::int64_t solve_ns[3] = {0, 0, 0};                   ///< wall time of each level's solve [ns]
-  bool contact_exact = false;     ///< S3: contacts met exactly, the level-1 QP was not needed
-  int eq_dropped[3] = {0, 0, 0};  ///< dependent priority rows removed per level (S3)
-  Scalar primal_residual = 0;     ///< worst relative constraint violation over levels
-  Scalar objective = 0;           ///< of the last level solved
+  bool contact_exact = false;        ///< S3: contacts met exactly, the level-1 QP was not needed
+  int eq_dropped[3] = {0, 0, 0};     ///< dependent priority rows removed per level (S3)
+  Scalar primal_residual = 0;        ///< worst relative constraint violation over levels
+  Scalar objective = 0;              ///< of the last level solved
+  bool torque_rows = false;          ///< the torque rows (addition to eq. 4/10-12) were in the QP
+  bool torque_rows_dropped = false;  ///< ... made it infeasible: solved again without them
 };
 
 class WbcStack {
  public:
   /// Forget the warm starts (after a mode change).
   void reset();
-  /// Stack S1 (eq. 15): min sum_k w_k ||A_k x - b_k||^2 + lambda ||x||^2 s.t. eq. 4, 10-12.
+  /// Stack S1 (eq. 15): min sum_k w_k ||A_k x - b_k||^2 + lambda ||x||^2 s.t. eq. 4, 10-12
+  /// and the torque rows when built (tasks.hpp; solved again without them if infeasible).
   void solveS1(const WbcTasks& t, const ControllerParams& p, VecX& x, WbcSolveInfo& info);
   /// Stack S3 (eq. 13-14): contact, then orientation, then posture as strict levels. Each
   /// level keeps the optima of the levels above as equalities A_j x = A_j x_j*; rows that
@@ -57,6 +60,9 @@ class WbcStack {
   const qp::S3Problem& s3Problem() const { return s3_; }
 
  private:
+  /// S3 cascade of solveS3() with or without the torque rows.
+  void solveS3Levels(const WbcTasks& t, const ControllerParams& p, bool with_torque, VecX& x,
+                     WbcSolveInfo& info);
   qp::Settings settings_{};
   qp::S1Problem s1_{};
   qp::S1Workspace s1_ws_{};

@@ -22,6 +22,8 @@
 // The *_no_qdd_limits variants replay the same recording with the joint-position-aware
 // qdd bounds (addition to eq. 12, wbc.qdd_limit_*) off: the before/after of that change in
 // one run (replay_exact 1 there too means the bounds never changed a flat-trot command).
+// The *_no_torque_rows variants do the same with the QP's torque rows
+// (wbc.torque_limit_fraction, addition to eq. 4/10-12) off.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -103,7 +105,8 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? 0 : s / static_cast<double>(v.size());
 }
 
-void BM_ControllerTick(benchmark::State& state, const char* robot, bool qdd_limits) {
+void BM_ControllerTick(benchmark::State& state, const char* robot, bool qdd_limits,
+                       bool torque_rows) {
   const Recording& rec = recording(robot);
   if (!rec.error.empty()) {
     state.SkipWithError(rec.error.c_str());
@@ -128,6 +131,7 @@ void BM_ControllerTick(benchmark::State& state, const char* robot, bool qdd_limi
       ctrl = std::make_unique<Controller>();
       ControllerParams params = rec.params;
       if (!qdd_limits) params.qdd_limit_horizon = 0;
+      if (!torque_rows) params.torque_limit_fraction = 0;
       if (!ctrl->configure(*rec.model, params, Scalar(0.001))) {
         state.SkipWithError("configure failed");
         return;
@@ -176,19 +180,27 @@ void BM_ControllerTick(benchmark::State& state, const char* robot, bool qdd_limi
   state.counters["replay_exact"] = mismatches == 0 ? 1 : 0;
 }
 
-BENCHMARK_CAPTURE(BM_ControllerTick, hyq, "hyq", true)
+BENCHMARK_CAPTURE(BM_ControllerTick, hyq, "hyq", true, true)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond)
     ->Iterations((kRecordTicks - kWarmTicks) * kPasses);
-BENCHMARK_CAPTURE(BM_ControllerTick, hyq_no_qdd_limits, "hyq", false)
+BENCHMARK_CAPTURE(BM_ControllerTick, hyq_no_qdd_limits, "hyq", false, true)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond)
     ->Iterations((kRecordTicks - kWarmTicks) * kPasses);
-BENCHMARK_CAPTURE(BM_ControllerTick, anymal, "anymal", true)
+BENCHMARK_CAPTURE(BM_ControllerTick, hyq_no_torque_rows, "hyq", true, false)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond)
     ->Iterations((kRecordTicks - kWarmTicks) * kPasses);
-BENCHMARK_CAPTURE(BM_ControllerTick, anymal_no_qdd_limits, "anymal", false)
+BENCHMARK_CAPTURE(BM_ControllerTick, anymal, "anymal", true, true)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations((kRecordTicks - kWarmTicks) * kPasses);
+BENCHMARK_CAPTURE(BM_ControllerTick, anymal_no_qdd_limits, "anymal", false, true)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations((kRecordTicks - kWarmTicks) * kPasses);
+BENCHMARK_CAPTURE(BM_ControllerTick, anymal_no_torque_rows, "anymal", true, false)
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond)
     ->Iterations((kRecordTicks - kWarmTicks) * kPasses);

@@ -92,6 +92,19 @@ TEST(Params, QddLimitKeysAreChecked) {
   expectError(replaceLine(readFile(kHyq), "  qdd_limit_margin:", ""), "wbc.qdd_limit_margin");
 }
 
+TEST(Params, TorqueLimitFractionIsChecked) {
+  // The QP's torque rows: a fraction above 1 (beyond the drives), one so small the robot
+  // cannot stand, and a missing key are named.
+  expectError(
+      replaceLine(readFile(kHyq), "  torque_limit_fraction:", "  torque_limit_fraction: 1.5"),
+      "wbc.torque_limit_fraction");
+  expectError(
+      replaceLine(readFile(kHyq), "  torque_limit_fraction:", "  torque_limit_fraction: 0.01"),
+      "wbc.torque_limit_fraction");
+  expectError(replaceLine(readFile(kHyq), "  torque_limit_fraction:", ""),
+              "wbc.torque_limit_fraction");
+}
+
 TEST(Params, MalformedYaml) { expectError("wbc: [1, 2", "malformed YAML"); }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Whole-body QP on the generated HyQ/ANYmal models: static stance checks against
 // Newton's laws (independent of the QP), the priority property of S3 vs S1, and the
-// joint-position-aware qdd bounds (addition to eq. 12) checked by integrating the motion.
+// joint-position-aware qdd bounds (addition to eq. 12) checked by integrating the motion,
+// and the torque rows (addition: eq. 3's actuated rows bounded in the QP).
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -305,6 +306,166 @@ TEST_P(WbcStatic, QddBoundsHoldAJointAtItsLimitAndChangeNothingElsewhere) {
     EXPECT_LT((x_on - x_off).norm(), kRelTol * (1 + x_off.norm())) << "state " << k;
   }
   EXPECT_GT(plain, 10);  // the check above ran (knees, mostly)
+}
+
+// ---- torque rows (addition to eq. 4/10-12: the actuated rows of eq. 3 bounded inside the QP) ----
+
+/// The rows are eq. 3's actuated rows: C_tau x + h_a equals tau = M_a qdd + h_a - J_a^T F
+/// formed here from the model's full matrices, for random x on a perturbed state.
+TEST_P(WbcStatic, TorqueRowsAreTheActuatedRowsOfEq3) {
+  Fixture f(GetParam());
+  ASSERT_NE(f.model, nullptr);
+  const RobotConstants& rc = *f.model->constants;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  f.params.torque_limit_fraction = 0.9;
+  for (int j = 0; j < kNj; ++j) f.wi.tau_max[j] = rc.tau_max[j];
+  for (int k = 0; k < 5; ++k) {
+    f.in.q = f.params.q_nominal;
+    for (int j = 0; j < kNj; ++j) f.in.q[j] += 0.2 * u(rng);
+    for (int j = 0; j < kNj; ++j) f.in.qd[j] = u(rng);
+    f.build({true, true, true, true});
+    ASSERT_EQ(f.tasks.n_tau_rows, kNtau);
+    VecX x;
+    for (int i = 0; i < kNx; ++i) x[i] = 10 * u(rng);
+    VecJ tau_ref = f.dyn.M.block<kNj, kNv>(6, 0) * x.head<kNv>() + f.dyn.h.segment<kNj>(6);
+    for (int i = 0; i < kNFeet; ++i)
+      tau_ref -= f.dyn.W_J_foot[i].block<3, kNj>(0, 6).transpose() * x.segment<3>(kNv + 3 * i);
+    const VecJ row = f.tasks.C_tau * x;
+    const VecJ h_a = f.dyn.h.segment<kNj>(6);
+    EXPECT_LT((row + h_a - tau_ref).norm(), kRelTol * (1 + tau_ref.norm())) << "state " << k;
+    for (int j = 0; j < kNj; ++j) {  // bounds: +-0.9 tau_max - h_a
+      EXPECT_NEAR(f.tasks.tau_hi[j] + h_a[j], 0.9 * rc.tau_max[j], kRelTol * rc.tau_max[j]);
+      EXPECT_NEAR(f.tasks.tau_lo[j] + h_a[j], -0.9 * rc.tau_max[j], kRelTol * rc.tau_max[j]);
+    }
+  }
+  // Off (fraction 0) or without effort limits (+inf, the WbcInput default): no rows.
+  f.params.torque_limit_fraction = 0;
+  f.build({true, true, true, true});
+  EXPECT_EQ(f.tasks.n_tau_rows, 0);
+  f.params.torque_limit_fraction = 0.9;
+  f.wi.tau_max.setConstant(std::numeric_limits<Scalar>::infinity());
+  f.build({true, true, true, true});
+  EXPECT_EQ(f.tasks.n_tau_rows, 0);
+}
+
+/// A trot stance asked for a large postural motion: without the rows the inverse-dynamics
+/// torques exceed the effort limit (the drives would clip them and eq. 4 would no longer
+/// hold); with them every torque is within +-fraction tau_max, eq. 4 still holds and
+/// the forces stay in the friction pyramids.
+TEST_P(WbcStatic, TorqueRowsKeepTheCommandedTorquesWithinTheLimit) {
+  Fixture f(GetParam());
+  ASSERT_NE(f.model, nullptr);
+  const RobotConstants& rc = *f.model->constants;
+  const Scalar frac = 0.95;
+  const std::array<bool, 4> stance = {true, false, false, true};
+  f.build(stance);
+  for (int i = 0; i < kNFeet; ++i)  // stance legs asked to fold 0.5 rad, swing legs to swing
+    for (int a = 1; a < 3; ++a) f.wi.q_des[3 * i + a] += (stance[i] ? 0.5 : -0.8);
+  ControllerParams off = f.params;
+  off.torque_limit_fraction = 0;
+  buildTasks(f.wi, off, f.tasks);
+  WbcStack s_off;
+  VecX x_off = VecX::Zero();
+  WbcSolveInfo info;
+  s_off.solveS1(f.tasks, off, x_off, info);
+  ASSERT_EQ(info.status, WbcStatus::kOk);
+  EXPECT_FALSE(info.torque_rows);
+  const VecJ tau_off = inverseDynamicsTorques(f.dyn, x_off);
+  int over = 0;
+  for (int j = 0; j < kNj; ++j) over += std::abs(tau_off[j]) > frac * rc.tau_max[j] ? 1 : 0;
+  ASSERT_GT(over, 0) << "the case must exceed the limit without the rows";
+
+  f.params.torque_limit_fraction = frac;
+  for (int j = 0; j < kNj; ++j) f.wi.tau_max[j] = rc.tau_max[j];
+  buildTasks(f.wi, f.params, f.tasks);
+  WbcStack s_on;
+  VecX x = VecX::Zero();
+  s_on.solveS1(f.tasks, f.params, x, info);
+  ASSERT_EQ(info.status, WbcStatus::kOk);
+  EXPECT_TRUE(info.torque_rows);
+  EXPECT_FALSE(info.torque_rows_dropped);
+  const VecJ tau = inverseDynamicsTorques(f.dyn, x);
+  for (int j = 0; j < kNj; ++j)
+    EXPECT_LE(std::abs(tau[j]), frac * rc.tau_max[j] * (1 + 1e-6) + 1e-6) << "joint " << j;
+  const Eigen::Matrix<Scalar, kNeqDyn, 1> r_dyn = f.tasks.A_dyn * x - f.tasks.b_dyn;
+  EXPECT_LT(r_dyn.norm(), 1e-6 * (1 + f.tasks.b_dyn.norm()));  // eq. 4
+  for (int i = 0; i < kNFeet; ++i) {
+    const Vec3 F = x.segment<3>(kNv + 3 * i);
+    if (!stance[i]) {
+      EXPECT_EQ(F.norm(), 0);
+      continue;
+    }
+    EXPECT_GE(F.z(), f.params.f_min_z - 1e-6);
+    EXPECT_LE(std::abs(F.x()), 0.7071067811865476 * f.params.friction_mu * F.z() + 1e-6);
+    EXPECT_LE(std::abs(F.y()), 0.7071067811865476 * f.params.friction_mu * F.z() + 1e-6);
+  }
+  // S3 keeps the same bound.
+  WbcStack s3;
+  VecX x3 = VecX::Zero();
+  s3.solveS3(f.tasks, f.params, x3, info);
+  ASSERT_NE(info.status, WbcStatus::kFailed);
+  EXPECT_TRUE(info.torque_rows);
+  const VecJ tau3 = inverseDynamicsTorques(f.dyn, x3);
+  for (int j = 0; j < kNj; ++j)
+    EXPECT_LE(std::abs(tau3[j]), frac * rc.tau_max[j] * (1 + 1e-6) + 1e-6) << "S3 joint " << j;
+}
+
+/// Near the nominal stance nothing approaches the limit: the rows change nothing.
+TEST_P(WbcStatic, TorqueRowsInactiveChangeNothing) {
+  Fixture f(GetParam());
+  ASSERT_NE(f.model, nullptr);
+  const RobotConstants& rc = *f.model->constants;
+  for (const auto& stance : {std::array<bool, 4>{true, true, true, true},
+                             std::array<bool, 4>{true, false, false, true}}) {
+    f.params.torque_limit_fraction = 0;
+    f.build(stance);
+    WbcStack s_off, s_on;
+    VecX x_off = VecX::Zero(), x_on = VecX::Zero();
+    WbcSolveInfo info;
+    s_off.solveS1(f.tasks, f.params, x_off, info);
+    ASSERT_EQ(info.status, WbcStatus::kOk);
+    f.params.torque_limit_fraction = 0.95;
+    for (int j = 0; j < kNj; ++j) f.wi.tau_max[j] = rc.tau_max[j];
+    buildTasks(f.wi, f.params, f.tasks);
+    s_on.solveS1(f.tasks, f.params, x_on, info);
+    ASSERT_EQ(info.status, WbcStatus::kOk);
+    EXPECT_TRUE(info.torque_rows);
+    EXPECT_LT((x_on - x_off).norm(), kRelTol * (1 + x_off.norm()));
+    f.wi.tau_max.setConstant(std::numeric_limits<Scalar>::infinity());
+  }
+}
+
+/// Effort limits no solution can meet (1e-3 N m with every joint's qdd pinned): the QP
+/// with the rows is infeasible, the solver falls back to the paper's problem and says so.
+TEST_P(WbcStatic, TorqueRowsInfeasibleFallBackToThePaperQp) {
+  Fixture f(GetParam());
+  ASSERT_NE(f.model, nullptr);
+  f.params.torque_limit_fraction = 1.0;
+  for (int j = 0; j < kNj; ++j) {
+    f.wi.q_min[j] = f.in.q[j];  // range 0 < 2 margin: qdd pinned (lb = ub)
+    f.wi.q_max[j] = f.in.q[j];
+  }
+  f.wi.tau_max.setConstant(1e-3);
+  f.build({true, true, true, true});
+  WbcStack s_on, s_ref;
+  VecX x = VecX::Zero(), x_ref = VecX::Zero();
+  WbcSolveInfo info, info_ref;
+  s_on.solveS1(f.tasks, f.params, x, info);
+  ASSERT_EQ(info.status, WbcStatus::kOk);
+  EXPECT_TRUE(info.torque_rows);
+  EXPECT_TRUE(info.torque_rows_dropped);
+  ControllerParams off = f.params;
+  off.torque_limit_fraction = 0;
+  WbcTasks t_off;
+  buildTasks(f.wi, off, t_off);
+  s_ref.solveS1(t_off, off, x_ref, info_ref);
+  ASSERT_EQ(info_ref.status, WbcStatus::kOk);
+  EXPECT_LT((x - x_ref).norm(), kRelTol * (1 + x_ref.norm()));
+  WbcStack s3;
+  s3.solveS3(f.tasks, f.params, x, info);
+  EXPECT_NE(info.status, WbcStatus::kFailed);
+  EXPECT_TRUE(info.torque_rows_dropped);
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, WbcStatic, ::testing::Values("hyq", "anymal"));
