@@ -21,7 +21,10 @@ wbc:
   kp_orientation: [1000, 1000, 1000]   # §5 [1/s^2]
   kd_orientation: [100, 100, 100]      # §5 [1/s]
   posture_swing:  {kp: [75, 75, 75], kd: [2, 3, 1.25]}     # ANYmal: HyQ's /4 (legs ~4x lighter; N m/rad with inertia scaling); 300 clips swing joints
-  posture_stance: {kp: [500, 500, 500], kd: [20, 20, 20]}   # §5
+  # ANYmal: stance kd 40 (§5's 20): more damping of the base over the stance feet; 10 deg
+  # up went 0/1 -> 1/1 (short of 3 m with 20: the base slid back in two-leg support),
+  # rough +-3 cm 8 -> 9/10 (README "Rough terrain"; 30 and 60 measured too).
+  posture_stance: {kp: [500, 500, 500], kd: [40, 40, 40]}
   posture_inertia_scaling: true        # swing gains as joint stiffness (App. A, §4.1, §5)
   friction_mu: 0.8          # §5
   f_max_xy: 1000            # Table 2 [N]

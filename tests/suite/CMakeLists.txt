@@ -8,11 +8,12 @@
 if(TARGET wbc-suite AND TARGET wbc-sim)
   set(_req
     --require flat/hyq/trot>=1 --require flat/anymal/trot>=1
-    --require rough_3cm/hyq/trot>=2 --require rough_3cm/anymal/trot>=1
+    --require rough_3cm/hyq/trot>=2 --require rough_3cm/anymal/trot>=2
     --require rough_6cm/hyq/trot>=2 --require cobbles_8cm/hyq/trot>=1
     --require step_up_5cm/hyq/trot>=1 --require step_up_5cm/anymal/trot>=1
     --require step_down_5cm/hyq/trot>=1 --require step_down_5cm/anymal/trot>=1
     --require slope_up_10deg/hyq/trot>=1 --require slope_down_10deg/hyq/trot>=1
+    --require slope_up_10deg/anymal/trot>=1
     --require push_0.2bw/hyq/trot>=1 --require push_0.2bw/anymal/trot>=1
     --require sensor_noise_bias/hyq/trot>=2 --require sensor_noise_bias/anymal/trot>=2
     --require flat/hyq/crawl>=1 --require flat/anymal/crawl>=1
