@@ -13,7 +13,8 @@
 //        lb <= x <= ub                 (simple bounds; lb == ub fixes a variable)
 //
 // For stack S1 on HyQ: x = (qdd [18], F_c [12]), A_eq = first six rows of eq. 3 (eq. 4),
-// C = friction pyramids (eq. 10, 4 rows per stance foot), bounds = eq. 11 / 12 (Table 2);
+// C = friction pyramids (eq. 10, 4 rows per stance foot) and, when enabled, the 12 torque
+// rows (actuated rows of eq. 3, an addition), bounds = eq. 11 / 12 (Table 2);
 // swing-foot forces are fixed at 0 with lb = ub = 0.
 //
 // ALGORITHM — Goldfarb–Idnani (GI) dual active-set method, with the problem's structure
