@@ -838,13 +838,14 @@ class Engine {
     int q = w_.q;
     const int id = w_.act_id[pos];
     w_.state[id] = kInactive;
+    // R is upper triangular: column i + 1 has rows 0..i + 1 only (rows below stay 0).
     for (int i = pos; i < q - 1; ++i) {
       w_.act_id[i] = w_.act_id[i + 1];
       w_.act_side[i] = w_.act_side[i + 1];
       w_.u(i) = w_.u(i + 1);
-      for (int k = 0; k < n; ++k) R(k, i) = R(k, i + 1);
+      for (int k = 0; k <= i + 1; ++k) R(k, i) = R(k, i + 1);
     }
-    for (int k = 0; k < n; ++k) R(k, q - 1) = 0;
+    for (int k = 0; k < q; ++k) R(k, q - 1) = 0;
     --q;
     w_.q = q;
     for (int j = pos; j < q; ++j) {
@@ -899,6 +900,7 @@ class Engine {
     for (;;) {
       if (res_.iterations >= s_.max_iterations) return Step::kLimit;
       ++res_.iterations;
+      if (!w_.j_explicit && res_.iterations > kExplicitAfter) materializeJ();
       const Real s = slack(id, side);
       computeD(id, side);
       const int q = w_.q;
@@ -913,10 +915,11 @@ class Engine {
         for (int k = 0; k < n; ++k) w_.t1(k) = k < q ? 0 : w_.d(k);
         jmul(w_.t1.data(), w_.z.data());
       }
+      // r = R^-1 d1 by columns (axpy down the contiguous columns of R, not along rows).
+      for (int i = 0; i < q; ++i) w_.r(i) = w_.d(i);
       for (int i = q - 1; i >= 0; --i) {
-        Real v = w_.d(i);
-        for (int k = i + 1; k < q; ++k) v -= w_.R(i, k) * w_.r(k);
-        w_.r(i) = v / w_.R(i, i);
+        w_.r(i) /= w_.R(i, i);
+        axpyN(w_.r.data(), &w_.R(0, i), -w_.r(i), i);
       }
       // Partial step: largest dual step keeping active inequality multipliers >= 0.
       Real t1 = kInf;
@@ -960,6 +963,110 @@ class Engine {
         return Step::kAdded;
       }
       dropFromFactor(l);  // partial step: p stays the entering constraint (GI Step 3)
+    }
+  }
+
+  /// A solve still running after this many GI steps is a heavy one (a fall, rough
+  /// ground: 20-80 steps): J is materialised then, because once explicit, J^T n of a bound
+  /// or a friction row (eq. 10) is a gather of one or two rows of J instead of a product
+  /// with the whole op list; ordinary ticks (6-12 steps) never reach it.
+  static constexpr int kExplicitAfter = 16;
+
+  /// Hot start (Settings::warm_start): the previous solve's active inequalities go
+  /// straight into the factorisation (d = J^T n and one Householder reflector each, no
+  /// primal or dual step), then one KKT step (kktCorrect) moves (x, u) to the minimiser
+  /// on that active set. Rows whose multiplier comes out negative are dropped and the
+  /// step repeated until every inequality multiplier is >= 0. The result is a GI S-pair
+  /// (x minimises the QP subject to a linearly independent active set held as
+  /// equalities, u_ineq >= 0), and GI may start from any S-pair as from the
+  /// unconstrained minimiser: the dual objective still increases at every step, and the
+  /// termination and infeasibility arguments use only the S-pair property (GI 1983,
+  /// Sec. 3). A wrong guess costs drops, never correctness. Entering the same rows one
+  /// regular GI step each (the earlier warm start) took partial steps and drops on the
+  /// way: 30 iterations for 8 final active rows in the worst S1 tick. Every add and
+  /// every drop counts as an iteration (Settings::max_iterations).
+  /// Reduced constraint id of warm-start entry k, or -1 if it does not apply now (row
+  /// gone or without free variables, bound of a now fixed variable, already active,
+  /// infinite bound on its side).
+  int prevToId(int k) const {
+    const int pid = w_.prev_id[k];
+    int id;
+    if (pid < MaxIneq) {
+      if (pid >= ni_ || w_.c_norm(pid) == 0) return -1;
+      id = idIneq(pid);
+    } else {
+      const int kr = w_.reduced_index[pid - MaxIneq];
+      if (kr < 0) return -1;
+      id = idBound(kr);
+    }
+    if (w_.state[id] != kInactive || !finite(rowBound(id, w_.prev_side[k]))) return -1;
+    return id;
+  }
+
+  Step hotStart() {
+    const int n = nf_;
+    const int q_start = w_.q;
+    std::array<std::int8_t, N> was_violated{};  // at the entry point, by active position
+    // None of the previous rows violated where the hot start would begin: the active set
+    // has changed (a contact switch, a side flip) and every row would come out negative
+    // and be dropped again; plain GI from here is the cheaper path.
+    bool any_violated = false;
+    for (int k = 0; k < w_.prev_count && !any_violated; ++k) {
+      const int id = prevToId(k);
+      if (id < 0) continue;
+      const std::int8_t side = w_.prev_side[k];
+      any_violated = slack(id, side) < -0.5 * s_.primal_tol * rowScale(id, rowBound(id, side));
+    }
+    if (!any_violated) return Step::kSkipped;
+    for (int k = 0; k < w_.prev_count && w_.q < n; ++k) {
+      const int id = prevToId(k);
+      if (id < 0) continue;
+      const std::int8_t side = w_.prev_side[k];
+      if (res_.iterations >= s_.max_iterations) return Step::kLimit;
+      if (!w_.j_explicit && res_.iterations >= kExplicitAfter) materializeJ();
+      computeD(id, side);
+      const int q = w_.q;
+      Real dn2 = 0, d2n2 = 0;
+      for (int j = 0; j < n; ++j) dn2 += w_.d(j) * w_.d(j);
+      for (int j = q; j < n; ++j) d2n2 += w_.d(j) * w_.d(j);
+      // Dependent on the rows already in: leave it to GI (it enters later if violated).
+      if (!(d2n2 > s_.dependency_tol * s_.dependency_tol * dn2) || dn2 == 0) continue;
+      ++res_.iterations;
+      if (q + 1 < n && !implicitHasRoom(2 * (n - q), true)) {
+        // J is explicit now: addToFactor's rank-1 update needs z = J2 d2.
+        for (int j = 0; j < n; ++j) w_.t1(j) = j < q ? 0 : w_.d(j);
+        jmul(w_.t1.data(), w_.z.data());
+      }
+      addToFactor(d2n2);
+      w_.act_id[q] = id;
+      w_.act_side[q] = side;
+      w_.u(q) = 0;
+      w_.state[id] = side;
+      was_violated[q] = slack(id, side) < 0 ? 1 : 0;
+    }
+    if (w_.q == q_start) return Step::kSkipped;
+    for (;;) {
+      kktResidual();
+      kktCorrect();
+      // Restore u_ineq >= 0. Rows that were satisfied where the hot start began are the
+      // doubtful part of the guess: drop all of those with u < 0 at once. Only then drop
+      // violated ones, one at a time (most negative first), since dropping one changes
+      // the signs of the others. Each round costs one KKT step, each drop an iteration.
+      int worst = -1;
+      bool doubtful = false;
+      for (int k = w_.q_eq; k < w_.q; ++k) {
+        if (w_.u(k) >= 0) continue;  // NaN fails this test and is dropped too
+        if (!was_violated[k]) doubtful = true;
+        if (worst < 0 || !(w_.u(k) >= w_.u(worst))) worst = k;
+      }
+      if (worst < 0) return Step::kAdded;
+      for (int k = w_.q - 1; k >= w_.q_eq; --k) {
+        if (doubtful ? (was_violated[k] || w_.u(k) >= 0) : k != worst) continue;
+        if (res_.iterations >= s_.max_iterations) return Step::kLimit;
+        ++res_.iterations;
+        dropFromFactor(k);
+        for (int m = k; m < w_.q; ++m) was_violated[m] = was_violated[m + 1];
+      }
     }
   }
 
@@ -1033,69 +1140,86 @@ class Engine {
     return true;
   }
 
-  /// KKT iterative refinement on the current active set using the GI factors:
-  /// dx = J1 R^-T r_p + J2 (J^T r_d)_2,  du = R^-1 (R^-T r_p - (J^T r_d)_1).
-  void refine() {
+  /// KKT residual of the current (x, u) on the active set: r_d = N u - (H x + f) into
+  /// w_.t0. Returns the scale of the terms of H x + f - N u (not of their sum, which
+  /// cancels at the optimum): rounding of H x alone is ~1e-16 |H||x| (1e-9 absolute on S1).
+  Real kktResidual() {
+    const int n = nf_, q = w_.q;
+    auto& rd = w_.t0;
+    Real g_scale = 1;
+    for (int a = 0; a < n; ++a) rd(a) = -w_.fr(a);
+    for (int b = 0; b < n; ++b) {
+      const Real xb = w_.x(b);
+      axpyN(rd.data(), &w_.Hr(0, b), -xb, n);
+    }
+    for (int a = 0; a < n; ++a) g_scale = maxr(g_scale, absr(w_.fr(a)));
+    for (int b = 0; b < n; ++b) g_scale = maxr(g_scale, w_.h_col_inf(b) * absr(w_.x(b)));
+    for (int k = 0; k < q; ++k) {
+      const int id = w_.act_id[k];
+      const Real us = w_.u(k) * w_.act_side[k];
+      if (id < ne_) {
+        axpyN(rd.data(), &w_.ArT(0, id), us, n);
+        g_scale = maxr(g_scale, absr(us) * w_.a_inf(id));
+      } else if (id < ne_ + ni_) {
+        axpyN(rd.data(), &w_.CrT(0, id - ne_), us, n);
+        g_scale = maxr(g_scale, absr(us) * w_.c_inf(id - ne_));
+      } else {
+        rd(id - ne_ - ni_) += us;
+        g_scale = maxr(g_scale, absr(us));
+      }
+    }
+    return g_scale;
+  }
+
+  /// One Newton step on the KKT system of the current active set, r_d in w_.t0 (from
+  /// kktResidual), r_p = b - n^T x of the active rows, with the GI factors
+  /// (J^T N = [R; 0], J^T H J = I):
+  ///   dx = J [R^-T r_p; (J^T r_d)_2],  du = R^-1 (R^-T r_p - (J^T r_d)_1).
+  /// The system is linear, so from any (x, u) one step lands on the minimiser of the QP
+  /// restricted to the active set (up to rounding): refinement and the hot start.
+  void kktCorrect() {
     const int n = nf_, q = w_.q;
     auto& rd = w_.t0;
     auto& v = w_.t1;
+    // v = R^-T r_p (forward substitution).
+    for (int k = 0; k < q; ++k) {
+      const Real rp = -slack(w_.act_id[k], w_.act_side[k]);
+      Real val = rp;
+      for (int i = 0; i < k; ++i) val -= w_.R(i, k) * v(i);
+      v(k) = val / w_.R(k, k);
+    }
+    // w = J^T r_d into d.
+    jt(rd.data(), w_.d.data());
+    // dx = J [v; w2]
+    for (int j = q; j < n; ++j) v(j) = w_.d(j);
+    for (int j = 0; j < n; ++j) w_.t2(j) = v(j);
+    jmul(w_.t2.data(), rd.data());  // rd is free now
+    for (int a = 0; a < n; ++a) w_.x(a) += rd(a);
+    // du = R^-1 (v - w1)
+    for (int i = q - 1; i >= 0; --i) {
+      Real val = v(i) - w_.d(i);
+      for (int k = i + 1; k < q; ++k) val -= w_.R(i, k) * w_.r(k);
+      w_.r(i) = val / w_.R(i, i);
+    }
+    for (int k = 0; k < q; ++k) w_.u(k) += w_.r(k);
+  }
+
+  /// KKT iterative refinement on the current active set using the GI factors.
+  void refine() {
+    const int n = nf_, q = w_.q;
     for (int step = 0; step < s_.refinement_steps; ++step) {
-      // r_d = N u - (H x + f)
-      Real g_scale = 1;
-      for (int a = 0; a < n; ++a) rd(a) = -w_.fr(a);
-      for (int b = 0; b < n; ++b) {
-        const Real xb = w_.x(b);
-        axpyN(rd.data(), &w_.Hr(0, b), -xb, n);
-      }
-      // Scale of the terms of H x + f - N u (not of their sum, which cancels at the
-      // optimum): rounding of H x alone is ~1e-16 |H||x| (1e-9 absolute on S1).
-      for (int a = 0; a < n; ++a) g_scale = maxr(g_scale, absr(w_.fr(a)));
-      for (int b = 0; b < n; ++b) g_scale = maxr(g_scale, w_.h_col_inf(b) * absr(w_.x(b)));
-      for (int k = 0; k < q; ++k) {
-        const int id = w_.act_id[k];
-        const Real us = w_.u(k) * w_.act_side[k];
-        if (id < ne_) {
-          axpyN(rd.data(), &w_.ArT(0, id), us, n);
-          g_scale = maxr(g_scale, absr(us) * w_.a_inf(id));
-        } else if (id < ne_ + ni_) {
-          axpyN(rd.data(), &w_.CrT(0, id - ne_), us, n);
-          g_scale = maxr(g_scale, absr(us) * w_.c_inf(id - ne_));
-        } else {
-          rd(id - ne_ - ni_) += us;
-          g_scale = maxr(g_scale, absr(us));
-        }
-      }
+      const Real g_scale = kktResidual();
       // Already 100x inside the tolerance (the usual case): stop. The final check on the
       // original problem still decides the status.
       Real rd_max = 0, rp_rel = 0;
-      for (int a = 0; a < n; ++a) rd_max = maxr(rd_max, absr(rd(a)));
+      for (int a = 0; a < n; ++a) rd_max = maxr(rd_max, absr(w_.t0(a)));
       for (int k = 0; k < q; ++k) {
         const int id = w_.act_id[k];
         rp_rel = maxr(rp_rel,
                       absr(slack(id, w_.act_side[k])) / rowScale(id, rowBound(id, w_.act_side[k])));
       }
       if (rd_max <= 1e-2 * s_.dual_tol * g_scale && rp_rel <= 1e-2 * s_.primal_tol) break;
-      // r_p = b - n^T x for active rows; v = R^-T r_p (forward substitution).
-      for (int k = 0; k < q; ++k) {
-        const Real rp = -slack(w_.act_id[k], w_.act_side[k]);
-        Real val = rp;
-        for (int i = 0; i < k; ++i) val -= w_.R(i, k) * v(i);
-        v(k) = val / w_.R(k, k);
-      }
-      // w = J^T r_d into d.
-      jt(rd.data(), w_.d.data());
-      // dx = J [v; w2]
-      for (int j = q; j < n; ++j) v(j) = w_.d(j);
-      for (int j = 0; j < n; ++j) w_.t2(j) = v(j);
-      jmul(w_.t2.data(), rd.data());  // rd is free now
-      for (int a = 0; a < n; ++a) w_.x(a) += rd(a);
-      // du = R^-1 (v - w1)
-      for (int i = q - 1; i >= 0; --i) {
-        Real val = v(i) - w_.d(i);
-        for (int k = i + 1; k < q; ++k) val -= w_.R(i, k) * w_.r(k);
-        w_.r(i) = val / w_.R(i, i);
-      }
-      for (int k = 0; k < q; ++k) w_.u(k) += w_.r(k);
+      kktCorrect();
     }
   }
 
@@ -1142,29 +1266,10 @@ class Engine {
         ++res_.n_eq_dropped;
       }
     }
-    // Warm start: previous active inequalities enter first if violated.
+    // Warm start: the previous active inequalities go straight into the factorisation.
     if (s_.warm_start) {
-      for (int k = 0; k < w_.prev_count; ++k) {
-        const int pid = w_.prev_id[k];
-        int id;
-        if (pid < MaxIneq) {
-          if (pid >= ni_ || w_.c_norm(pid) == 0) continue;
-          id = idIneq(pid);
-        } else {
-          const int j = pid - MaxIneq;
-          const int kr = w_.reduced_index[j];
-          if (kr < 0) continue;
-          id = idBound(kr);
-        }
-        const std::int8_t side = w_.prev_side[k];
-        if (w_.state[id] != kInactive) continue;
-        if (!finite(rowBound(id, side))) continue;
-        const Real s = slack(id, side);
-        if (!(s < -0.5 * s_.primal_tol * rowScale(id, rowBound(id, side)))) continue;
-        const Step st = enter(id, side);
-        if (st == Step::kLimit) return limit();
-        if (st == Step::kInfeasible) return infeasible();
-      }
+      const Step st = hotStart();
+      if (st == Step::kLimit) return limit();
     }
     for (int pass = 0; pass < 4; ++pass) {
       int id;

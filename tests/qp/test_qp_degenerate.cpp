@@ -371,6 +371,40 @@ TEST(QpWarmStart, SameSolutionAsColdAlongPerturbedSequence) {
   }
 }
 
+TEST(QpWarmStart, WrongPreviousActiveSetStillOptimal) {
+  // The hot start puts the previous active set straight into the factors and drops rows
+  // whose multiplier comes out negative. Feed it unrelated QPs in turn (and the same QP
+  // with f negated, which moves the optimum to the opposite faces), so the inherited set
+  // is mostly wrong: every warm solve must still pass the independent KKT check and
+  // match a cold solve. Some of these must need drops: warm takes fewer iterations
+  // than cold on some instances and more on others.
+  std::mt19937_64 rng(11);
+  Ws warm, cold;
+  Settings cold_st;
+  cold_st.warm_start = false;
+  int fewer = 0, more = 0;
+  for (int k = 0; k < 300; ++k) {
+    io::DenseQp qp = randomQp(rng, {8, k % 3, 6, 0.9, 0.0, 0.2, 3.0});
+    for (double& v : qp.f) v *= 30.0;  // push the optimum onto many bounds / rows
+    for (int flip = 0; flip < 2; ++flip) {
+      if (flip == 1)
+        for (double& v : qp.f) v = -v;
+      const auto w = solveDense<kN, kE, kI>(qp, warm);
+      const auto c = solveDense<kN, kE, kI>(qp, cold, cold_st);
+      ASSERT_EQ(c.res.status, Status::kOptimal) << k;
+      ASSERT_EQ(w.res.status, Status::kOptimal) << k << " " << w.res.message;
+      EXPECT_NEAR(w.res.objective, c.res.objective,
+                  1e-9 * std::max(1.0, std::fabs(c.res.objective)))
+          << k;
+      expectKkt(w.kkt);
+      fewer += w.res.iterations < c.res.iterations;
+      more += w.res.iterations > c.res.iterations;
+    }
+  }
+  EXPECT_GT(fewer, 0);
+  EXPECT_GT(more, 0);
+}
+
 TEST(QpWarmStart, FactorisationReuseWhenOnlyFChanges) {
   std::mt19937_64 rng(8);
   io::DenseQp qp = randomQp(rng, {8, 2, 6, 0.5, 0.25, 0.2, 4.0});
