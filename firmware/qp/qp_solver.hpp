@@ -48,9 +48,11 @@
 //  * Two-sided rows are one constraint with a side; at most one side is active.
 //  * The Cholesky factor of the reduced H is kept in the workspace and reused when the
 //    caller says H is unchanged (Settings::reuse_factorization) and the fixed set is the same.
-//  * Warm start (default on): the previous active set is tried first as the order in
-//    which violated constraints enter. This keeps GI's invariants (every step is a
-//    regular GI step), so a wrong guess costs iterations, never correctness.
+//  * Warm start (default on) is a hot start: the previous active inequalities go into
+//    the factors directly, one KKT step gives the minimiser on that set, rows with a
+//    negative multiplier are dropped until u >= 0 (Engine::hotStart). The result is a
+//    GI S-pair, so GI continues with its invariants intact: a wrong guess costs
+//    drops, never correctness.
 //  * Dependent equality rows (S3 cascade, eq. 13 / 14): an equality whose normal is in
 //    the span of the active ones (||J2^T n|| <= dependency_tol ||J^T n||) is dropped if
 //    it is satisfied to tolerance, else the problem is reported kInfeasible.
