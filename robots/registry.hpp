@@ -5,7 +5,8 @@
 
 namespace wbc {
 
-/// The generated model of robot `name` ("hyq", "anymal"), or nullptr if unknown.
+/// The generated model of robot `name` ("hyq", "anymal"; "pub_hyq", "pub_anymal_b" when
+/// built with WBC_PUBLISHED_MODELS), or nullptr if unknown.
 const RobotModel* findRobotModel(const char* name);
 
 /// Names of all robots compiled in, nullptr-terminated.

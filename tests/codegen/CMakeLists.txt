@@ -33,8 +33,7 @@ set(_robots hyq anymal)
 set(_urdf_hyq ${PROJECT_SOURCE_DIR}/robots/hyq/hyq.urdf)
 set(_urdf_anymal ${PROJECT_SOURCE_DIR}/robots/anymal/anymal.urdf)
 
-set(WBC_SHARED_MODELS_DIR ${CMAKE_SOURCE_DIR}/../shared/models CACHE PATH
-    "Published robot descriptions to validate the generator on (optional)")
+# WBC_SHARED_MODELS_DIR is defined in robots/CMakeLists.txt.
 if(EXISTS ${WBC_SHARED_MODELS_DIR})
   file(GLOB _pub_urdfs ${WBC_SHARED_MODELS_DIR}/*/*.urdf)
   list(SORT _pub_urdfs)
@@ -42,8 +41,12 @@ if(EXISTS ${WBC_SHARED_MODELS_DIR})
     get_filename_component(_dir ${u} DIRECTORY)
     get_filename_component(_dir ${_dir} NAME)
     string(MAKE_C_IDENTIFIER "pub_${_dir}" _name)
-    # Feet detected from the tree (the 4 leaf links below actuated joints).
-    wbc_generate_model(NAME ${_name} URDF ${u})
+    # Feet detected from the tree (the 4 leaf links below actuated joints),
+    # unless robots/ already generated this model (WBC_PUBLISHED_MODELS, feet
+    # by name): then the same library is tested.
+    if(NOT TARGET wbc_model_${_name})
+      wbc_generate_model(NAME ${_name} URDF ${u})
+    endif()
     list(APPEND _robots ${_name})
     set(_urdf_${_name} ${u})
     message(STATUS "codegen tests: published model ${_name} from ${u}")
