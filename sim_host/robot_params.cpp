@@ -7,6 +7,10 @@ namespace wbc::sim {
 
 std::string robotParamsFile(const std::string& robot, const std::string& params_file) {
   if (!params_file.empty()) return params_file;
+  // Published descriptions (issue 8): robots/published/<name>/params.yaml, in the
+  // published joint conventions.
+  if (robot.rfind("pub_", 0) == 0)
+    return std::string(WBC_ROBOTS_DIR) + "/published/" + robot + "/params.yaml";
   return std::string(WBC_ROBOTS_DIR) + "/" + robot + "/params.yaml";
 }
 

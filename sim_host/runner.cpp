@@ -109,6 +109,14 @@ RunSummary runSim(const RunConfig& cfg, std::ostream& out, std::ostream& err) {
   if (!controller) return failWith(2, error);
 
   WorldConfig wcfg = cfg.world;
+  if (model != nullptr && model->constants != nullptr) {
+    // Foot bodies by the code generator's foot names (published descriptions name them
+    // lf_foot.. / LF_FOOT..; ours LF_foot..).
+    for (int k = 0; k < kSimFeet; ++k)
+      if (wcfg.foot_bodies[static_cast<std::size_t>(k)].empty())
+        wcfg.foot_bodies[static_cast<std::size_t>(k)] =
+            model->constants->foot_names[static_cast<std::size_t>(k)];
+  }
   if (cfg.spawn_nominal && model != nullptr && model->constants != nullptr && !wcfg.has_q_init) {
     // The nominal posture of the robot's parameter file (the same q_nominal the
     // controller stands up to).

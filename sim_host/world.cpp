@@ -5,6 +5,7 @@
 #include <unistd.h>  // rmdir, unlink
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -17,6 +18,9 @@
 
 #ifndef WBC_ROBOTS_DIR
 #define WBC_ROBOTS_DIR "robots"
+#endif
+#ifndef WBC_SHARED_MODELS_DIR
+#define WBC_SHARED_MODELS_DIR ""
 #endif
 
 namespace wbc::sim {
@@ -109,6 +113,77 @@ bool insertBefore(std::string& s, const std::string& anchor, const std::string& 
   return true;
 }
 
+/// Published descriptions (issue 8) that have no robots/<name>/<name>.urdf: the
+/// unmodified URDF under WBC_SHARED_MODELS_DIR (robots/CMakeLists.txt).
+struct PublishedRobot {
+  const char* name;
+  const char* urdf;  ///< relative to WBC_SHARED_MODELS_DIR
+};
+constexpr PublishedRobot kPublished[] = {{"pub_hyq", "hyq/hyq.urdf"},
+                                         {"pub_anymal_b", "anymal_b/anymal_b.urdf"}};
+
+/// Removes every `<tag ...>...</tag>` element whose text contains `needle`
+/// (all of them if `needle` is empty).
+void stripElements(std::string& s, const std::string& tag, const std::string& needle) {
+  const std::string open = "<" + tag;
+  const std::string close = "</" + tag + ">";
+  std::size_t pos = 0;
+  while ((pos = s.find(open, pos)) != std::string::npos) {
+    const char next = pos + open.size() < s.size() ? s[pos + open.size()] : '\0';
+    if (next != ' ' && next != '>' && next != '\n' && next != '\t') {
+      pos += open.size();
+      continue;
+    }
+    const auto end = s.find(close, pos);
+    if (end == std::string::npos) return;
+    const auto stop = end + close.size();
+    if (needle.empty() || s.substr(pos, stop - pos).find(needle) != std::string::npos) {
+      s.erase(pos, stop - pos);
+    } else {
+      pos = stop;
+    }
+  }
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+/// The URDF names of the 12 leg joints, in kJointNames order, by the matching
+/// rule: a revolute/continuous joint whose lower-cased name starts with the leg
+/// prefix and '_' ("lf_", "rf_", "lh_", "rh_") and contains "haa", "hfe" or "kfe"
+/// after it. Our LF_HAA and the published lf_haa_joint / LF_HAA both match. Each
+/// slot must match exactly one joint. False with `error` otherwise.
+bool matchLegJoints(const std::string& urdf, std::array<std::string, kSimJoints>& names,
+                    std::string& error) {
+  std::array<int, kSimJoints> count{};
+  const std::regex joint_re(
+      R"re(<joint\s+name\s*=\s*"([^"]+)"\s+type\s*=\s*"(revolute|continuous)")re");
+  for (auto it = std::sregex_iterator(urdf.begin(), urdf.end(), joint_re);
+       it != std::sregex_iterator(); ++it) {
+    const std::string n = (*it)[1].str();
+    const std::string l = lower(n);
+    for (int k = 0; k < kSimFeet; ++k) {
+      if (l.rfind(lower(kLegs[k]) + "_", 0) != 0) continue;
+      for (int j = 0; j < 3; ++j) {
+        if (l.find(lower(kJoints[j]), 3) == std::string::npos) continue;
+        const auto slot = static_cast<std::size_t>(3 * k + j);
+        names[slot] = n;
+        ++count[slot];
+      }
+    }
+  }
+  for (std::size_t i = 0; i < kSimJoints; ++i) {
+    if (count[i] != 1) {
+      error = std::string("URDF: ") + std::to_string(count[i]) + " joints match leg joint " +
+              kJointNames[i] + " (rule: case-insensitive '<leg>_' prefix + haa/hfe/kfe)";
+      return false;
+    }
+  }
+  return true;
+}
+
 void quatMul(const double a[4], const double b[4], double out[4]) {
   double r[4];
   mju_mulQuat(r, a, b);
@@ -129,6 +204,11 @@ std::unique_ptr<World> World::create(const WorldConfig& cfg, std::string& error)
       return nullptr;
     }
     path = dir + "/" + cfg.robot + "/" + cfg.robot + ".urdf";
+    if (!std::filesystem::exists(path)) {
+      for (const auto& p : kPublished)
+        if (cfg.robot == p.name && std::string(WBC_SHARED_MODELS_DIR) != "")
+          path = std::string(WBC_SHARED_MODELS_DIR) + "/" + p.urdf;
+    }
     if (!std::filesystem::exists(path)) {
       std::string known;
       std::error_code ec;
@@ -153,10 +233,21 @@ std::unique_ptr<World> World::create(const WorldConfig& cfg, std::string& error)
     error = "URDF '" + path + "' has no <robot> element or no root link";
     return nullptr;
   }
+  // Meshes are not part of the published descriptions (models/README.md): drop
+  // the visual elements and the mesh collision geometries (so MuJoCo loads no
+  // file), and the Gazebo extensions. No-op for this project's URDFs (no meshes).
+  stripElements(urdf, "visual", "");
+  stripElements(urdf, "collision", "<mesh");
+  stripElements(urdf, "gazebo", "");
+  std::array<std::string, kSimJoints> joint_names;
+  if (!matchLegJoints(urdf, joint_names, error)) {
+    error = "'" + path + "': " + error;
+    return nullptr;
+  }
   for (int i = 0; i < kSimJoints; ++i) {
-    if (urdfEffort(urdf, kJointNames[static_cast<std::size_t>(i)]) <= 0) {
+    if (urdfEffort(urdf, joint_names[static_cast<std::size_t>(i)]) <= 0) {
       error = std::string("URDF '") + path + "': joint " +
-              kJointNames[static_cast<std::size_t>(i)] +
+              joint_names[static_cast<std::size_t>(i)] +
               " missing or without a positive effort limit";
       return nullptr;
     }
@@ -167,10 +258,14 @@ std::unique_ptr<World> World::create(const WorldConfig& cfg, std::string& error)
     error = "cannot create a temp directory";
     return nullptr;
   }
+  // balanceinertia: the physics needs physical inertias; MuJoCo replaces only a
+  // body's diagonal that violates the triangle inequality (by its mean). This
+  // project's URDFs have none (their MJCF is unchanged); the published ones have
+  // placeholders (models/README.md), which the controller's model keeps as they are.
   std::string floating = urdf;
   floating.insert(robot_tag_end + 1,
                   "\n  <mujoco><compiler discardvisual=\"true\" fusestatic=\"false\" "
-                  "balanceinertia=\"false\"/></mujoco>\n  <link name=\"world\"/>\n"
+                  "balanceinertia=\"true\"/></mujoco>\n  <link name=\"world\"/>\n"
                   "  <joint name=\"floating_base\" type=\"floating\"><parent link=\"world\"/>"
                   "<child link=\"" +
                       root + "\"/><origin xyz=\"0 0 1\" rpy=\"0 0 0\"/></joint>\n");
@@ -248,11 +343,11 @@ std::unique_ptr<World> World::create(const WorldConfig& cfg, std::string& error)
                              w->terrain_->worldXml());
   std::string tail = "  <actuator>\n";
   for (int i = 0; i < kSimJoints; ++i) {
-    const std::string n = kJointNames[static_cast<std::size_t>(i)];
+    const std::string n = joint_names[static_cast<std::size_t>(i)];
     const double eff = urdfEffort(urdf, n);
-    tail += "    <motor name=\"" + n + "\" joint=\"" + n +
-            "\" gear=\"1\" ctrllimited=\"true\" ctrlrange=\"" + num(-eff) + " " + num(eff) +
-            "\"/>\n";
+    tail += "    <motor name=\"" + std::string(kJointNames[static_cast<std::size_t>(i)]) +
+            "\" joint=\"" + n + "\" gear=\"1\" ctrllimited=\"true\" ctrlrange=\"" + num(-eff) +
+            " " + num(eff) + "\"/>\n";
   }
   tail +=
       "  </actuator>\n  <sensor>\n    <framequat name=\"imu_quat\" objtype=\"site\" "
@@ -282,9 +377,9 @@ std::unique_ptr<World> World::create(const WorldConfig& cfg, std::string& error)
   // Name lookups.
   w->base_body_ = mj_name2id(m, mjOBJ_BODY, root.c_str());
   for (int i = 0; i < kSimJoints; ++i) {
-    const int j = mj_name2id(m, mjOBJ_JOINT, kJointNames[static_cast<std::size_t>(i)]);
+    const int j = mj_name2id(m, mjOBJ_JOINT, joint_names[static_cast<std::size_t>(i)].c_str());
     if (j < 0 || m->jnt_type[j] != mjJNT_HINGE) {
-      error = std::string("joint ") + kJointNames[static_cast<std::size_t>(i)] +
+      error = std::string("joint ") + joint_names[static_cast<std::size_t>(i)] +
               " is not a hinge in the model";
       return nullptr;
     }
@@ -293,7 +388,8 @@ std::unique_ptr<World> World::create(const WorldConfig& cfg, std::string& error)
     w->effort_[static_cast<std::size_t>(i)] = m->actuator_ctrlrange[2 * i + 1];
   }
   for (int k = 0; k < kSimFeet; ++k) {
-    const std::string n = std::string(kLegs[k]) + "_foot";
+    const std::string& given = cfg.foot_bodies[static_cast<std::size_t>(k)];
+    const std::string n = given.empty() ? std::string(kLegs[k]) + "_foot" : given;
     const int b = mj_name2id(m, mjOBJ_BODY, n.c_str());
     int g = -1;
     for (int gi = 0; gi < m->ngeom && b >= 0; ++gi)
@@ -315,7 +411,6 @@ std::unique_ptr<World> World::create(const WorldConfig& cfg, std::string& error)
     const auto& hd = w->terrain_->hfieldData();
     for (std::size_t i = 0; i < hd.size(); ++i) m->hfield_data[i] = hd[i];
   }
-  (void)kJoints;
 
   // Initial state: nominal joints, base level, lowest foot `spawn_clearance` above the terrain.
   mjData* d = w->d_;

@@ -73,6 +73,8 @@ struct WorldConfig {
   double spawn_clearance = 0.01;  ///< initial gap between the lowest foot and the terrain [m]
   std::array<double, kSimJoints> q_init{};  ///< initial joint angles [rad]
   bool has_q_init = false;                  ///< q_init given (else zero = legs straight down)
+  /// Foot body names LF, RF, LH, RH (the generated model's foot_names; empty = "<LEG>_foot").
+  std::array<std::string, kSimFeet> foot_bodies{};
 };
 
 /// Ground truth of the simulated robot: for metrics and logs ONLY. The

@@ -1,0 +1,107 @@
+# Published ANYmal B (example-robot-data anymal.urdf, ../shared/models/anymal_b/;
+# issue 8): controller parameters for validating the controller on a description
+# nobody in this project wrote. Start: robots/anymal/params.yaml (the HyQ defaults
+# with the changes marked "ANYmal:"), unchanged except the robot name: the published
+# joint conventions (names LF_HAA.., zero posture, signs) match ours, so q_nominal
+# puts every foot at the same place relative to its hip as on robots/anymal
+# (B_p_foot - B_p_hip = (+-0.093, +-0.153, -0.461) m, checked on the two generated
+# models' leg kinematics). Differences the controller sees through the model only:
+# the published joint limits are +-9.42 rad (no mechanical limit given; ours +-0.72, +-1.57,
+# [-2.6, -0.05]), efforts 80 N m (ours 40).
+# Table 2 and §5. Units: SI, angles in rad. Every key is required.
+robot: pub_anymal_b
+posture:
+  # Nominal posture (paper Fig. 2; DESIGN.md "Facts the paper's text lacks"),
+  # in this project's joint convention (robots/README.md): LF, RF, LH, RH x HAA, HFE, KFE.
+  # ANYmal: HAA 0.05 outwards (was -0.1 inwards, the published stance). Feet do not slide
+  # during stand-up, so this mainly widens the virtual footholds x_f^0 (y +-0.20 -> ~+-0.27 m
+  # once stepped): the narrow 0.40 m track made each trot diagonal a 28 deg line and the
+  # robot trotted at 0.66-0.72 of v_d forward, with 2000+ clipped ticks; +-0.1 outwards loses
+  # lateral speed (0.63 of v_d), +-0.2 trips HAA clipping.
+  q_nominal: [0.05, 0.7, -1.0,  -0.05, 0.7, -1.0,  0.05, -0.7, 1.0,  -0.05, -0.7, 1.0]
+  nominal_height: 0.48      # ANYmal: base above the foot centres at q_nominal [m]
+wbc:
+  stack: S1                 # S1 (eq. 15) or S3 (eq. 14)
+  s3_exact_contact: true    # S3: contact rows as exact equalities first, level-1 QP only if infeasible
+  w_contact: 1.0e6          # eq. 7 weight; levels differ by >= 1e3 (§2.3)
+  w_orientation: 1.0e3      # eq. 8 weight
+  w_posture: 1.0            # eq. 9 weight
+  regularization: 1.0e-6    # Table 2 Hessian regularisation
+  kp_orientation: [1000, 1000, 1000]   # §5 [1/s^2]
+  kd_orientation: [100, 100, 100]      # §5 [1/s]
+  posture_swing:  {kp: [75, 75, 75], kd: [2, 3, 1.25]}     # ANYmal: HyQ's /4 (legs ~4x lighter; N m/rad with inertia scaling); 300 clips swing joints
+  posture_stance: {kp: [500, 500, 500], kd: [20, 20, 20]}   # §5
+  posture_inertia_scaling: true        # swing gains as joint stiffness (App. A, §4.1, §5)
+  friction_mu: 0.8          # §5
+  f_max_xy: 1000            # Table 2 [N]
+  f_min_z: 20               # Table 2 [N]
+  f_max_z: 1000             # Table 2 [N]
+  qdd_max: 500              # Table 2 [rad/s^2]
+  base_acc_max: 500         # same bound on the base [m/s^2, rad/s^2]
+  # Addition to eq. 12 (issue 8): qdd box per joint so that q + qd T + qdd T^2/2 stays
+  # inside [q_min + m, q_max - m] (T = horizon); the QP has no other joint-limit awareness.
+  qdd_limit_margin: 0.02    # m, inside the URDF limits [rad]
+  qdd_limit_horizon: 0.05   # T [s] (0 = off)
+  load_ramp_time: 0.1       # ANYmal: 0.1 s (was 0.05): softer touch-down loading, no HFE clipping at impact [s]
+gait:
+  trot:  {swing_frequency: 2.0, duty_factor: 0.5,  liftoff_phase: [0.0, 0.5, 0.5, 0.0],   step_height: 0.06}  # ANYmal: 6 cm, slower touch-down (pi f h)
+  # ANYmal: crawl 2.5 Hz swings and duty 0.8 (was 2.0 / 0.75): with duty 0.75 there is no
+  # four-feet phase to sway in, the CoM sits on the diagonal edge and falls (~3 s).
+  crawl: {swing_frequency: 2.5, duty_factor: 0.8,  liftoff_phase: [0.25, 0.75, 0.0, 0.5], step_height: 0.06}
+  clik_gain: 10             # Table 2 P [1/s]
+  contact_threshold: 30     # ANYmal: 30 N (a third of the HyQ load per leg)
+  rough_trot_frequency: 0.0    # trot f_sw on rough ground, 0 = off (issue 8, §7) [Hz]
+  roughness_low: 0.005         # roughness where the trot starts to speed up [m]
+  roughness_high: 0.008        # roughness at rough_trot_frequency [m]
+  roughness_filter: 0.1        # low-pass weight of each touch-down's height error [-]
+  max_reach_depth: 0.12     # reaching below lift-off height (§3.3) [m]
+  max_step_length: 0.3      # ANYmal: 0.3 m (was 0.22) so the crawl step v_d 0.9 T_st is not clipped [m]
+  foothold_velocity_gain: 0.3   # ANYmal: 0.3 (was 0.25): catches the crawl->trot switch at 0.1->0.2 m/s [s]
+  crawl_velocity_gain: 0.1      # ANYmal: 0.1 (was 0.25): v_kin in the crawl is mostly sway, not progress [s]
+  crawl_neutral_fraction: 0.5  # crawl touch-down v_d * 0.5 T_st ahead of x_f^0 (kinematic neutral point) [-]
+  stance_centering_gain: 0.2   # ANYmal: 0.2 (was 0.5): less pull-back of stance feet that land behind x_f^0 [1/s]
+  stance_tracking_gain: [2, 2, 4]  # ANYmal: xy 2 (HyQ 8): 8 costs ANYmal 3% of its fastest trot
+  min_opposite_load: 0.0      # §6: weight fraction kept on the leg opposite a crawl swing [-]
+  crawl_sway: 0.2             # ANYmal: 0.2 (was 0): CoM into the support triangle (0.15 slow, 0.4 falls) [-]
+  sway_gain: 5.0              # pull of that sway [1/s]
+limits:
+  vx_max: 0.6
+  vy_max: 0.3
+  wz_max: 0.6
+  lin_acc_max: 0.25         # ANYmal: 0.25 m/s^2 (was 0.5): gentler speed change at a gait switch
+  yaw_acc_max: 1.0
+  roll_max: 0.2
+  pitch_max: 0.2
+  yaw_offset_max: 0.3
+  angle_rate_max: 0.3
+  height_min: 0.36
+  height_max: 0.52
+  height_rate_max: 0.1
+safety:
+  stand_up_time: 1.5
+  stand_down_time: 1.5
+  stand_kp: [80, 80, 80]    # ANYmal: 40 N m drives
+  stand_kd: [4, 4, 4]
+  damping_kd: 2
+  tilt_limit: 0.6
+  command_timeout: 0.5
+  sensor_timeout: 0.005
+  max_qp_failures: 2
+  joint_limit_margin: 0.05
+  torque_limit_time: 0.5     # ANYmal: 0.5 s as HyQ (was 0.1): touch-downs on rough terrain clip the 40 N m drives for 0.1-0.2 s while the robot stays up (issue 8 suite) [s]
+terrain:
+  # Terrain estimator (issue 8; paper §3.3, §4.6): plane of the recent footholds from leg
+  # kinematics. Used for the swing frame (eq. 27), friction-cone and contact normals
+  # (eq. 10, 18) and the trunk orientation reference on slopes.
+  estimator: true
+  filter_time: 0.2          # low-pass of the plane slopes [s]
+  outlier_threshold: 0.04   # leave-one-out residual that rejects a foothold [m]
+  max_inclination: 0.6      # bound on the estimated inclination [rad]
+  min_spread: 0.05          # footholds must span this in both axes, else keep the estimate [m]
+  trunk_alignment: 1.0      # fraction of the terrain roll/pitch in the trunk reference (§4.6) [-]
+stability:
+  trot_min_stance_load: 0.0       # §6 in a trot: weight fraction kept per leg of the staying pair while the other unloads [-]
+  push_gain_scale: 0.0            # push recovery: capture-point foothold gain sqrt(h/g) x this past the threshold [-]
+  push_velocity_threshold: 0.15   # |v_kin - v_d| that counts as a disturbance [m/s]
+  foothold_workspace_radius: 0.2  # planned foothold within this of x_f^0 in H (leg workspace) [m]
+  joint_reference_margin: 0.1     # postural reference kept this far inside the joint limits [rad]

@@ -1,0 +1,104 @@
+# Published HyQ (example-robot-data hyq.urdf, ../shared/models/hyq/; issue 8):
+# controller parameters for validating the controller on a description nobody in
+# this project wrote. Start: robots/hyq/params.yaml, unchanged except below.
+# Units: SI, angles in rad. Every key is required.
+#
+# What changed and why:
+# - q_nominal is in the PUBLISHED joint conventions (zero posture and signs differ
+#   from ours: its HAA axes point so that abduction outwards is negative on both
+#   sides, its thigh is 0.35 m with an 0.08 m HAA-HFE offset). The values put every
+#   foot at the same place relative to its hip as our q_nominal does on
+#   robots/hyq (B_p_foot - B_p_hip = (+-0.001, +-0.131, -0.502) m), solved by
+#   Newton iterations on the two generated models' leg kinematics (residual
+#   < 1e-15 m). Our [0.1, 0.75, -1.5] (LF) becomes [-0.2549, 0.8823, -1.7789].
+# - nominal_height: the same 0.50 m (the hips sit at the same place in both base
+#   frames, z = 0, and the feet 0.502 m below them).
+robot: pub_hyq
+posture:
+  # LF, RF, LH, RH x HAA, HFE, KFE (the generated model's order; names lf_haa_joint..).
+  q_nominal: [-0.2549, 0.8823, -1.7789,  -0.2549, 0.8823, -1.7789,
+              -0.2549, -0.8823, 1.7789,  -0.2549, -0.8823, 1.7789]
+  nominal_height: 0.50      # base above the foot centres at q_nominal [m] (eq. 17)
+wbc:
+  stack: S1                 # S1 (eq. 15) or S3 (eq. 14)
+  s3_exact_contact: true    # S3: contact rows as exact equalities first, level-1 QP only if infeasible
+  w_contact: 1.0e6          # eq. 7 weight; levels differ by >= 1e3 (§2.3)
+  w_orientation: 1.0e3      # eq. 8 weight
+  w_posture: 1.0            # eq. 9 weight
+  regularization: 1.0e-6    # Table 2 Hessian regularisation
+  kp_orientation: [1000, 1000, 1000]   # §5 [1/s^2]
+  kd_orientation: [100, 100, 100]      # §5 [1/s]
+  posture_swing:  {kp: [300, 300, 300], kd: [8, 12, 5]}     # §5
+  posture_stance: {kp: [500, 500, 500], kd: [20, 20, 20]}   # §5
+  posture_inertia_scaling: true        # swing gains as joint stiffness (App. A, §4.1, §5)
+  friction_mu: 0.8          # §5
+  f_max_xy: 1000            # Table 2 [N]
+  f_min_z: 20               # Table 2 [N]
+  f_max_z: 1000             # Table 2 [N]
+  qdd_max: 500              # Table 2 [rad/s^2]
+  base_acc_max: 500         # same bound on the base [m/s^2, rad/s^2]
+  # Addition to eq. 12 (issue 8): qdd box per joint so that q + qd T + qdd T^2/2 stays
+  # inside [q_min + m, q_max - m] (T = horizon); the QP has no other joint-limit awareness.
+  qdd_limit_margin: 0.02    # m, inside the URDF limits [rad]
+  qdd_limit_horizon: 0.05   # T [s] (0 = off)
+  load_ramp_time: 0.05      # smooth (un)loading of F_z bounds (§4.2, §6) [s]
+gait:
+  trot:  {swing_frequency: 2.0, duty_factor: 0.5,  liftoff_phase: [0.0, 0.5, 0.5, 0.0],   step_height: 0.1}
+  crawl: {swing_frequency: 2.5, duty_factor: 0.75, liftoff_phase: [0.25, 0.75, 0.0, 0.5], step_height: 0.1}
+  clik_gain: 10             # Table 2 P [1/s]
+  contact_threshold: 50     # §4.3 [N]
+  rough_trot_frequency: 3.0    # trot f_sw on rough ground, 0 = off (issue 8, §7) [Hz]
+  roughness_low: 0.0035        # roughness where the trot starts to speed up [m]
+  roughness_high: 0.005        # roughness at rough_trot_frequency [m]
+  roughness_filter: 0.1        # low-pass weight of each touch-down's height error [-]
+  max_reach_depth: 0.12     # reaching below lift-off height (§3.3) [m]
+  max_step_length: 0.3      # leg workspace bound on L_s [m]
+  foothold_velocity_gain: 0.25  # k (v_kin - v_des) on the virtual foothold [s] (0 = paper only)
+  crawl_velocity_gain: 0.25     # the same in the crawl (three feet down) [s]
+  crawl_neutral_fraction: 0.5  # crawl touch-down v_d * 0.5 T_st ahead of x_f^0 (kinematic neutral point) [-]
+  stance_centering_gain: 0.5   # pull of stance references to the virtual footholds [1/s]
+  stance_tracking_gain: [8, 8, 4]  # pull of stance references to the measured feet, x y z of H [1/s]
+  min_opposite_load: 0.0      # §6: weight fraction kept on the leg opposite a crawl swing [-]
+  crawl_sway: 0.0             # crawl: sway towards the next support triangle [-]
+  sway_gain: 5.0              # pull of that sway [1/s]
+limits:
+  vx_max: 0.6
+  vy_max: 0.3
+  wz_max: 0.6
+  lin_acc_max: 0.5
+  yaw_acc_max: 1.0
+  roll_max: 0.2
+  pitch_max: 0.2
+  yaw_offset_max: 0.3
+  angle_rate_max: 0.3
+  height_min: 0.40
+  height_max: 0.56
+  height_rate_max: 0.1
+safety:
+  stand_up_time: 1.5
+  stand_down_time: 1.5
+  stand_kp: [300, 300, 300]
+  stand_kd: [15, 15, 15]
+  damping_kd: 10
+  tilt_limit: 0.6
+  command_timeout: 0.5
+  sensor_timeout: 0.005
+  max_qp_failures: 2
+  joint_limit_margin: 0.05
+  torque_limit_time: 0.5     # continuous torque clipping that trips damping [s]
+terrain:
+  # Terrain estimator (issue 8; paper §3.3, §4.6): plane of the recent footholds from leg
+  # kinematics. Used for the swing frame (eq. 27), friction-cone and contact normals
+  # (eq. 10, 18) and the trunk orientation reference on slopes.
+  estimator: true
+  filter_time: 0.2          # low-pass of the plane slopes [s]
+  outlier_threshold: 0.04   # leave-one-out residual that rejects a foothold [m]
+  max_inclination: 0.6      # bound on the estimated inclination [rad]
+  min_spread: 0.05          # footholds must span this in both axes, else keep the estimate [m]
+  trunk_alignment: 1.0      # fraction of the terrain roll/pitch in the trunk reference (§4.6) [-]
+stability:
+  trot_min_stance_load: 0.0       # §6 in a trot: weight fraction kept per leg of the staying pair while the other unloads [-]
+  push_gain_scale: 0.0            # push recovery: capture-point foothold gain sqrt(h/g) x this past the threshold [-]
+  push_velocity_threshold: 0.15   # |v_kin - v_d| that counts as a disturbance [m/s]
+  foothold_workspace_radius: 0.25 # planned foothold within this of x_f^0 in H (leg workspace) [m]
+  joint_reference_margin: 0.1     # postural reference kept this far inside the joint limits [rad]
