@@ -34,6 +34,9 @@ wbc_warnings(wbc-table3)
 # wbc-suite: the rough-terrain scenario suite (issue 8) over wbc-sim runs; table + md + JSON.
 add_executable(wbc-suite tools/wbc_suite.cpp)
 wbc_warnings(wbc-suite)
+if(WBC_PUBLISHED_MODELS)
+  target_compile_definitions(wbc-suite PRIVATE WBC_PUBLISHED_MODELS=1)
+endif()
 add_dependencies(wbc-suite wbc-sim)
 
 # The joint-driver emulator (issue 9): MuJoCo robot behind MIT-mode CAN drivers.

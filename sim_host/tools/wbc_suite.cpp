@@ -13,6 +13,9 @@
 //                  ROBOT=FILE]
 //                  [--wbc-sim PATH]
 //                  [--require SCENARIO/ROBOT/GAIT>=K ...] [--list]
+// Robots: hyq, anymal, and (built with WBC_PUBLISHED_MODELS, i.e. ../shared/models present)
+// pub_hyq, pub_anymal_b, the published descriptions, on the scenarios publishedScenario()
+// lists.
 // Exit: 0 done (and every --require met), 1 a --require not met, 2 bad input, 3 a run could
 // not be started or gave no summary.
 #include <fcntl.h>
@@ -41,11 +44,31 @@ namespace fs = std::filesystem;
 
 struct RobotInfo {
   std::string name;
-  double mass_kg;    ///< total mass (generated model summary) [kg]
-  double leg_scale;  ///< leg length relative to HyQ (thigh + shank) [-]
+  double mass_kg;          ///< total mass (generated model summary) [kg]
+  double leg_scale;        ///< leg length relative to HyQ (thigh + shank) [-]
+  bool published = false;  ///< a published description (../shared/models, issue 8)
 };
 // HyQ-class: 0.35 + 0.35 m legs, 87.2 kg; ANYmal-class: 0.25 + 0.32 m, 30.4 kg (robots/README.md).
-const RobotInfo kRobots[] = {{"hyq", 87.2, 1.0}, {"anymal", 30.4, 0.57 / 0.70}};
+// Published (example-robot-data; wbc-sim finds them when built with WBC_PUBLISHED_MODELS):
+// HyQ 0.35 + 0.346 m, 86.77 kg; ANYmal B 0.25 + 0.32 m, 30.48 kg (generated model summaries).
+const RobotInfo kRobots[] = {{"hyq", 87.2, 1.0},
+                             {"anymal", 30.4, 0.57 / 0.70},
+                             {"pub_hyq", 86.77, 0.696 / 0.70, true},
+                             {"pub_anymal_b", 30.48, 0.57 / 0.70, true}};
+#if WBC_PUBLISHED_MODELS
+constexpr bool kHavePublished = true;
+#else
+constexpr bool kHavePublished = false;
+#endif
+
+/// The scenarios the published descriptions run (issue 8 asks for them "when present"): the
+/// reference and the ones with a 100% target or a survived-push target, where a miss says
+/// most about a description nobody here tuned the controller for.
+bool publishedScenario(const std::string& name) {
+  for (const char* n : {"flat", "rough_3cm", "step_up_5cm", "step_down_5cm", "push_0.2bw"})
+    if (name == n) return true;
+  return false;
+}
 
 /// One scenario of the suite: terrain and command; random ones run --seeds seeds.
 struct Scenario {
@@ -90,6 +113,7 @@ struct Options {
   std::string out = "out/suite";
   int jobs = 2;
   int seeds = 10;
+  /// hyq, anymal, and the published descriptions when wbc-sim has them (main()).
   std::vector<std::string> robots = {"hyq", "anymal"};
   std::vector<std::string> only;
   std::vector<std::string> gaits = {"trot", "crawl"};
@@ -251,6 +275,8 @@ int usage(const std::string& msg) {
 
 int main(int argc, char** argv) {
   Options o;
+  if (kHavePublished) o.robots = {"hyq", "anymal", "pub_hyq", "pub_anymal_b"};
+  const std::string known = kHavePublished ? "hyq, anymal, pub_hyq, pub_anymal_b" : "hyq, anymal";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto val = [&]() -> std::string { return i + 1 < argc ? argv[++i] : std::string(); };
@@ -272,9 +298,10 @@ int main(int argc, char** argv) {
     } else if (a == "--robots") {
       o.robots = split(val(), ',');
       for (const auto& r : o.robots)
-        if (std::none_of(std::begin(kRobots), std::end(kRobots),
-                         [&](const RobotInfo& k) { return k.name == r; }))
-          return usage("unknown robot '" + r + "' (known: hyq, anymal)");
+        if (std::none_of(std::begin(kRobots), std::end(kRobots), [&](const RobotInfo& k) {
+              return k.name == r && (kHavePublished || !k.published);
+            }))
+          return usage("unknown robot '" + r + "' (known: " + known + ")");
     } else if (a == "--gaits") {
       o.gaits = split(val(), ',');
       for (const auto& g : o.gaits)
@@ -322,6 +349,7 @@ int main(int argc, char** argv) {
     for (const std::string& robot : o.robots) {
       const RobotInfo& ri = *std::find_if(std::begin(kRobots), std::end(kRobots),
                                           [&](const RobotInfo& k) { return k.name == robot; });
+      if (ri.published && !publishedScenario(sc.name)) continue;
       for (const std::string& gait : sc.gaits) {
         if (std::find(o.gaits.begin(), o.gaits.end(), gait) == o.gaits.end()) continue;
         const int nseed = sc.random ? o.seeds : 1;
