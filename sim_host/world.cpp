@@ -83,7 +83,9 @@ std::string rootLink(const std::string& urdf) {
   return "";
 }
 
-/// Effort limit [N m] of joint `name` in the URDF text, or -1 if absent.
+/// Effort limit [N m] of joint `name` in the URDF text, or -1 if absent. The URDF
+/// attribute `effort` only (as urdfdom and the code generator read it), not extensions
+/// such as the published ANYmal B's `command_effort="40"` before its `effort="80"`.
 double urdfEffort(const std::string& urdf, const std::string& name) {
   const std::string key = "<joint name=\"" + name + "\"";
   const auto start = urdf.find(key);
@@ -92,7 +94,7 @@ double urdfEffort(const std::string& urdf, const std::string& name) {
   const std::string body =
       urdf.substr(start, end == std::string::npos ? std::string::npos : end - start);
   std::smatch m;
-  if (!std::regex_search(body, m, std::regex(R"(effort\s*=\s*"([^"]+)\")"))) return -1;
+  if (!std::regex_search(body, m, std::regex(R"(\beffort\s*=\s*"([^"]+)\")"))) return -1;
   char* e = nullptr;
   const double v = std::strtod(m[1].str().c_str(), &e);
   return (e != nullptr && *e == '\0' && std::isfinite(v)) ? v : -1;
