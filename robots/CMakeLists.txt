@@ -33,7 +33,9 @@ if(WBC_PUBLISHED_MODELS)
                      FEET lf_foot,rf_foot,lh_foot,rh_foot)
   wbc_generate_model(NAME pub_anymal_b URDF ${WBC_SHARED_MODELS_DIR}/anymal_b/anymal_b.urdf
                      FEET LF_FOOT,RF_FOOT,LH_FOOT,RH_FOOT)
-  target_link_libraries(wbc_robots PUBLIC wbc_model_pub_hyq wbc_model_pub_anymal_b)
-  target_compile_definitions(wbc_robots PUBLIC WBC_PUBLISHED_MODELS=1)
+  # PRIVATE: only registry.cpp sees the generated headers and the define, so the
+  # compile commands of everything else that links wbc_robots stay the same.
+  target_link_libraries(wbc_robots PRIVATE wbc_model_pub_hyq wbc_model_pub_anymal_b)
+  target_compile_definitions(wbc_robots PRIVATE WBC_PUBLISHED_MODELS=1)
   message(STATUS "robots: published models pub_hyq, pub_anymal_b from ${WBC_SHARED_MODELS_DIR}")
 endif()
