@@ -20,6 +20,15 @@ target_link_libraries(test_sim_closed_loop PRIVATE wbc_sim GTest::gtest_main)
 wbc_warnings(test_sim_closed_loop)
 gtest_discover_tests(test_sim_closed_loop DISCOVERY_TIMEOUT 30 PROPERTIES LABELS sim TIMEOUT 120)
 
+# The published descriptions (../shared/models; robots/CMakeLists.txt): only when registered.
+if(WBC_PUBLISHED_MODELS)
+  add_executable(test_sim_published test_sim_published.cpp)
+  target_link_libraries(test_sim_published PRIVATE wbc_sim wbc_robots GTest::gtest_main)
+  wbc_warnings(test_sim_published)
+  gtest_discover_tests(test_sim_published DISCOVERY_TIMEOUT 30
+                       PROPERTIES LABELS "sim;closed_loop;published" TIMEOUT 120)
+endif()
+
 add_test(NAME sim.bad_input
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh $<TARGET_FILE:wbc-sim> ${PROJECT_SOURCE_DIR}/robots)
 set_tests_properties(sim.bad_input PROPERTIES LABELS sim TIMEOUT 60)

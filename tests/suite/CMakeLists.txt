@@ -1,7 +1,8 @@
 # tests/suite: the shortened rough-terrain suite of issue 8 (wbc-suite, trot and crawl, seeds 1-2,
 # both robots) with asserted pass counts, so a regression shows. The full suite and its
 # table: README "Rough terrain". Runs 38 wbc-sim runs (28 trot, 10 crawl at 0.15 m/s) on 2 jobs
-# (30-50 s on the shared dev machine). Counts are the measured ones (README table, seeds 1-2):
+# (30-50 s on the shared dev machine), plus 18 (9 per robot) with the published descriptions.
+# Counts are the measured ones (README table, seeds 1-2):
 # HyQ +-6 cm and cobbles trot are 2/2 and 1/2 with the rough-terrain trot timing (1/2 and 1/2
 # without); the other scenarios that miss the issue's targets are left out here (they would
 # only assert a failure).
@@ -19,6 +20,20 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
     --require flat/hyq/crawl>=1 --require flat/anymal/crawl>=1
     --require step_up_5cm/hyq/crawl>=1 --require step_up_5cm/anymal/crawl>=1
     --require step_down_5cm/hyq/crawl>=1 --require step_down_5cm/anymal/crawl>=1)
+  # The published descriptions (WBC_PUBLISHED_MODELS: wbc-suite adds them to its default
+  # robots on flat, +-3 cm, 5 cm steps and the 0.2 BW push; README "Rough terrain"). Asserted
+  # at the measured seed 1-2 counts; pub_hyq's crawl on the steps and pub_anymal_b's +-3 cm
+  # trot (seeds 1-2 both short of 3 m: 2.70, 2.08 m) are left out (they would only assert a
+  # failure).
+  if(WBC_PUBLISHED_MODELS)
+    list(APPEND _req
+      --require flat/pub_hyq/trot>=1 --require flat/pub_anymal_b/trot>=1
+      --require flat/pub_anymal_b/crawl>=1 --require step_up_5cm/pub_anymal_b/crawl>=1
+      --require rough_3cm/pub_hyq/trot>=2 --require step_down_5cm/pub_anymal_b/crawl>=1
+      --require step_up_5cm/pub_hyq/trot>=1 --require step_up_5cm/pub_anymal_b/trot>=1
+      --require step_down_5cm/pub_hyq/trot>=1 --require step_down_5cm/pub_anymal_b/trot>=1
+      --require push_0.2bw/pub_hyq/trot>=1 --require push_0.2bw/pub_anymal_b/trot>=1)
+  endif()
   add_test(NAME suite_rough_terrain_short
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_short
                    --seeds 2 --jobs 2 --gaits trot,crawl
