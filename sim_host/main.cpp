@@ -19,7 +19,8 @@ using wbc::sim::RunConfig;
 
 const char* kUsage =
     "usage: wbc-sim [options]\n"
-    "  --robot NAME            robot (robots/NAME/NAME.urdf): hyq (default), anymal\n"
+    "  --robot NAME            robot (robots/NAME/NAME.urdf): hyq (default), anymal;\n"
+    "                          pub_hyq, pub_anymal_b (../shared/models, when built with them)\n"
     "  --urdf FILE             simulate this URDF instead of the robot's own\n"
     "  --terrain SPEC          flat | slope:DEG | heightfield:AMP,RES[,SEED] | steps:H,W[,N] |\n"
     "                          boxes:HMAX[,SIZE[,SEED]]   (m, deg; default flat)\n"
