@@ -30,7 +30,10 @@ wbc:
   kp_orientation: [1000, 1000, 1000]   # §5 [1/s^2]
   kd_orientation: [100, 100, 100]      # §5 [1/s]
   posture_swing:  {kp: [75, 75, 75], kd: [2, 3, 1.25]}     # ANYmal: HyQ's /4 (legs ~4x lighter; N m/rad with inertia scaling); 300 clips swing joints
-  posture_stance: {kp: [500, 500, 500], kd: [20, 20, 20]}   # §5
+  # ANYmal: stance kd 40 (§5's 20): more damping of the base over the stance feet; 10 deg
+  # up went 0/1 -> 1/1 (short of 3 m with 20: the base slid back in two-leg support),
+  # rough +-3 cm 8 -> 9/10 (README "Rough terrain"; 30 and 60 measured too).
+  posture_stance: {kp: [500, 500, 500], kd: [40, 40, 40]}
   posture_inertia_scaling: true        # swing gains as joint stiffness (App. A, §4.1, §5)
   friction_mu: 0.8          # §5
   f_max_xy: 1000            # Table 2 [N]
@@ -42,6 +45,10 @@ wbc:
   # inside [q_min + m, q_max - m] (T = horizon); the QP has no other joint-limit awareness.
   qdd_limit_margin: 0.02    # m, inside the URDF limits [rad]
   qdd_limit_horizon: 0.05   # T [s] (0 = off)
+  # Addition to eq. 4/10-12 (issue 8; the paper's QP has no torque rows): the actuated rows
+  # of eq. 3 bounded by +-fraction x tau_max (URDF effort) inside the QP (0 = off); 0.95
+  # leaves the drives 5 % so solver tolerance does not count as clipping (README "Rough terrain").
+  torque_limit_fraction: 0.95
   load_ramp_time: 0.1       # ANYmal: 0.1 s (was 0.05): softer touch-down loading, no HFE clipping at impact [s]
 gait:
   trot:  {swing_frequency: 2.0, duty_factor: 0.5,  liftoff_phase: [0.0, 0.5, 0.5, 0.0],   step_height: 0.06}  # ANYmal: 6 cm, slower touch-down (pi f h)

@@ -41,6 +41,11 @@ wbc:
   # inside [q_min + m, q_max - m] (T = horizon); the QP has no other joint-limit awareness.
   qdd_limit_margin: 0.02    # m, inside the URDF limits [rad]
   qdd_limit_horizon: 0.05   # T [s] (0 = off)
+  # Addition to eq. 4/10-12 (issue 8; the paper's QP has no torque rows): the actuated rows
+  # of eq. 3 bounded by +-fraction x tau_max (URDF effort) inside the QP (0 = off). Off for
+  # HyQ: 0.95 gains on the suite (+-6 cm 3 -> 7/10) but the omnidirectional rough trot
+  # (sim_host/scenarios/rough_trot.txt) falls on seeds 1-2 with it, not without (README).
+  torque_limit_fraction: 0.0
   load_ramp_time: 0.05      # smooth (un)loading of F_z bounds (§4.2, §6) [s]
 gait:
   trot:  {swing_frequency: 2.0, duty_factor: 0.5,  liftoff_phase: [0.0, 0.5, 0.5, 0.0],   step_height: 0.1}
