@@ -84,8 +84,8 @@ TEST_P(PublishedWorld, StandsThenTrotsAtQuarterMetrePerSecond) {
   const RunSummary s = runSim(c, out, err);
   ASSERT_EQ(s.exit_code, 0) << out.str() << err.str();
   EXPECT_FALSE(s.fell);
-  // Measured (README "Rough terrain", published descriptions): pub_hyq 0.255, pub_anymal_b
-  // 0.212 m/s at v_d = 0.25 m/s; 9 s of trot (less the speed ramp) cover ~2 m.
+  // Measured (wbc-sim --gait trot --vx 0.25 --duration 15 on flat ground): pub_hyq 0.255,
+  // pub_anymal_b 0.210 m/s mean; 9 s of trot (less the speed ramp) cover ~2 m.
   EXPECT_GT(s.displacement_x, 1.5) << out.str();
   EXPECT_LT(std::fabs(s.displacement_y), 0.3) << out.str();
   EXPECT_LT(s.tilt_max, 0.1) << out.str();

@@ -23,7 +23,7 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   # The published descriptions (WBC_PUBLISHED_MODELS: wbc-suite adds them to its default
   # robots on flat, +-3 cm, 5 cm steps and the 0.2 BW push; README "Rough terrain"). Asserted
   # at the measured seed 1-2 counts; pub_hyq's crawl on the steps and pub_anymal_b's +-3 cm
-  # trot (seeds 1-2 both short of 3 m: 2.70, 2.08 m) are left out (they would only assert a
+  # trot (seeds 1-2 both short of 3 m: 2.49, 2.93 m) are left out (they would only assert a
   # failure).
   if(WBC_PUBLISHED_MODELS)
     list(APPEND _req
