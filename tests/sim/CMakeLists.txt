@@ -25,8 +25,9 @@ if(WBC_PUBLISHED_MODELS)
   add_executable(test_sim_published test_sim_published.cpp)
   target_link_libraries(test_sim_published PRIVATE wbc_sim wbc_robots GTest::gtest_main)
   wbc_warnings(test_sim_published)
-  gtest_discover_tests(test_sim_published DISCOVERY_TIMEOUT 30
-                       PROPERTIES LABELS "sim;closed_loop;published" TIMEOUT 120)
+  # One CTest entry (the 4 cases, ~4 s): gtest_discover_tests splits a label list.
+  add_test(NAME sim.published COMMAND test_sim_published)
+  set_tests_properties(sim.published PROPERTIES LABELS "sim;closed_loop;published" TIMEOUT 120)
 endif()
 
 add_test(NAME sim.bad_input
