@@ -1,16 +1,15 @@
 # tests/suite: the shortened rough-terrain suite of issue 8 (wbc-suite, trot and crawl, seeds 1-2,
 # both robots) with asserted pass counts, so a regression shows. The full suite and its
-# table: README "Rough terrain". Runs 38 wbc-sim runs (28 trot, 10 crawl at 0.15 m/s) on 2 jobs
+# table: README "Rough terrain". Runs 34 wbc-sim runs (24 trot, 10 crawl at 0.15 m/s) on 2 jobs
 # (30-50 s on the shared dev machine), plus 18 (9 per robot) with the published descriptions.
-# Counts are the measured ones (README table, seeds 1-2):
-# HyQ +-6 cm and cobbles trot are 2/2 and 1/2 with the rough-terrain trot timing (1/2 and 1/2
-# without); the other scenarios that miss the issue's targets are left out here (they would
-# only assert a failure).
+# Counts are the measured ones (README table, seeds 1-2); scenarios that miss the issue's
+# targets are left out here (they would only assert a failure). HyQ +-6 cm and cobbles trot
+# run over all 10 seeds in suite_rough_terrain_hyq below: at 2 seeds a 30-40 % cell
+# asserts a coin flip that any change of the controller reshuffles.
 if(TARGET wbc-suite AND TARGET wbc-sim)
   set(_req
     --require flat/hyq/trot>=1 --require flat/anymal/trot>=1
     --require rough_3cm/hyq/trot>=2 --require rough_3cm/anymal/trot>=2
-    --require rough_6cm/hyq/trot>=2 --require cobbles_8cm/hyq/trot>=1
     --require step_up_5cm/hyq/trot>=1 --require step_up_5cm/anymal/trot>=1
     --require step_down_5cm/hyq/trot>=1 --require step_down_5cm/anymal/trot>=1
     --require slope_up_10deg/hyq/trot>=1 --require slope_down_10deg/hyq/trot>=1
@@ -37,9 +36,17 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   add_test(NAME suite_rough_terrain_short
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_short
                    --seeds 2 --jobs 2 --gaits trot,crawl
-                   --only flat,rough_3cm,rough_6cm,cobbles_8cm,step_up_5cm,step_down_5cm,slope_up_10deg,slope_down_10deg,push_0.2bw,sensor_noise
+                   --only flat,rough_3cm,step_up_5cm,step_down_5cm,slope_up_10deg,slope_down_10deg,push_0.2bw,sensor_noise
                    ${_req})
   set_tests_properties(suite_rough_terrain_short PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
+
+  # HyQ's rough trot cells over the suite's 10 seeds: cobbles at the issue's 90 % target
+  # (measured 9/10), +-6 cm at the measured 3/10 (target 90 %, missed: README says why).
+  add_test(NAME suite_rough_terrain_hyq
+           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_hyq
+                   --seeds 10 --jobs 2 --robots hyq --gaits trot --only rough_6cm,cobbles_8cm
+                   --require cobbles_8cm/hyq/trot>=9 --require rough_6cm/hyq/trot>=3)
+  set_tests_properties(suite_rough_terrain_hyq PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
 
   # Bad input of wbc-suite: a clear error, exit 2, nothing run.
   add_test(NAME suite_bad_input
