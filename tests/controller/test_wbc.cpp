@@ -4,6 +4,7 @@
 // and the torque rows (addition: eq. 3's actuated rows bounded in the QP).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 #include <random>
 #include <type_traits>
@@ -386,8 +387,11 @@ TEST_P(WbcStatic, TorqueRowsKeepTheCommandedTorquesWithinTheLimit) {
   EXPECT_TRUE(info.torque_rows);
   EXPECT_FALSE(info.torque_rows_dropped);
   const VecJ tau = inverseDynamicsTorques(f.dyn, x);
+  // The solver works in double; x is rounded to Scalar on the way out, so the float build
+  // meets each bound to its own rounding (~1e-7 relative), the double build to 1e-6.
+  const double rel = std::max(1e-6, 64.0 * std::numeric_limits<Scalar>::epsilon());
   for (int j = 0; j < kNj; ++j)
-    EXPECT_LE(std::abs(tau[j]), frac * rc.tau_max[j] * (1 + 1e-6) + 1e-6) << "joint " << j;
+    EXPECT_LE(std::abs(tau[j]), frac * rc.tau_max[j] * (1 + rel) + rel) << "joint " << j;
   const Eigen::Matrix<Scalar, kNeqDyn, 1> r_dyn = f.tasks.A_dyn * x - f.tasks.b_dyn;
   EXPECT_LT(r_dyn.norm(), 1e-6 * (1 + f.tasks.b_dyn.norm()));  // eq. 4
   for (int i = 0; i < kNFeet; ++i) {
@@ -396,9 +400,10 @@ TEST_P(WbcStatic, TorqueRowsKeepTheCommandedTorquesWithinTheLimit) {
       EXPECT_EQ(F.norm(), 0);
       continue;
     }
-    EXPECT_GE(F.z(), f.params.f_min_z - 1e-6);
-    EXPECT_LE(std::abs(F.x()), 0.7071067811865476 * f.params.friction_mu * F.z() + 1e-6);
-    EXPECT_LE(std::abs(F.y()), 0.7071067811865476 * f.params.friction_mu * F.z() + 1e-6);
+    EXPECT_GE(F.z(), f.params.f_min_z - rel * (1 + F.z()));
+    const double cone = 0.7071067811865476 * f.params.friction_mu * F.z();  // eq. 10
+    EXPECT_LE(std::abs(F.x()), cone + rel * (1 + F.z()));
+    EXPECT_LE(std::abs(F.y()), cone + rel * (1 + F.z()));
   }
   // S3 keeps the same bound.
   WbcStack s3;
@@ -408,7 +413,7 @@ TEST_P(WbcStatic, TorqueRowsKeepTheCommandedTorquesWithinTheLimit) {
   EXPECT_TRUE(info.torque_rows);
   const VecJ tau3 = inverseDynamicsTorques(f.dyn, x3);
   for (int j = 0; j < kNj; ++j)
-    EXPECT_LE(std::abs(tau3[j]), frac * rc.tau_max[j] * (1 + 1e-6) + 1e-6) << "S3 joint " << j;
+    EXPECT_LE(std::abs(tau3[j]), frac * rc.tau_max[j] * (1 + rel) + rel) << "S3 joint " << j;
 }
 
 /// Near the nominal stance nothing approaches the limit: the rows change nothing.
