@@ -974,19 +974,6 @@ class Engine {
   /// with the whole op list; ordinary ticks (6-12 steps) never reach it.
   static constexpr int kExplicitAfter = 16;
 
-  /// Hot start (Settings::warm_start): the previous solve's active inequalities go
-  /// straight into the factorisation (d = J^T n and one Householder reflector each, no
-  /// primal or dual step), then one KKT step (kktCorrect) moves (x, u) to the minimiser
-  /// on that active set. Rows whose multiplier comes out negative are dropped and the
-  /// step repeated until every inequality multiplier is >= 0. The result is a GI S-pair
-  /// (x minimises the QP subject to a linearly independent active set held as
-  /// equalities, u_ineq >= 0), and GI may start from any S-pair as from the
-  /// unconstrained minimiser: the dual objective still increases at every step, and the
-  /// termination and infeasibility arguments use only the S-pair property (GI 1983,
-  /// Sec. 3). A wrong guess costs drops, never correctness. Entering the same rows one
-  /// regular GI step each (the earlier warm start) took partial steps and drops on the
-  /// way: 30 iterations for 8 final active rows in the worst S1 tick. Every add and
-  /// every drop counts as an iteration (Settings::max_iterations).
   /// Reduced constraint id of warm-start entry k, or -1 if it does not apply now (row
   /// gone or without free variables, bound of a now fixed variable, already active,
   /// infinite bound on its side).
@@ -1005,6 +992,19 @@ class Engine {
     return id;
   }
 
+  /// Hot start (Settings::warm_start): the previous solve's active inequalities go
+  /// straight into the factorisation (d = J^T n and one Householder reflector each, no
+  /// primal or dual step), then one KKT step (kktCorrect) moves (x, u) to the minimiser
+  /// on that active set. Rows whose multiplier comes out negative are dropped and the
+  /// step repeated until every inequality multiplier is >= 0. The result is a GI S-pair
+  /// (x minimises the QP subject to a linearly independent active set held as
+  /// equalities, u_ineq >= 0), and GI may start from any S-pair as from the
+  /// unconstrained minimiser: the dual objective still increases at every step, and the
+  /// termination and infeasibility arguments use only the S-pair property (GI 1983,
+  /// Sec. 3). A wrong guess costs drops, never correctness. Entering the same rows one
+  /// regular GI step each (the earlier warm start) took partial steps and drops on the
+  /// way: 30 iterations for 8 final active rows in the worst S1 tick. Every add and
+  /// every drop counts as an iteration (Settings::max_iterations).
   Step hotStart() {
     const int n = nf_;
     const int q_start = w_.q;

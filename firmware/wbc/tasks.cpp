@@ -33,8 +33,8 @@ void buildTorqueRows(const ModelDynamics& d, const VecJ& tau_max, Scalar fractio
   t.n_tau_rows = 0;
   if (!(fraction > 0) || !tau_max.allFinite()) return;
   // tau = M_a qdd + h_a - sum_i J_i,a^T F_i (eq. 3, actuated rows), as rows of x = [qdd; F].
-  // J_i,a^T has non-zeros only in leg i's three joint rows, so the F block is 3 x 3 per leg.
-  t.C_tau.setZero();
+  // J_i,a^T has non-zeros only in leg i's three joint rows, so the F block is 3 x 3 per leg;
+  // the other F blocks are zero from WbcTasks' construction and never written.
   t.C_tau.template leftCols<kNv>() = d.M.template block<kNj, kNv>(6, 0);
   for (int i = 0; i < kNFeet; ++i)
     t.C_tau.template block<3, 3>(3 * i, kNv + 3 * i) =

@@ -180,30 +180,21 @@ void BM_ControllerTick(benchmark::State& state, const char* robot, bool qdd_limi
   state.counters["replay_exact"] = mismatches == 0 ? 1 : 0;
 }
 
-BENCHMARK_CAPTURE(BM_ControllerTick, hyq, "hyq", true, true)
-    ->UseManualTime()
-    ->Unit(benchmark::kMicrosecond)
-    ->Iterations((kRecordTicks - kWarmTicks) * kPasses);
-BENCHMARK_CAPTURE(BM_ControllerTick, hyq_no_qdd_limits, "hyq", false, true)
-    ->UseManualTime()
-    ->Unit(benchmark::kMicrosecond)
-    ->Iterations((kRecordTicks - kWarmTicks) * kPasses);
-BENCHMARK_CAPTURE(BM_ControllerTick, hyq_no_torque_rows, "hyq", true, false)
-    ->UseManualTime()
-    ->Unit(benchmark::kMicrosecond)
-    ->Iterations((kRecordTicks - kWarmTicks) * kPasses);
-BENCHMARK_CAPTURE(BM_ControllerTick, anymal, "anymal", true, true)
-    ->UseManualTime()
-    ->Unit(benchmark::kMicrosecond)
-    ->Iterations((kRecordTicks - kWarmTicks) * kPasses);
+/// Every variant: wall time of the tick set by the benchmark, one iteration per replayed tick.
+void tickSettings(benchmark::internal::Benchmark* b) {
+  b->UseManualTime()
+      ->Unit(benchmark::kMicrosecond)
+      ->Iterations((kRecordTicks - kWarmTicks) * kPasses);
+}
+
+BENCHMARK_CAPTURE(BM_ControllerTick, hyq, "hyq", true, true)->Apply(tickSettings);
+BENCHMARK_CAPTURE(BM_ControllerTick, hyq_no_qdd_limits, "hyq", false, true)->Apply(tickSettings);
+BENCHMARK_CAPTURE(BM_ControllerTick, hyq_no_torque_rows, "hyq", true, false)->Apply(tickSettings);
+BENCHMARK_CAPTURE(BM_ControllerTick, anymal, "anymal", true, true)->Apply(tickSettings);
 BENCHMARK_CAPTURE(BM_ControllerTick, anymal_no_qdd_limits, "anymal", false, true)
-    ->UseManualTime()
-    ->Unit(benchmark::kMicrosecond)
-    ->Iterations((kRecordTicks - kWarmTicks) * kPasses);
+    ->Apply(tickSettings);
 BENCHMARK_CAPTURE(BM_ControllerTick, anymal_no_torque_rows, "anymal", true, false)
-    ->UseManualTime()
-    ->Unit(benchmark::kMicrosecond)
-    ->Iterations((kRecordTicks - kWarmTicks) * kPasses);
+    ->Apply(tickSettings);
 
 }  // namespace
 }  // namespace wbc::test
