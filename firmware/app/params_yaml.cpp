@@ -160,12 +160,22 @@ ControllerParams read(const Reader& r) {
   p.rough_trot_frequency = r.number("gait.rough_trot_frequency", 0, 20);
   if (p.rough_trot_frequency > 0 && p.rough_trot_frequency < 0.1)
     throw ParamError{"gait.rough_trot_frequency", "must be 0 (off) or at least 0.1 Hz"};
+  p.rough_step_height = r.number("gait.rough_step_height", 0, 0.5);
   p.roughness_low = r.number("gait.roughness_low", 0, 1);
   p.roughness_high = r.number("gait.roughness_high", 0, 1);
   if (!(p.roughness_high > p.roughness_low))
     throw ParamError{"gait.roughness_high", "must be larger than gait.roughness_low"};
   p.roughness_filter = r.number("gait.roughness_filter", 0, 1);
   p.max_reach_depth = r.number("gait.max_reach_depth", 0, 1);
+  p.swing_reflex_force = r.number("gait.swing_reflex_force", 0, kBig);
+  p.swing_reflex_start = r.number("gait.swing_reflex_start", 0, 1);
+  p.swing_reflex_phase = r.number("gait.swing_reflex_phase", 0, 2);
+  p.swing_reflex_ratio = r.number("gait.swing_reflex_ratio", 0, 100);
+  p.swing_reflex_backoff = r.number("gait.swing_reflex_backoff", 0, 0.2);
+  p.swing_reflex_height = r.number("gait.swing_reflex_height", 0, 0.3);
+  p.swing_reflex_max = static_cast<int>(r.number("gait.swing_reflex_max", 0, 5));
+  p.swing_reflex_duration = r.number("gait.swing_reflex_duration", 0.1, 2);
+  p.swing_reflex_rise = r.number("gait.swing_reflex_rise", 0, 0.9);
   p.max_step_length = r.number("gait.max_step_length", 0, 2);
   p.foothold_velocity_gain = r.number("gait.foothold_velocity_gain", 0, 2);
   p.crawl_velocity_gain = r.number("gait.crawl_velocity_gain", 0, 2);

@@ -302,6 +302,7 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
   wi.height_des = sc.height;
   wi.gait = sc.gait;
   wi.contact = contacts_.contact;
+  wi.W_F_foot = contacts_.W_F_foot;
   if (use_terrain) wi.H_n_terrain = te.H_n;  // swing frame of eq. 27 on the terrain
   wpg_.update(wi, base_, kin_, s.q, wpg_out_);
   tel_.times.gait = nsSince(t0);
@@ -378,6 +379,8 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
   tel_.leg_state = wpg_out_.state;
   tel_.roughness = wpg_out_.roughness;
   tel_.trot_frequency = wpg_out_.trot_frequency;
+  tel_.swing_back_force = wpg_out_.swing_back_force;
+  tel_.reflexes = wpg_out_.reflexes;
   tel_.stance = wpg_out_.stance;
   tel_.q_des = wpg_out_.q_des;
   tel_.rpy_des = Vec3(roll_des, pitch_des, wrapAngle(yaw_des));

@@ -81,6 +81,10 @@ struct ControllerTelemetry {
   int torque_saturations = 0;  ///< joints clipped this tick
   Scalar roughness = 0;        ///< WPG's terrain roughness (touch-down height error) [m]
   Scalar trot_frequency = 0;   ///< trot swing frequency in use (rough-terrain timing) [Hz]
+  /// Swing reflex: eq. 18's force against the travel direction of each leg's current or
+  /// last swing [N], and the reflexes of that swing.
+  std::array<Scalar, kNFeet> swing_back_force{};
+  std::array<int, kNFeet> reflexes{};
   StageTimes times{};
 };
 

@@ -81,11 +81,43 @@ struct ControllerParams {
   /// its diagonal (time constant sqrt(h/g) = 0.23 s for HyQ): every foothold error grows by
   /// about exp(T_st / 0.23) over a stance T_st, 9x at 2 Hz, 4.3x at 3 Hz.
   Scalar rough_trot_frequency = 0;
+  /// Trot swing apex on rough ground [m] (0 = off): from trot.step_height at roughness_low
+  /// to rough_step_height at roughness_high, set at each lift-off. The trot's 0.1 m apex is
+  /// the height of a 10 cm riser, which the foot centre then clears by less than the foot
+  /// radius (HyQ's foot sphere is 2 cm).
+  Scalar rough_step_height = 0;
   Scalar roughness_low = 0.01;
   Scalar roughness_high = 0.025;
   Scalar roughness_filter = 0.2;
   Scalar max_reach_depth = 0.12;  ///< how far below lift-off height a swing may reach (§3.3) [m]
-  Scalar max_step_length = 0.3;   ///< bound on L_s of eq. 24 (leg workspace) [m]
+  /// Swing-leg collision reflex (issue 8; not in the paper, in the spirit of §3.3's haptic
+  /// touch-down and of HyQ's reactive "step reflex", Barasuol et al. 2013): while a foot
+  /// swings (from swing_reflex_start to swing_reflex_phase x T_sw; the first ticks after
+  /// lift-off read the unloading foot's friction, up to 60 N on flat ground), a force from eq. 18
+  /// against its travel direction (horizontal, in H) above swing_reflex_force [N] (0 = off) means
+  /// the foot ran into an obstacle (a riser). The swing is then re-planned from where the foot is:
+  /// lift-off moved swing_reflex_backoff [m] back along the travel direction, the apex raised by
+  /// swing_reflex_height [m] above the last one, the same foothold; at most swing_reflex_max
+  /// times per swing.
+  Scalar swing_reflex_force = 0;
+  Scalar swing_reflex_start = 0.1;
+  Scalar swing_reflex_phase = 1.0;
+  Scalar swing_reflex_backoff = 0.02;
+  Scalar swing_reflex_height = 0.1;
+  int swing_reflex_max = 2;
+  /// Duration of the re-planned swing as a fraction of the swing's T_sw [-]: the trot clock
+  /// waits for the late foot, and every extra instant on two feet lets the diagonal's
+  /// inverted pendulum diverge, so the re-planned swing is shorter than a fresh one.
+  Scalar swing_reflex_duration = 0.6;
+  /// Fraction of the re-planned swing spent rising before the foot advances (swingPoint's
+  /// `rise`); a further reflex is armed only once it advances again, and only until 0.75 of
+  /// the re-planned swing (its touch-down on the obstacle's top is not a collision) [-].
+  Scalar swing_reflex_rise = 0.3;
+  /// ... and only if that force exceeds swing_reflex_ratio x its component along the terrain
+  /// normal [-]: a foot landing on flat ground reads up to 0.55 of its normal force backwards
+  /// on the touch-down tick (eq. 18 without the leg's deceleration), a step edge 1.5-2.3.
+  Scalar swing_reflex_ratio = 0.7;
+  Scalar max_step_length = 0.3;  ///< bound on L_s of eq. 24 (leg workspace) [m]
   /// k of the foothold velocity correction k (v_kin - v_des) added to x_f^0 [s]; 0 = the
   /// paper's planner alone. v_kin comes from the stance legs (encoders + gyro), never from
   /// a base state estimator. sqrt(h/g) is the capture-point value.

@@ -47,15 +47,25 @@ inline Foothold planFoothold(const Vec2& H_v_des, Scalar yaw_rate_des, Scalar f_
 /// Point of the swing in the swing frame S at time t since lift-off [s] (eq. 26) and its
 /// time derivative (eq. 29). Beyond t = T_sw the foot keeps reaching down at the
 /// touch-down speed until `max_reach` [m] below the lift-off height (§3.3).
+///
+/// `rise` in [0, 1) delays the advance along x (swing collision reflex, issue 8): x follows
+/// eq. 26's profile over the fraction [rise, 1] of the swing and stays at 0 before, so a foot
+/// that ran into a riser first rises (z is eq. 26 unchanged) and only then moves over it.
+/// rise = 0 is eq. 26 itself.
 inline void swingPoint(Scalar step_length, Scalar step_height, Scalar f_sw, Scalar t,
-                       Scalar max_reach, Vec3& S_p, Vec3& S_v) {
+                       Scalar max_reach, Vec3& S_p, Vec3& S_v, Scalar rise = 0) {
   constexpr Scalar kPi = Scalar(3.14159265358979323846);
   const Scalar T_sw = Scalar(1) / f_sw;
   if (t <= T_sw) {
     const Scalar a = kPi * f_sw * t;
-    S_p = Vec3(step_length / 2 * (1 - std::cos(a)), 0, step_height * std::sin(a));  // eq. 26
-    S_v = Vec3(kPi * f_sw * step_length / 2 * std::sin(a), 0,
-               kPi * f_sw * step_height * std::cos(a));  // eq. 29
+    S_p = Vec3(0, 0, step_height * std::sin(a));               // eq. 26
+    S_v = Vec3(0, 0, kPi * f_sw * step_height * std::cos(a));  // eq. 29
+    const Scalar t_x = t - rise * T_sw;                        // time since x started to advance
+    if (t_x > 0) {
+      const Scalar w = kPi * f_sw / (1 - rise);  // eq. 26's x profile over the shorter span
+      S_p.x() = step_length / 2 * (1 - std::cos(w * t_x));
+      S_v.x() = w * step_length / 2 * std::sin(w * t_x);
+    }
   } else {
     const Scalar v_down = kPi * f_sw * step_height;  // |dz/dt| at t = T_sw
     const Scalar z = -v_down * (t - T_sw);

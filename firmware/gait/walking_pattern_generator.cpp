@@ -75,9 +75,10 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   }
   // Rough-terrain trot timing (issue 8, §7): a shorter stance on rough ground, where the
   // footholds are off and the diagonal's inverted pendulum amplifies the error over it.
+  const Scalar rough_s =
+      clamp((roughness_ - p.roughness_low) / (p.roughness_high - p.roughness_low), 0, 1);
   if (p.rough_trot_frequency > 0) {
-    const Scalar s =
-        clamp((roughness_ - p.roughness_low) / (p.roughness_high - p.roughness_low), 0, 1);
+    const Scalar s = rough_s;
     scheduler_.setTrotFrequency(p.trot.swing_frequency +
                                 s * (p.rough_trot_frequency - p.trot.swing_frequency));
   }
@@ -90,13 +91,23 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   for (int i = 0; i < kNFeet; ++i) {
     Leg& l = legs_[i];
     out.blind_touchdown[i] = false;
+    // eq. 18's force on the foot against the (last) swing's travel direction, in H.
+    const Vec3 H_F = base.W_R_H.transpose() * in.W_F_foot[i];
+    out.swing_back_force[i] = -H_F.head<2>().dot(l.H_u_step);
     if (l.state == LegState::kStance) {
       l.t_stance += in.dt;
       if (out.schedule.liftoff[i]) {
         l.state = LegState::kSwingUp;
         l.t_swing = 0;
         l.f_sw = f_now;  // a swing keeps its timing to the end (no jump in eq. 26)
+        l.f_sw_liftoff = f_now;
         l.H_p_liftoff = base.H_p_foot[i];
+        l.step_height = gp.step_height;
+        // Rough ground (the same roughness scale as the trot timing): a higher trot apex.
+        if (p.rough_step_height > gp.step_height && out.schedule.gait == Gait::kTrot)
+          l.step_height += rough_s * (p.rough_step_height - gp.step_height);
+        l.reflexes = 0;
+        l.H_z_apex = l.H_p_liftoff.z() + l.step_height;
         // The swing starts from where the leg is, not from the stance reference (which
         // the contact task may have held away from it): no torque step at lift-off.
         q_des_.segment<3>(3 * i) = q_measured.segment<3>(3 * i);
@@ -107,10 +118,35 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       const Scalar T_sw = Scalar(1) / f_sw;
       if (l.state == LegState::kSwingUp && l.t_swing >= T_sw / 2) l.state = LegState::kSwingDown;
       if (l.state == LegState::kSwingDown && l.t_swing >= T_sw) l.state = LegState::kReaching;
+      // Swing collision reflex (issue 8, params.hpp): the foot pushed back against its travel
+      // direction before the end of the swing ran into something (a riser, a box). Checked
+      // before the touch-down below: the first contact on a step edge is a corner contact,
+      // force mostly backwards, which eq. 18's normal component would take for a foothold.
+      if (p.swing_reflex_force > 0 && l.reflexes < p.swing_reflex_max &&
+          l.t_swing >= (l.reflexes > 0 ? std::fmax(p.swing_reflex_start, p.swing_reflex_rise)
+                                       : p.swing_reflex_start) *
+                           T_sw &&
+          l.t_swing < (l.reflexes > 0 ? Scalar(0.75) : p.swing_reflex_phase) * T_sw &&
+          out.swing_back_force[i] > p.swing_reflex_force &&
+          out.swing_back_force[i] > p.swing_reflex_ratio * H_F.dot(in.H_n_terrain)) {
+        ++l.reflexes;
+        // Re-plan from where the foot is (same foothold, eq. 19-25 re-plan it from the new
+        // lift-off): back off along the travel direction, apex raised above the last one.
+        l.H_p_liftoff = base.H_p_foot[i];
+        l.H_p_liftoff.head<2>() -= p.swing_reflex_backoff * l.H_u_step;
+        l.H_z_apex += p.swing_reflex_height;
+        l.step_height = std::fmax(gp.step_height, l.H_z_apex - l.H_p_liftoff.z());
+        l.t_swing = 0;
+        l.f_sw = l.f_sw_liftoff / p.swing_reflex_duration;
+        l.state = LegState::kSwingUp;
+        // Stop pushing into the obstacle: the reference restarts at the measured leg.
+        q_des_.segment<3>(3 * i) = q_measured.segment<3>(3 * i);
+        continue;
+      }
       const bool detect = l.state == LegState::kSwingDown || l.state == LegState::kReaching;
       // Past the deepest reach and another half swing: no ground found, stand anyway.
       const Scalar reach_time =
-          p.max_reach_depth / (Scalar(3.14159265358979) * f_sw * gp.step_height);
+          p.max_reach_depth / (Scalar(3.14159265358979) * f_sw * l.step_height);
       const bool give_up = l.t_swing > T_sw + reach_time + T_sw / 2;
       if ((detect && in.contact[i]) || give_up) {
         out.blind_touchdown[i] = give_up && !in.contact[i];
@@ -243,7 +279,10 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
           planFoothold(v_des, yaw_rate_des, f_sw, base.W_R_H.transpose() * kin.W_p_hip[i], H_vf,
                        l.H_p_liftoff.head<2>(), p.max_step_length);
       Vec3 S_p, S_v;
-      swingPoint(fh.step_length, gp.step_height, f_sw, l.t_swing, p.max_reach_depth, S_p, S_v);
+      if (fh.step_length > Scalar(1e-6))
+        l.H_u_step = Vec2(std::cos(fh.step_heading), std::sin(fh.step_heading));
+      swingPoint(fh.step_length, l.step_height, f_sw, l.t_swing, p.max_reach_depth, S_p, S_v,
+                 l.reflexes > 0 ? p.swing_reflex_rise : Scalar(0));
       const Mat3 H_R_S = swingFrameOnTerrain(fh.step_heading, in.H_n_terrain);
       const Vec3 H_pd = l.H_p_liftoff + H_R_S * S_p;
       W_pd = base.W_R_H * H_pd;                            // eq. 27
@@ -266,6 +305,7 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   // ---- outputs, with the smooth loading/unloading of the F_z bound (§4.2, §6) ----
   for (int i = 0; i < kNFeet; ++i) {
     const Leg& l = legs_[i];
+    out.reflexes[i] = l.reflexes;
     out.state[i] = l.state;
     out.stance[i] = l.state == LegState::kStance;
     Scalar s = 0;

@@ -44,6 +44,8 @@ struct WpgInput {
   /// swing frame of eq. 27 has z along it and x along the step heading.
   Vec3 H_n_terrain = Vec3::UnitZ();
   std::array<bool, kNFeet> contact{};  ///< haptic contact from eq. 18
+  /// Estimated ground/obstacle force on each foot from eq. 18, in W [N] (swing reflex).
+  std::array<Vec3, kNFeet> W_F_foot{};
 };
 
 struct WpgOutput {
@@ -56,6 +58,10 @@ struct WpgOutput {
   std::array<Vec3, kNFeet> W_p_foot_des{};     ///< swing/stance foot reference in W [m]
   std::array<Vec3, kNFeet> W_v_foot_des{};     ///< its velocity [m/s]
   std::array<bool, kNFeet> blind_touchdown{};  ///< touch-down forced after max reach (flag)
+  /// Swing reflex: eq. 18's force against the travel direction of each leg's current (or
+  /// last) swing [N], and the reflexes of that swing [-].
+  std::array<Scalar, kNFeet> swing_back_force{};
+  std::array<int, kNFeet> reflexes{};
   GaitSchedulerOutput schedule{};
   Scalar roughness = 0;       ///< measured terrain roughness (touch-down height error) [m]
   Scalar trot_frequency = 0;  ///< trot swing frequency for the next swings [Hz]
@@ -78,7 +84,12 @@ class WalkingPatternGenerator {
     Scalar t_swing = 0;               ///< time since lift-off [s]
     Scalar t_stance = 10;             ///< time since touch-down [s]
     Scalar f_sw = 2;                  ///< swing frequency of this swing, set at lift-off [Hz]
-    Vec3 H_p_liftoff = Vec3::Zero();  ///< foot at lift-off, in H [m]
+    Vec3 H_p_liftoff = Vec3::Zero();  ///< foot at lift-off (or at the reflex re-plan), in H [m]
+    Scalar f_sw_liftoff = 2;          ///< f_sw at lift-off (before any reflex re-plan) [Hz]
+    Scalar step_height = 0.1;         ///< apex of this swing above H_p_liftoff [m]
+    Scalar H_z_apex = 0;              ///< the swing's apex height in H [m]
+    Vec2 H_u_step = Vec2::UnitX();    ///< travel direction of the swing (last plan), in H
+    int reflexes = 0;                 ///< collision reflexes in this swing
   };
 
   const RobotModel* model_ = nullptr;

@@ -61,6 +61,13 @@ target_compile_definitions(test_rough_gait PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURC
 wbc_warnings(test_rough_gait)
 gtest_discover_tests(test_rough_gait TEST_PREFIX "gait." PROPERTIES LABELS gait)
 
+# Swing collision reflex and the rough-ground trot apex (issue 8).
+add_executable(test_swing_reflex test_swing_reflex.cpp)
+target_link_libraries(test_swing_reflex PRIVATE wbc_gait wbc_robots wbc_app_params GTest::gtest_main)
+target_compile_definitions(test_swing_reflex PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+wbc_warnings(test_swing_reflex)
+gtest_discover_tests(test_swing_reflex TEST_PREFIX "gait." PROPERTIES LABELS gait)
+
 # Host program (not a test): records S1 instances of a simulated HyQ trot into tests/data/qp
 # (`record_qp tests/data/qp`); the QP tests replay every file there.
 if(TARGET wbc_sim AND TARGET wbc_qp_testutil)

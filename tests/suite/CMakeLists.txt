@@ -40,12 +40,14 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
                    ${_req})
   set_tests_properties(suite_rough_terrain_short PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
 
-  # HyQ's rough trot cells over the suite's 10 seeds: cobbles at the issue's 90 % target
-  # (measured 9/10), +-6 cm at the measured 3/10 (target 90 %, missed: README says why).
+  # HyQ's rough trot cells over the suite's 10 seeds: cobbles at 100 % (measured 10/10 with
+  # the rough-ground trot apex rough_step_height 0.12, also at 0.13 and 0.15), +-6 cm
+  # (target 90 %, missed: README says why) at 5/10: measured 7/10 at 0.12, but 4/10 at 0.13
+  # and 0/10 at 0.15, so the margin is kept for the reshuffling of this cell.
   add_test(NAME suite_rough_terrain_hyq
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_hyq
                    --seeds 10 --jobs 2 --robots hyq --gaits trot --only rough_6cm,cobbles_8cm
-                   --require cobbles_8cm/hyq/trot>=9 --require rough_6cm/hyq/trot>=3)
+                   --require cobbles_8cm/hyq/trot>=10 --require rough_6cm/hyq/trot>=5)
   set_tests_properties(suite_rough_terrain_hyq PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
 
   # Bad input of wbc-suite: a clear error, exit 2, nothing run.

@@ -1,0 +1,214 @@
+// Swing collision reflex and the rough-ground trot apex (issue 8; params.hpp
+// swing_reflex_*, rough_step_height): the swing profile with a delayed advance
+// (gait/swing.hpp), the reflex's detection gates and its re-planned swing in the walking
+// pattern generator. HyQ's generated model and robots/hyq/params.yaml; no simulator.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "app/params_yaml.hpp"
+#include "estimation/estimation.hpp"
+#include "gait/swing.hpp"
+#include "gait/walking_pattern_generator.hpp"
+#include "registry.hpp"
+
+namespace wbc {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+TEST(SwingPoint, RiseZeroIsEq26) {
+  const Scalar L = 0.2, h = 0.1, f = 2.5;
+  for (int k = 0; k <= 40; ++k) {
+    const Scalar t = Scalar(k) / 40 / f;
+    Vec3 p, v;
+    swingPoint(L, h, f, t, 0.1, p, v);
+    const double a = kPi * f * t;
+    EXPECT_NEAR(p.x(), L / 2 * (1 - std::cos(a)), 1e-12);
+    EXPECT_NEAR(p.z(), h * std::sin(a), 1e-12);
+    EXPECT_NEAR(v.x(), kPi * f * L / 2 * std::sin(a), 1e-10);
+    EXPECT_NEAR(v.z(), kPi * f * h * std::cos(a), 1e-10);
+  }
+}
+
+TEST(SwingPoint, RiseHoldsTheAdvanceThenReachesTheFootholdWithConsistentVelocity) {
+  const Scalar L = 0.2, h = 0.15, f = 3.0, rise = 0.3, T = 1 / f;
+  Vec3 p, v, p0, v0;
+  double x_prev = -1;
+  for (int k = 0; k <= 300; ++k) {
+    const Scalar t = T * Scalar(k) / 300;
+    swingPoint(L, h, f, t, 0.1, p, v, rise);
+    swingPoint(L, h, f, t, 0.1, p0, v0);  // eq. 26
+    EXPECT_NEAR(p.z(), p0.z(), 1e-12);    // height profile unchanged
+    if (t <= rise * T) {
+      EXPECT_EQ(p.x(), 0.0);  // no advance while rising
+      EXPECT_EQ(v.x(), 0.0);
+    }
+    EXPECT_GE(p.x(), x_prev - 1e-12);  // monotone advance
+    x_prev = p.x();
+    // velocity = derivative of the position (central difference)
+    if (k > 0 && k < 300) {
+      const Scalar e = T * 1e-5;
+      Vec3 pa, pb, va, vb;
+      swingPoint(L, h, f, t - e, 0.1, pa, va, rise);
+      swingPoint(L, h, f, t + e, 0.1, pb, vb, rise);
+      EXPECT_NEAR(v.x(), (pb.x() - pa.x()) / (2 * e), 1e-4);
+    }
+  }
+  swingPoint(L, h, f, T, 0.1, p, v, rise);
+  EXPECT_NEAR(p.x(), L, 1e-12);  // same foothold at T_sw
+  EXPECT_NEAR(v.x(), 0.0, 1e-9);
+}
+
+ControllerParams hyqParams() {
+  ControllerParams p;
+  EXPECT_TRUE(app::loadParams(std::string(WBC_SOURCE_DIR) + "/robots/hyq/params.yaml", p).ok);
+  return p;
+}
+
+/// HyQ at q_nominal trotting at 0.25 m/s command and measured velocity (the feet do not move:
+/// measured feet fixed); swing feet report contact as soon as detection is on. `force(t)`
+/// gives eq. 18's force on LF in W during its first swing (t since its lift-off).
+struct Rig {
+  const RobotModel* model = findRobotModel("hyq");
+  WalkingPatternGenerator wpg;
+  ModelKinematics kin;
+  BaseState base;
+  WpgInput wi;
+  WpgOutput out;
+  ControllerParams p;
+  explicit Rig(const ControllerParams& params) : p(params) {
+    wpg.configure(*model, p);
+    wpg.reset(p.q_nominal);
+    ModelInput in;
+    in.q = p.q_nominal;
+    model->kinematics(in, kin);
+    updateBaseState(Quat::Identity(), Vec3::Zero(), kin, {true, true, true, true}, base);
+    wi.dt = 0.001;
+    wi.gait = Gait::kTrot;
+    wi.H_v_des = Vec2(0.25, 0);
+    wi.H_v_kin = wi.H_v_des;  // the base moves as commanded (the feet here do not)
+    wi.height_des = p.nominal_height;
+  }
+  /// Runs until LF's first swing ends (touch-down) or `max_s`; returns LF's highest foot
+  /// reference z (W, relative to the base) over that swing and its lowest x after `t_hit`.
+  template <class F>
+  void firstLfSwing(F force, double max_s, double& z_max, int& reflexes, double& x_min_after,
+                    double t_hit) {
+    z_max = -1e9;
+    x_min_after = 1e9;
+    reflexes = 0;
+    bool swinging = false;
+    double t0 = 0;
+    for (int k = 0; k < static_cast<int>(max_s / wi.dt); ++k) {
+      const double t = k * wi.dt;
+      for (int i = 0; i < kNFeet; ++i) {
+        wi.contact[i] = out.state[i] == LegState::kSwingDown || out.state[i] == LegState::kReaching;
+        wi.W_F_foot[i] = Vec3::Zero();
+      }
+      if (swinging) wi.W_F_foot[0] = force(t - t0);
+      wpg.update(wi, base, kin, p.q_nominal, out);
+      if (!swinging && out.state[0] == LegState::kSwingUp) {
+        swinging = true;
+        t0 = t;
+      }
+      if (swinging) {
+        z_max = std::fmax(z_max, out.W_p_foot_des[0].z());
+        if (t - t0 > t_hit) x_min_after = std::fmin(x_min_after, out.W_p_foot_des[0].x());
+        reflexes = out.reflexes[0];
+        if (out.state[0] == LegState::kStance) return;
+      }
+    }
+  }
+};
+
+ControllerParams reflexOn() {
+  ControllerParams p = hyqParams();
+  p.swing_reflex_force = 35;
+  p.swing_reflex_ratio = 0.7;
+  return p;
+}
+
+TEST(SwingReflex, NominalForcesDoNotFireIt) {
+  const ControllerParams p = reflexOn();
+  double z, x;
+  int n;
+  // No force; the lift-off transient (60 N backwards in the first 0.1 T_sw); a touch-down
+  // on flat ground (34 N back with 64 N normal, the largest measured on the flat trot);
+  // a foot pushed forward.
+  const Scalar T = 1 / p.trot.swing_frequency;
+  const auto none = [](double) { return Vec3::Zero(); };
+  const auto liftoff = [&](double t) { return t < 0.09 * T ? Vec3(-60, 0, 0) : Vec3::Zero(); };
+  const auto touchdown = [&](double t) { return t > 0.9 * T ? Vec3(-40, 0, 64) : Vec3::Zero(); };
+  const auto forward = [](double) { return Vec3(200, 0, 0); };
+  int k = 0;
+  for (const auto& f :
+       {std::function<Vec3(double)>(none), std::function<Vec3(double)>(liftoff),
+        std::function<Vec3(double)>(touchdown), std::function<Vec3(double)>(forward)}) {
+    Rig r(p);
+    r.firstLfSwing(f, 3.0, z, n, x, 0);
+    EXPECT_EQ(n, 0) << "case " << k;
+    ++k;
+  }
+  // Off (force 0): even a riser-sized force does nothing.
+  ControllerParams off = p;
+  off.swing_reflex_force = 0;
+  Rig r(off);
+  r.firstLfSwing([](double) { return Vec3(-200, 0, 50); }, 3.0, z, n, x, 0);
+  EXPECT_EQ(n, 0);
+}
+
+TEST(SwingReflex, ARiserReplansHigherFromBehindTheFootBoundedPerSwing) {
+  const ControllerParams p = reflexOn();
+  const Scalar T = 1 / p.trot.swing_frequency;
+  double z_nom, x_nom, z, x;
+  int n_nom, n;
+  Rig nominal(p);
+  nominal.firstLfSwing([](double) { return Vec3::Zero(); }, 3.0, z_nom, n_nom, x_nom, 0);
+  // A riser pushing back 120 N (and up 60 N) from 0.4 T_sw on, for 20 ms.
+  const double t_hit = 0.4 * T;
+  Rig r(p);
+  r.firstLfSwing(
+      [&](double t) { return (t > t_hit && t < t_hit + 0.02) ? Vec3(-120, 0, 60) : Vec3::Zero(); },
+      3.0, z, n, x, t_hit);
+  EXPECT_EQ(n, 1);
+  // The re-planned apex is swing_reflex_height above the nominal one (relative to the base;
+  // the feet here do not move, so the apex is the lift-off height + step heights).
+  EXPECT_NEAR(z, z_nom + p.swing_reflex_height, 0.01);
+  // It starts behind the measured foot (back-off) before moving on.
+  const Vec3 W_foot = r.base.W_R_B * r.kin.B_p_foot[0];
+  EXPECT_LT(x, W_foot.x() - 0.5 * p.swing_reflex_backoff);
+  // A riser that keeps pushing: at most swing_reflex_max reflexes in the swing.
+  Rig r2(p);
+  r2.firstLfSwing([&](double t) { return t > t_hit ? Vec3(-150, 0, 20) : Vec3::Zero(); }, 4.0, z, n,
+                  x, t_hit);
+  EXPECT_EQ(n, p.swing_reflex_max);
+}
+
+TEST(RoughStepHeight, FlatKeepsTheTrotApexRoughGroundRaisesIt) {
+  ControllerParams p = hyqParams();
+  ASSERT_GT(p.rough_step_height, p.trot.step_height);
+  // LF-RH feet `dz` above RF-LH (as test_rough_gait): apex of LF's swings after 6 s.
+  const auto apexAfter = [&](const ControllerParams& q, double dz) {
+    Rig r(q);
+    r.base.H_p_foot[0].z() += dz;
+    r.base.H_p_foot[3].z() += dz;
+    double z_max = -1e9;
+    for (int k = 0; k < 6000; ++k) {
+      for (int i = 0; i < kNFeet; ++i)
+        r.wi.contact[i] =
+            r.out.state[i] == LegState::kSwingDown || r.out.state[i] == LegState::kReaching;
+      r.wpg.update(r.wi, r.base, r.kin, q.q_nominal, r.out);
+      if (k > 4000) z_max = std::fmax(z_max, r.out.W_p_foot_des[0].z());
+    }
+    return z_max - (r.base.W_R_B * r.kin.B_p_foot[0]).z() - dz;  // apex above the LF foot
+  };
+  EXPECT_NEAR(apexAfter(p, 0.0), p.trot.step_height, 0.01);
+  EXPECT_NEAR(apexAfter(p, 0.03), p.rough_step_height, 0.01);
+  p.rough_step_height = 0;
+  EXPECT_NEAR(apexAfter(p, 0.03), p.trot.step_height, 0.01);
+}
+
+}  // namespace
+}  // namespace wbc
