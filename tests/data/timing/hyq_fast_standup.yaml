@@ -42,10 +42,20 @@ gait:
   clik_gain: 10             # Table 2 P [1/s]
   contact_threshold: 50     # §4.3 [N]
   rough_trot_frequency: 3.0    # trot f_sw on rough ground, 0 = off (issue 8, §7) [Hz]
+  rough_step_height: 0.12      # trot swing apex on rough ground (same roughness band), 0 = off [m] (README: +-6 cm 3 -> 7/10, 0.13: 4/10, 0.15: 0/10)
   roughness_low: 0.0035        # roughness where the trot starts to speed up [m]
   roughness_high: 0.005        # roughness at rough_trot_frequency [m]
   roughness_filter: 0.1        # low-pass weight of each touch-down's height error [-]
   max_reach_depth: 0.12     # reaching below lift-off height (§3.3) [m]
+  swing_reflex_force: 0     # swing collision reflex: force against the travel direction [N], 0 = off (issue 8; measured worse at 35-60 N, README)
+  swing_reflex_start: 0.1   # reflex armed from this fraction of T_sw (lift-off transient) [-]
+  swing_reflex_phase: 1.0   # ... until this fraction of T_sw [-]
+  swing_reflex_ratio: 0.7   # ... and the force against the travel exceeds this x its normal part [-]
+  swing_reflex_backoff: 0.02  # re-planned lift-off this far back along the travel direction [m]
+  swing_reflex_height: 0.1  # apex raise per reflex [m]
+  swing_reflex_max: 2       # reflexes per swing [-]
+  swing_reflex_duration: 0.6  # re-planned swing lasts this fraction of the swing's T_sw [-]
+  swing_reflex_rise: 0.3    # re-planned swing rises this fraction of its time before advancing [-]
   max_step_length: 0.3      # leg workspace bound on L_s [m]
   foothold_velocity_gain: 0.25  # k (v_kin - v_des) on the virtual foothold [s] (0 = paper only)
   crawl_velocity_gain: 0.25     # the same in the crawl (three feet down) [s]
