@@ -86,6 +86,14 @@ struct ControllerParams {
   /// the height of a 10 cm riser, which the foot centre then clears by less than the foot
   /// radius (HyQ's foot sphere is 2 cm).
   Scalar rough_step_height = 0;
+  /// With the rough timing on: the trot's duty factor at roughness_high [-] (0 = keep
+  /// trot.duty_factor), interpolated like the frequency. Above 0.5 each diagonal switch
+  /// gets a four-feet phase, where the support is a polygon instead of the diagonal's
+  /// inverted pendulum.
+  Scalar rough_trot_duty = 0;
+  /// With the rough timing on: the x and y stance tracking gain at roughness_high [1/s]
+  /// (0 = keep stance_tracking_gain), interpolated like the frequency.
+  Scalar rough_stance_tracking_xy = 0;
   Scalar roughness_low = 0.01;
   Scalar roughness_high = 0.025;
   Scalar roughness_filter = 0.2;

@@ -48,6 +48,14 @@ class GaitScheduler {
   /// Sets the trot's swing frequency f_sw [Hz] (rough-terrain timing, issue 8); the clock's
   /// phase is kept, so the next lift-offs come at the new rate.
   void setTrotFrequency(Scalar f_sw) { trot_.swing_frequency = f_sw; }
+  /// Sets the trot's swing frequency f_sw [Hz] and duty factor [-] (rough-terrain timing,
+  /// issue 8). The phase is kept and a swing window still starts at its lift-off phase,
+  /// so lift-offs stay where they were; a duty above 0.5 gives each diagonal switch a
+  /// four-feet phase of (2 D - 1) / 2 of the cycle.
+  void setTrotTiming(Scalar f_sw, Scalar duty) {
+    trot_.swing_frequency = f_sw;
+    trot_.duty_factor = duty;
+  }
   /// Parameters of a walking gait (trot or crawl).
   const GaitParams& params(Gait g) const { return g == Gait::kCrawl ? crawl_ : trot_; }
 

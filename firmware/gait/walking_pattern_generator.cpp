@@ -50,7 +50,8 @@ void WalkingPatternGenerator::reset(const VecJ& q_measured) {
   q_des_ = q_measured;
   switch_wait_ = 0;
   roughness_ = 0;
-  scheduler_.setTrotFrequency(params_->trot.swing_frequency);
+  rough_share_ = 0;
+  scheduler_.setTrotTiming(params_->trot.swing_frequency, params_->trot.duty_factor);
 }
 
 void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
@@ -74,13 +75,17 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
     switch_wait_ = 0;
   }
   // Rough-terrain trot timing (issue 8, §7): a shorter stance on rough ground, where the
-  // footholds are off and the diagonal's inverted pendulum amplifies the error over it.
+  // footholds are off and the diagonal's inverted pendulum amplifies the error over it,
+  // or (rough_trot_duty > 0.5) a four-feet phase at each diagonal switch.
   const Scalar rough_s =
       clamp((roughness_ - p.roughness_low) / (p.roughness_high - p.roughness_low), 0, 1);
   if (p.rough_trot_frequency > 0) {
     const Scalar s = rough_s;
-    scheduler_.setTrotFrequency(p.trot.swing_frequency +
-                                s * (p.rough_trot_frequency - p.trot.swing_frequency));
+    rough_share_ = s;
+    const Scalar duty = p.rough_trot_duty > 0 ? p.rough_trot_duty : p.trot.duty_factor;
+    scheduler_.setTrotTiming(
+        p.trot.swing_frequency + s * (p.rough_trot_frequency - p.trot.swing_frequency),
+        p.trot.duty_factor + s * (duty - p.trot.duty_factor));
   }
   scheduler_.update(in.dt, request, in_stance, out.schedule);
   const GaitParams& gp =
@@ -208,6 +213,12 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   const Scalar centre_gain =
       three_legged ? std::fmax(p.stance_centering_gain, p.sway_gain) : p.stance_centering_gain;
   const Scalar yaw_rate = base.W_omega_B.z();
+  // Stance tracking gain, with the rough timing's share of rough_stance_tracking_xy (a
+  // longer stance wanders further from the foot, the same argument as for the crawl).
+  Vec3 k_track = p.stance_tracking_gain;
+  if (p.rough_stance_tracking_xy > 0 && !three_legged)
+    k_track.head<2>() += rough_share_ * (Vec2::Constant(p.rough_stance_tracking_xy) -
+                                         p.stance_tracking_gain.head<2>());
   VecJ qd_des = VecJ::Zero();
   for (int i = 0; i < kNFeet; ++i) {
     Leg& l = legs_[i];
@@ -241,7 +252,7 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       // stance lasts long in a crawl, and an open-loop reference would wander from the foot
       // by the integral of (v_d - v) over it, leaving the posture task to push the legs
       // against the ground instead of carrying the base.
-      const Vec3 H_track = p.stance_tracking_gain.cwiseProduct(base.H_p_foot[i] - H_p_ref);
+      const Vec3 H_track = k_track.cwiseProduct(base.H_p_foot[i] - H_p_ref);
       const Vec3 H_xd(H_v_sweep.x() + centre.x() + H_track.x(),
                       H_v_sweep.y() + centre.y() + H_track.y(),
                       H_v_turn.z() + H_track.z() - p.clik_gain * dH_z);  // eq. 31-32
@@ -348,6 +359,8 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   out.qd_des = qd_des;
   out.roughness = roughness_;
   out.trot_frequency = scheduler_.params(Gait::kTrot).swing_frequency;
+  out.trot_duty = scheduler_.params(Gait::kTrot).duty_factor;
+  out.stance_tracking_gain = k_track;
 }
 
 }  // namespace wbc

@@ -65,6 +65,8 @@ struct WpgOutput {
   GaitSchedulerOutput schedule{};
   Scalar roughness = 0;       ///< measured terrain roughness (touch-down height error) [m]
   Scalar trot_frequency = 0;  ///< trot swing frequency for the next swings [Hz]
+  Scalar trot_duty = 0;       ///< trot duty factor in effect [-]
+  Vec3 stance_tracking_gain = Vec3::Zero();  ///< stance tracking gain in effect, H axes [1/s]
 };
 
 class WalkingPatternGenerator {
@@ -100,6 +102,7 @@ class WalkingPatternGenerator {
   Scalar tau_lip_ = Scalar(0.22);      ///< sqrt(h/g) at the nominal height [s]
   Scalar switch_wait_ = 0;             ///< time a walking-gait switch has been pending [s]
   Scalar roughness_ = 0;               ///< low-passed touch-down height error [m]
+  Scalar rough_share_ = 0;             ///< 0..1 place of roughness_ in the roughness band
   VecJ q_des_ = VecJ::Zero();
   ModelInput ref_in_{};
   ModelKinematics ref_kin_{};

@@ -1,7 +1,9 @@
 // Rough-terrain trot timing (issue 8): the walking pattern generator measures the terrain
 // roughness from the touch-down heights (leg kinematics only) and raises the trot's swing
-// frequency from trot.swing_frequency to gait.rough_trot_frequency; the gait scheduler runs
-// at the frequency it is given. HyQ's generated model and robots/hyq/params.yaml.
+// frequency from trot.swing_frequency to gait.rough_trot_frequency (and, where set, the duty
+// factor to gait.rough_trot_duty and the stance tracking gain to
+// gait.rough_stance_tracking_xy); the gait scheduler runs at the timing it is given. The
+// generated models and robots/{hyq,anymal}/params.yaml.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -46,13 +48,65 @@ TEST(GaitScheduler, SetTrotFrequencyChangesTheCycleAtTheGivenRate) {
   EXPECT_NEAR(t[2] - t[1], 2.0 / 3.0, 2e-3);
 }
 
+/// A trot where LF and RH stay in the air `t_air` [s] after each of their lift-offs (RF and
+/// LH are reported down). Returns whether the scheduler ever held its clock for them over
+/// `seconds`, and the time from LF's first lift-off to RF's first lift-off.
+bool trotHeld(GaitScheduler& s, double t_air, double seconds, double& lf_to_rf) {
+  std::array<bool, kNumLegs> down{true, true, true, true};
+  GaitSchedulerOutput out;
+  const Scalar dt = 0.001;
+  double t_lf = -1, t_lf_first = -1, t_rf_first = -1;
+  bool held = false;
+  for (int k = 0; k < static_cast<int>(seconds / dt); ++k) {
+    const double t = k * dt;
+    const bool air = t_lf >= 0 && t - t_lf < t_air;
+    down[0] = down[3] = !air;
+    s.update(dt, Gait::kTrot, down, out);
+    held = held || out.held;
+    if (out.liftoff[0]) {
+      t_lf = t;
+      if (t_lf_first < 0) t_lf_first = t;
+    }
+    if (out.liftoff[1] && t_rf_first < 0 && t_lf_first >= 0) t_rf_first = t;
+  }
+  lf_to_rf = t_rf_first - t_lf_first;
+  return held;
+}
+
+TEST(GaitScheduler, SetTrotTimingGivesAFourFeetPhaseThatAbsorbsALateTouchDown) {
+  GaitParams trot;  // 2 Hz, duty 0.5
+  GaitParams crawl{2.5, 0.75, {0.25, 0.75, 0.0, 0.5}, 0.1};
+  GaitScheduler s;
+  s.configure(trot, crawl);
+  s.reset();
+  s.setTrotTiming(2.5, 0.65);  // T_sw 0.4 s, cycle 1 / (2.5 x 0.35) = 1.143 s
+  EXPECT_DOUBLE_EQ(s.params(Gait::kTrot).duty_factor, 0.65);
+  EXPECT_DOUBLE_EQ(s.params(Gait::kCrawl).duty_factor, 0.75);  // crawl untouched
+  std::vector<double> t = lfLiftoffs(s, 3.5);
+  ASSERT_GE(t.size(), 3u);
+  EXPECT_NEAR(t[2] - t[1], 1.0 / (2.5 * 0.35), 2e-3);
+  // Four-feet phase (2 D - 1) / 2 x 1.143 = 0.171 s after each swing: a diagonal that lands
+  // 0.1 s after its T_sw = 0.4 s does not hold the other diagonal's lift-off (half a cycle,
+  // 0.571 s, after its own)...
+  s.reset();
+  double lf_to_rf = 0;
+  EXPECT_FALSE(trotHeld(s, 0.5, 4.0, lf_to_rf));
+  EXPECT_NEAR(lf_to_rf, 0.5 / (2.5 * 0.35), 2e-3);
+  // ...while at duty 0.5 (no four-feet phase) the same late touch-down holds the clock.
+  s.reset();
+  s.setTrotTiming(2.5, 0.5);
+  EXPECT_TRUE(trotHeld(s, 0.5, 4.0, lf_to_rf));
+  EXPECT_GT(lf_to_rf, 0.5 - 1e-3);  // RF waited for LF's touch-down
+}
+
 /// Runs the WPG on a robot standing still at q_nominal, trotting in place; every swing foot
 /// reports contact as soon as detection is on, and the measured feet of the LF-RH diagonal
 /// are `dz` [m] higher (in H) than those of RF-LH (a terrain with that step between the
 /// diagonals' footholds). Returns the trot frequency after `seconds` and fills the lift-off
 /// count of LF.
-double trotFrequencyAfter(const ControllerParams& p, double dz, double seconds, int& lf_liftoffs) {
-  const RobotModel* model = findRobotModel("hyq");
+WpgOutput trotAfter(const char* robot, const ControllerParams& p, double dz, double seconds,
+                    int& lf_liftoffs) {
+  const RobotModel* model = findRobotModel(robot);
   EXPECT_NE(model, nullptr);
   WalkingPatternGenerator wpg;
   wpg.configure(*model, p);
@@ -78,7 +132,11 @@ double trotFrequencyAfter(const ControllerParams& p, double dz, double seconds, 
     if (lf_prev == LegState::kStance && out.state[0] == LegState::kSwingUp) ++lf_liftoffs;
     lf_prev = out.state[0];
   }
-  return out.trot_frequency;
+  return out;
+}
+
+double trotFrequencyAfter(const ControllerParams& p, double dz, double seconds, int& lf_liftoffs) {
+  return trotAfter("hyq", p, dz, seconds, lf_liftoffs).trot_frequency;
 }
 
 ControllerParams hyqParams() {
@@ -106,6 +164,57 @@ TEST(RoughTrot, UnevenFootholdsRaiseTheFrequencyAndTheStepRate) {
   // Half of roughness_low stays at the paper's frequency (the EMA converges to |e| <= dz).
   int n = 0;
   EXPECT_DOUBLE_EQ(trotFrequencyAfter(p, 0.5 * p.roughness_low, 6.0, n), p.trot.swing_frequency);
+}
+
+ControllerParams anymalParams() {
+  ControllerParams p;
+  EXPECT_TRUE(app::loadParams(std::string(WBC_SOURCE_DIR) + "/robots/anymal/params.yaml", p).ok);
+  return p;
+}
+
+TEST(RoughTrot, AnymalFlatFootholdsKeepThePaperTimingAndTracking) {
+  const ControllerParams p = anymalParams();
+  ASSERT_GT(p.rough_trot_frequency, 0);
+  ASSERT_GT(p.rough_trot_duty, p.trot.duty_factor);
+  int n = 0;
+  const WpgOutput out = trotAfter("anymal", p, 0.0, 6.0, n);
+  EXPECT_DOUBLE_EQ(out.trot_frequency, 2.0);  // the S1 issue's trot (TrotIsTwoHertz)
+  EXPECT_DOUBLE_EQ(out.trot_duty, p.trot.duty_factor);
+  EXPECT_TRUE(out.stance_tracking_gain.isApprox(p.stance_tracking_gain));
+  EXPECT_GE(n, 5);
+}
+
+TEST(RoughTrot, AnymalUnevenFootholdsSwitchFrequencyDutyAndTracking) {
+  const ControllerParams p = anymalParams();
+  int n = 0;
+  const WpgOutput out = trotAfter("anymal", p, 0.03, 6.0, n);
+  EXPECT_DOUBLE_EQ(out.trot_frequency, p.rough_trot_frequency);
+  EXPECT_DOUBLE_EQ(out.trot_duty, p.rough_trot_duty);
+  EXPECT_DOUBLE_EQ(out.stance_tracking_gain.x(), p.rough_stance_tracking_xy);
+  EXPECT_DOUBLE_EQ(out.stance_tracking_gain.y(), p.rough_stance_tracking_xy);
+  EXPECT_DOUBLE_EQ(out.stance_tracking_gain.z(), p.stance_tracking_gain.z());  // z untouched
+  // Inside the band the timing is interpolated, with one share for frequency and duty: a
+  // band of 0-1 m puts the ~2 cm roughness at a share of ~0.02.
+  ControllerParams mid = p;
+  mid.roughness_low = 0.0;
+  mid.roughness_high = 1.0;
+  const WpgOutput o2 = trotAfter("anymal", mid, 0.03, 6.0, n);
+  EXPECT_GT(o2.trot_duty, p.trot.duty_factor);
+  EXPECT_LT(o2.trot_duty, p.trot.duty_factor + 0.1 * (p.rough_trot_duty - p.trot.duty_factor));
+  const double share = (o2.trot_frequency - 2.0) / (p.rough_trot_frequency - 2.0);
+  EXPECT_NEAR((o2.trot_duty - p.trot.duty_factor) / (p.rough_trot_duty - p.trot.duty_factor), share,
+              1e-9);
+}
+
+TEST(RoughTrot, ZeroDutyAndTrackingKeepTheTrotsOwn) {
+  ControllerParams p = anymalParams();
+  p.rough_trot_duty = 0;
+  p.rough_stance_tracking_xy = 0;
+  int n = 0;
+  const WpgOutput out = trotAfter("anymal", p, 0.03, 6.0, n);
+  EXPECT_DOUBLE_EQ(out.trot_frequency, p.rough_trot_frequency);  // the frequency still moves
+  EXPECT_DOUBLE_EQ(out.trot_duty, p.trot.duty_factor);
+  EXPECT_TRUE(out.stance_tracking_gain.isApprox(p.stance_tracking_gain));
 }
 
 TEST(RoughTrot, ZeroTurnsItOff) {

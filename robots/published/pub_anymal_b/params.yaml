@@ -57,10 +57,16 @@ gait:
   crawl: {swing_frequency: 2.5, duty_factor: 0.8,  liftoff_phase: [0.25, 0.75, 0.0, 0.5], step_height: 0.06}
   clik_gain: 10             # Table 2 P [1/s]
   contact_threshold: 30     # ANYmal: 30 N (a third of the HyQ load per leg)
-  rough_trot_frequency: 0.0    # trot f_sw on rough ground, 0 = off (issue 8, §7) [Hz]
+  # ANYmal: rough-terrain trot timing on (issue 8, §7; README "Rough terrain"): from 3 to
+  # 5 mm of measured roughness (flat 1.2-1.8 mm, 10 deg slopes 7-25 mm, +-3 cm 14 mm) the
+  # trot goes from the paper's 2 Hz / duty 0.5 to 2.5 Hz swings with duty 0.65 (a four-feet
+  # phase at each diagonal switch) and stance tracking x, y 2 -> 5 1/s.
+  rough_trot_frequency: 2.5    # trot f_sw on rough ground, 0 = off (issue 8, §7) [Hz]
+  rough_trot_duty: 0.65        # trot duty factor at roughness_high, 0 = keep trot.duty_factor [-]
+  rough_stance_tracking_xy: 5.0  # stance tracking x, y at roughness_high, 0 = keep [1/s]
+  roughness_low: 0.003         # roughness where the rough timing starts [m]
+  roughness_high: 0.005        # roughness at the full rough timing [m]
   rough_step_height: 0       # trot swing apex on rough ground (same roughness band), 0 = off [m]
-  roughness_low: 0.005         # roughness where the trot starts to speed up [m]
-  roughness_high: 0.008        # roughness at rough_trot_frequency [m]
   roughness_filter: 0.1        # low-pass weight of each touch-down's height error [-]
   max_reach_depth: 0.12     # reaching below lift-off height (§3.3) [m]
   swing_reflex_force: 0     # swing collision reflex: force against the travel direction [N], 0 = off (issue 8)
