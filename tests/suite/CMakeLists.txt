@@ -13,7 +13,7 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
     --require step_up_5cm/hyq/trot>=1 --require step_up_5cm/anymal/trot>=1
     --require step_down_5cm/hyq/trot>=1 --require step_down_5cm/anymal/trot>=1
     --require slope_up_10deg/hyq/trot>=1 --require slope_down_10deg/hyq/trot>=1
-    --require slope_up_10deg/anymal/trot>=1
+    --require slope_up_10deg/anymal/trot>=1 --require slope_down_10deg/anymal/trot>=1
     --require push_0.2bw/hyq/trot>=1 --require push_0.2bw/anymal/trot>=1
     --require sensor_noise_bias/hyq/trot>=2 --require sensor_noise_bias/anymal/trot>=2
     --require flat/hyq/crawl>=1 --require flat/anymal/crawl>=1
@@ -21,14 +21,15 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
     --require step_down_5cm/hyq/crawl>=1 --require step_down_5cm/anymal/crawl>=1)
   # The published descriptions (WBC_PUBLISHED_MODELS: wbc-suite adds them to its default
   # robots on flat, +-3 cm, 5 cm steps and the 0.2 BW push; README "Rough terrain"). Asserted
-  # at the measured seed 1-2 counts; pub_hyq's crawl on the steps and pub_anymal_b's +-3 cm
-  # trot (seeds 1-2 both short of 3 m: 2.49, 2.93 m) are left out (they would only assert a
-  # failure).
+  # at the measured seed 1-2 counts; pub_hyq's crawl on the steps is left out (it would only
+  # assert a failure). pub_anymal_b's +-3 cm trot: 10/10 with the rough-terrain trot timing
+  # (5/10 before, seeds 1-2 short of 3 m).
   if(WBC_PUBLISHED_MODELS)
     list(APPEND _req
       --require flat/pub_hyq/trot>=1 --require flat/pub_anymal_b/trot>=1
       --require flat/pub_anymal_b/crawl>=1 --require step_up_5cm/pub_anymal_b/crawl>=1
-      --require rough_3cm/pub_hyq/trot>=2 --require step_down_5cm/pub_anymal_b/crawl>=1
+      --require rough_3cm/pub_hyq/trot>=2 --require rough_3cm/pub_anymal_b/trot>=2
+      --require step_down_5cm/pub_anymal_b/crawl>=1
       --require step_up_5cm/pub_hyq/trot>=1 --require step_up_5cm/pub_anymal_b/trot>=1
       --require step_down_5cm/pub_hyq/trot>=1 --require step_down_5cm/pub_anymal_b/trot>=1
       --require push_0.2bw/pub_hyq/trot>=1 --require push_0.2bw/pub_anymal_b/trot>=1)
@@ -49,6 +50,14 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
                    --seeds 10 --jobs 2 --robots hyq --gaits trot --only rough_6cm,cobbles_8cm
                    --require cobbles_8cm/hyq/trot>=10 --require rough_6cm/hyq/trot>=5)
   set_tests_properties(suite_rough_terrain_hyq PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
+
+  # ANYmal's +-3 cm trot over the suite's 10 seeds, at the issue's 100 % target (measured
+  # 10/10 with the rough-terrain trot timing on; 9/10 before it).
+  add_test(NAME suite_rough_terrain_anymal
+           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_anymal
+                   --seeds 10 --jobs 2 --robots anymal --gaits trot --only rough_3cm
+                   --require rough_3cm/anymal/trot>=10)
+  set_tests_properties(suite_rough_terrain_anymal PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
 
   # Bad input of wbc-suite: a clear error, exit 2, nothing run.
   add_test(NAME suite_bad_input
