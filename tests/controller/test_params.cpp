@@ -92,6 +92,19 @@ TEST(Params, QddLimitKeysAreChecked) {
   expectError(replaceLine(readFile(kHyq), "  qdd_limit_margin:", ""), "wbc.qdd_limit_margin");
 }
 
+TEST(Params, RoughTrotTimingKeysAreChecked) {
+  // The rough-terrain trot timing's duty (a trot past 0.7 would be taken for a crawl) and
+  // tracking gain: out of range and missing keys are named.
+  expectError(replaceLine(readFile(kHyq), "  rough_trot_duty:", "  rough_trot_duty: 0.8"),
+              "gait.rough_trot_duty");
+  expectError(replaceLine(readFile(kHyq), "  rough_trot_duty:", ""), "gait.rough_trot_duty");
+  expectError(
+      replaceLine(readFile(kHyq), "  rough_stance_tracking_xy:", "  rough_stance_tracking_xy: -1"),
+      "gait.rough_stance_tracking_xy");
+  expectError(replaceLine(readFile(kHyq), "  rough_stance_tracking_xy:", ""),
+              "gait.rough_stance_tracking_xy");
+}
+
 TEST(Params, TorqueLimitFractionIsChecked) {
   // The QP's torque rows: a fraction above 1 (beyond the drives), one so small the robot
   // cannot stand, and a missing key are named.
