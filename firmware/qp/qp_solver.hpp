@@ -104,6 +104,9 @@ enum class Status : std::uint8_t {
   kInvalidInput,      ///< NaN/inf in data, lb > ub, c_lo > c_hi, row count out of range,
                       ///< H not symmetric or not positive definite on the free variables
   kNumericalFailure,  ///< active set found but the refined solution misses the tolerance
+  kBudgetReached,     ///< Settings::step_budget GI steps taken, not converged: x is the GI
+                      ///< iterate (minimiser on the working set, equalities met), NOT a
+                      ///< failure; the working set is kept for the next warm start
 };
 
 /// Human-readable status name (string literal, no allocation).
@@ -119,6 +122,8 @@ constexpr const char* statusName(Status s) {
       return "invalid_input";
     case Status::kNumericalFailure:
       return "numerical_failure";
+    case Status::kBudgetReached:
+      return "budget_reached";
   }
   return "unknown";
 }
@@ -132,6 +137,14 @@ struct Settings {
   Real dual_tol = 1e-9;              ///< stationarity / sign / complementarity, relative
   Real dependency_tol = 1e-10;       ///< ||J2^T n|| <= tol * ||J^T n||: n is dependent
   int refinement_steps = 2;          ///< KKT iterative refinement steps on the final active set
+  /// Per-solve GI step budget [steps], 0 = unbounded (real-time iteration, issue 7). Steps
+  /// counted: equality entries, GI additions, partial steps and drops, and each KKT round
+  /// of the hot start (its direct re-entries of the previous set take no step and are not
+  /// counted). Once the count reaches the budget no further constraint is started (the one
+  /// in progress finishes, and one entry after the hot start is always made): the solve
+  /// returns kBudgetReached at a GI S-pair and keeps its working set, so the next solve's
+  /// hot start continues from it. max_iterations stays the hard failure limit.
+  int step_budget = 0;
 };
 
 /// Problem data, caller-owned. Only the first n_eq / n_ineq rows are read.
@@ -252,6 +265,7 @@ struct Workspace {
   // Warm start: previous active inequalities in ORIGINAL numbering
   // (id < MaxIneq: row of C; id >= MaxIneq: bound of variable id - MaxIneq).
   int prev_count = 0;
+  bool prev_partial = false;  ///< the previous set is a budget-limited working set
   std::array<int, MaxIneq + N> prev_id{};
   std::array<std::int8_t, MaxIneq + N> prev_side{};
 };
@@ -392,6 +406,7 @@ void computeResiduals(const Problem<N, MaxEq, MaxIneq>& p, Result<N, MaxEq, MaxI
 template <int N, int MaxEq, int MaxIneq>
 void resetWorkspace(Workspace<N, MaxEq, MaxIneq>& w) {
   w.prev_count = 0;
+  w.prev_partial = false;
   w.factor_valid = false;
 }
 
@@ -408,6 +423,7 @@ class Engine {
 
   void run() {
     res_.iterations = 0;
+    steps_ = 0;
     res_.n_eq_dropped = 0;
     res_.message = "";
     res_.y_eq.setZero();
@@ -435,6 +451,7 @@ class Engine {
   Res& res_;
   int ne_ = 0, ni_ = 0, nf_ = 0, nfix_ = 0;
   bool assembled_ = false;  ///< res_ holds x, y and residuals of the current iterate
+  int steps_ = 0;           ///< GI steps counted against Settings::step_budget
   std::array<int, N> fix_{};
 
   int idIneq(int i) const { return ne_ + i; }
@@ -893,6 +910,13 @@ class Engine {
   // -------------------------------------------------------------- GI steps
   enum class Step : std::uint8_t { kAdded, kSkipped, kInfeasible, kLimit };
 
+  bool budgetHit() const { return s_.step_budget > 0 && steps_ >= s_.step_budget; }
+  /// The kExplicitAfter rule pays only in long solves (40-86 steps, README); with a step
+  /// budget no solve gets there, and the ~100 k instructions of materialising J would
+  /// land in the very ticks the budget bounds. The implicit list's own limits
+  /// (implicitHasRoom) still apply.
+  bool explicitRule() const { return !w_.j_explicit && s_.step_budget == 0; }
+
   /// Bring violated constraint (id, side) into the active set (GI Steps 2–3), including
   /// the partial steps that drop blocking inequalities on the way.
   Step enter(int id, std::int8_t side) {
@@ -902,7 +926,8 @@ class Engine {
     for (;;) {
       if (res_.iterations >= s_.max_iterations) return Step::kLimit;
       ++res_.iterations;
-      if (!w_.j_explicit && res_.iterations > kExplicitAfter) materializeJ();
+      ++steps_;
+      if (explicitRule() && res_.iterations > kExplicitAfter) materializeJ();
       const Real s = slack(id, side);
       computeD(id, side);
       const int q = w_.q;
@@ -1012,7 +1037,10 @@ class Engine {
     // None of the previous rows violated where the hot start would begin: the active set
     // has changed (a contact switch, a side flip) and every row would come out negative
     // and be dropped again; plain GI from here is the cheaper path.
-    bool any_violated = false;
+    // After a budget-limited solve the set is the continuation of that solve (issue 7):
+    // never skipped, or a solve whose working set no longer looks violated from here
+    // would start over every tick and make no progress.
+    bool any_violated = w_.prev_partial;
     for (int k = 0; k < w_.prev_count && !any_violated; ++k) {
       const int id = prevToId(k);
       if (id < 0) continue;
@@ -1025,7 +1053,7 @@ class Engine {
       if (id < 0) continue;
       const std::int8_t side = w_.prev_side[k];
       if (res_.iterations >= s_.max_iterations) return Step::kLimit;
-      if (!w_.j_explicit && res_.iterations >= kExplicitAfter) materializeJ();
+      if (explicitRule() && res_.iterations >= kExplicitAfter) materializeJ();
       computeD(id, side);
       const int q = w_.q;
       Real dn2 = 0, d2n2 = 0;
@@ -1048,6 +1076,8 @@ class Engine {
     }
     if (w_.q == q_start) return Step::kSkipped;
     for (;;) {
+      // A KKT round costs about one GI step (J^T v and J v products): it counts as one.
+      ++steps_;
       kktResidual();
       kktCorrect();
       // Restore u_ineq >= 0. Rows that were satisfied where the hot start began are the
@@ -1062,10 +1092,16 @@ class Engine {
         if (worst < 0 || !(w_.u(k) >= w_.u(worst))) worst = k;
       }
       if (worst < 0) return Step::kAdded;
+      // Over the step budget (a fast-changing problem, a wrong guess): every row with
+      // u < 0 goes at once, so the phase ends in a few rounds instead of one per row;
+      // GI re-enters any of them that is violated afterwards.
+      const bool all = budgetHit();
       for (int k = w_.q - 1; k >= w_.q_eq; --k) {
-        if (doubtful ? (was_violated[k] || w_.u(k) >= 0) : k != worst) continue;
+        if (all ? w_.u(k) >= 0 : (doubtful ? (was_violated[k] || w_.u(k) >= 0) : k != worst))
+          continue;
         if (res_.iterations >= s_.max_iterations) return Step::kLimit;
         ++res_.iterations;
+        ++steps_;
         dropFromFactor(k);
         for (int m = k; m < w_.q; ++m) was_violated[m] = was_violated[m + 1];
       }
@@ -1273,10 +1309,19 @@ class Engine {
       const Step st = hotStart();
       if (st == Step::kLimit) return limit();
     }
+    // Step budget (Settings::step_budget): checked only here, between constraint entries,
+    // so a budget-limited solve always stops at a GI S-pair (x the minimiser on the
+    // working set, u_ineq >= 0: the exact optimum of the QP with those constraints as
+    // equalities). The next solve's hot start re-enters that set; on the same problem it
+    // needs no drops and GI continues with a strictly larger dual objective, and the first
+    // entry after the hot start is always taken, so repeated solves converge. The entry
+    // in progress finishes (its partial steps and drops can take the count past the budget).
+    int entries = 0;
     for (int pass = 0; pass < 4; ++pass) {
       int id;
       std::int8_t side = kLower;
       while (mostViolated(id, side)) {
+        if (entries++ > 0 && budgetHit()) return budget();
         const Step st = enter(id, side);
         if (st == Step::kLimit) return limit();
         if (st == Step::kInfeasible) return infeasible();
@@ -1298,6 +1343,10 @@ class Engine {
     res_.message = "iteration limit";
     return Status::kIterationLimit;
   }
+  Status budget() {
+    res_.message = "step budget reached (GI iterate, working set kept)";
+    return Status::kBudgetReached;
+  }
   Status infeasible() {
     res_.message = "violated constraint is dependent on the active set with no droppable row";
     return Status::kInfeasible;
@@ -1309,6 +1358,7 @@ class Engine {
     res_.primal_residual = res_.dual_residual = res_.complementarity = kInf;
     res_.n_active = 0;
     w_.prev_count = 0;
+    w_.prev_partial = false;
     w_.factor_valid = false;
   }
 
@@ -1366,9 +1416,11 @@ class Engine {
       }
     }
     res_.status = st;
-    // Remember the active inequalities for the next warm start (only from a good solve).
+    // Remember the active inequalities for the next warm start: from a good solve, or
+    // the working set a budget-limited one reached (the next solve continues from it).
     w_.prev_count = 0;
-    if (st == Status::kOptimal) {
+    w_.prev_partial = st == Status::kBudgetReached;
+    if (st == Status::kOptimal || st == Status::kBudgetReached) {
       for (int k = w_.q_eq; k < w_.q; ++k) {
         const int id = w_.act_id[k];
         const int pid = id < ne_ + ni_ ? id - ne_ : MaxIneq + w_.free_index[id - ne_ - ni_];
