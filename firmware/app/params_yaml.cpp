@@ -130,6 +130,11 @@ ControllerParams read(const Reader& r) {
   p.w_orientation = r.number("wbc.w_orientation", 0, kBig);
   p.w_posture = r.number("wbc.w_posture", 0, kBig);
   p.regularization = r.number("wbc.regularization", 1e-12, 1);
+  p.qp_step_budget = static_cast<int>(r.number("wbc.qp_step_budget", 0, 10000));
+  if (p.qp_step_budget != 0 && p.qp_step_budget < 8)
+    throw ParamError{"wbc.qp_step_budget",
+                     "must be 0 (unbounded) or at least 8 GI steps "
+                     "(the 6 rows of eq. 4 take one step each)"};
   p.kp_orientation = r.vec<3>("wbc.kp_orientation", 0, kBig);
   p.kd_orientation = r.vec<3>("wbc.kd_orientation", 0, kBig);
   p.swing_gains.kp = r.vec<3>("wbc.posture_swing.kp", 0, kBig);
@@ -216,6 +221,7 @@ ControllerParams read(const Reader& r) {
   p.command_timeout = r.number("safety.command_timeout", 1e-3, 60);
   p.sensor_timeout = r.number("safety.sensor_timeout", 1e-4, 1);
   p.max_qp_failures = static_cast<int>(r.number("safety.max_qp_failures", 1, 1000));
+  p.max_qp_partial_ticks = static_cast<int>(r.number("safety.max_qp_partial_ticks", 1, 100000));
   p.joint_limit_margin = r.number("safety.joint_limit_margin", 0, 1);
   p.torque_limit_time = r.number("safety.torque_limit_time", 0, 10);
 

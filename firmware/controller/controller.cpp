@@ -87,7 +87,7 @@ void Controller::reset() {
   tel_.mode = Mode::kIdle;
   stack_.reset();
   terrain_.reset();
-  qp_failures_ = 0;
+  qp_health_.reset();
   ramp_t_ = 0;
   x_.setZero();
 }
@@ -203,7 +203,7 @@ void Controller::tick(const hal::SensorData& s, const OperatorCommand& cmd,
   if (cmd.mode == ModeRequest::kStandUp &&
       (tel_.mode == Mode::kIdle || tel_.mode == Mode::kDamping) && !cmd_timeout) {
     tel_.faults = 0;  // explicit recovery
-    qp_failures_ = 0;
+    qp_health_.reset();
     stand_up_.reset(s.q, 0);
     ramp_t_ = 0;
     tel_.mode = Mode::kStandUp;
@@ -234,7 +234,7 @@ void Controller::tick(const hal::SensorData& s, const OperatorCommand& cmd,
         shaper_.reset(base_.yaw, base_.height_valid ? base_.height : params_.nominal_height);
         terrain_.reset();  // footholds from the first active tick on (all four feet down)
         stack_.reset();
-        qp_failures_ = 0;
+        qp_health_.reset();
       }
       break;
     }
@@ -343,13 +343,13 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
 
   // ---- torques from the actuated rows of eq. 3 ----
   t0 = Clock::now();
-  if (tel_.qp.status == WbcStatus::kFailed) {
-    // Hold the last good solution for this tick; max_qp_failures in a row -> damping.
-    if (++qp_failures_ >= params_.max_qp_failures) tel_.faults |= fault::kQpFailure;
-  } else {
-    qp_failures_ = 0;
-    x_ = x;
-  }
+  // kFailed: hold the last good solution for this tick; max_qp_failures in a row ->
+  // damping. kPartial (step budget reached, issue 7): hold it too (the GI iterate's
+  // violations are in tel_.qp.viol_*), the next tick continues the solve;
+  // max_qp_partial_ticks in a row without an optimal QP -> damping (qp_health.hpp).
+  if (qp_health_.update(tel_.qp.status, params_.max_qp_failures, params_.max_qp_partial_ticks))
+    tel_.faults |= fault::kQpFailure;
+  if (QpHealth::usable(tel_.qp.status)) x_ = x;
   VecJ tau = inverseDynamicsTorques(dyn_, x_);
   if (!tau.allFinite()) {
     tel_.faults |= fault::kOutputNotFinite;

@@ -18,6 +18,7 @@
 #include "common/command.hpp"
 #include "controller/command_shaper.hpp"
 #include "controller/params.hpp"
+#include "controller/qp_health.hpp"
 #include "estimation/estimation.hpp"
 #include "estimation/terrain_estimator.hpp"
 #include "gait/walking_pattern_generator.hpp"
@@ -37,7 +38,7 @@ namespace fault {
 inline constexpr std::uint32_t kNone = 0;
 inline constexpr std::uint32_t kSensorNotFinite = 1u << 0;  ///< NaN/inf in joint or IMU data
 inline constexpr std::uint32_t kSensorStale = 1u << 1;      ///< joint/IMU data too old or flagged
-inline constexpr std::uint32_t kQpFailure = 1u << 2;  ///< non-optimal QP max_qp_failures times
+inline constexpr std::uint32_t kQpFailure = 1u << 2;  ///< QP failed / unconverged (qp_health.hpp)
 inline constexpr std::uint32_t kOutputNotFinite = 1u << 3;  ///< NaN in the torques
 inline constexpr std::uint32_t kJointLimit = 1u << 4;       ///< joint beyond limit + margin
 inline constexpr std::uint32_t kTorqueLimit = 1u << 5;  ///< torques clipped for torque_limit_time
@@ -138,7 +139,7 @@ class Controller {
   stand::StandController stand_down_{};  ///< ramp to a crouch (stand-down phase)
   stand::StandOutput stand_out_{};
   Scalar ramp_t_ = 0;
-  int qp_failures_ = 0;
+  QpHealth qp_health_{};  ///< consecutive failed / unconverged QP ticks
   int saturated_ticks_ = 0;
   bool configured_ = false;
 };

@@ -33,10 +33,15 @@ struct ControllerParams {
   Scalar nominal_height = 0.5;    ///< base height above the stance feet at q_nominal [m]
 
   // ---- whole-body QP, stack S1 (eq. 15) / S3 (eq. 14) -----------------------------------------
-  Scalar w_contact = 1e6;                      ///< weight of the contact tasks (eq. 7) [-]
-  Scalar w_orientation = 1e3;                  ///< weight of the trunk orientation task (eq. 8) [-]
-  Scalar w_posture = 1.0;                      ///< weight of the postural task (eq. 9) [-]
-  Scalar regularization = 1e-6;                ///< lambda of eq. 13 (Table 2 "eta") [-]
+  Scalar w_contact = 1e6;        ///< weight of the contact tasks (eq. 7) [-]
+  Scalar w_orientation = 1e3;    ///< weight of the trunk orientation task (eq. 8) [-]
+  Scalar w_posture = 1.0;        ///< weight of the postural task (eq. 9) [-]
+  Scalar regularization = 1e-6;  ///< lambda of eq. 13 (Table 2 "eta") [-]
+  /// GI steps per S1 solve [steps], 0 = unbounded (issue 7: bounds the worst tick; S3 is
+  /// not bounded). A solve that reaches it returns kPartial: the controller holds its last
+  /// optimal solution and the next tick's solve continues from the working set reached;
+  /// see max_qp_partial_ticks.
+  int qp_step_budget = 0;
   Vec3 kp_orientation = Vec3::Constant(1000);  ///< K_P,o [1/s^2] (§5)
   Vec3 kd_orientation = Vec3::Constant(100);   ///< K_D,o [1/s] (§5; capped at 400 on HyQ, §4.4)
   LegGains swing_gains{Vec3::Constant(300), Vec3(8, 12, 5)};       ///< §5 swing
@@ -171,9 +176,12 @@ struct ControllerParams {
   Scalar tilt_limit = 0.6;              ///< trunk tilt that trips the safe state [rad]
   Scalar command_timeout = 0.5;         ///< operator command age that stops walking [s]
   Scalar sensor_timeout = 0.005;        ///< joint/IMU data age that trips the safe state [s]
-  int max_qp_failures = 2;              ///< consecutive non-optimal QP results before damping [-]
-  Scalar torque_limit_time = 0.1;       ///< continuous torque clipping that trips damping [s]
-  Scalar joint_limit_margin = 0.05;     ///< beyond the URDF limit by this much trips damping [rad]
+  int max_qp_failures = 2;              ///< consecutive failed QP results before damping [-]
+  /// Consecutive ticks without an optimal QP (budget-limited or failed) before damping [ticks]:
+  /// a budget-limited tick alone is not a failure, a QP that stays unconverged is.
+  int max_qp_partial_ticks = 20;
+  Scalar torque_limit_time = 0.1;    ///< continuous torque clipping that trips damping [s]
+  Scalar joint_limit_margin = 0.05;  ///< beyond the URDF limit by this much trips damping [rad]
 
   // ---- rough terrain (issue 8): terrain estimator, §6 margins, push recovery --------------------
   /// Plane of the recent footholds (§3.3, §4.6): swing frame, friction-cone and contact

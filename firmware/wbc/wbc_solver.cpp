@@ -66,6 +66,39 @@ void setCost(const HessQ& Hqq, const GradQ& fq, qp::Real lambda, Problem& qp) {
   qp.f.template head<kNv>() = fq;
 }
 
+/// Largest violation of each constraint class of eq. 10-12 and the torque rows by x
+/// (absolute, in the rows' units). Only a budget-limited (kPartial) solution can violate
+/// them beyond the solver's 1e-9 relative tolerance.
+template <class Problem, class Vec>
+void setViolations(const Problem& qp, const Vec& x, WbcSolveInfo& info) {
+  const auto rowViolation = [&](int i) {
+    const qp::Real cx = qp.C.row(i).dot(x);
+    return std::fmax(qp::Real(0), std::fmax(qp.c_lo[i] - cx, cx - qp.c_hi[i]));
+  };
+  qp::Real fric = 0, tau = 0, qdd = 0, force = 0;
+  for (int i = 0; i < qp.n_ineq; ++i) {
+    if (i < kNfric)
+      fric = std::fmax(fric, rowViolation(i));
+    else
+      tau = std::fmax(tau, rowViolation(i));
+  }
+  for (int j = 0; j < kNx; ++j) {
+    const qp::Real v = std::fmax(qp::Real(0), std::fmax(qp.lb[j] - x[j], x[j] - qp.ub[j]));
+    if (j < kNv)
+      qdd = std::fmax(qdd, v);
+    else
+      force = std::fmax(force, v);
+  }
+  info.viol_friction = Scalar(fric);
+  info.viol_torque = Scalar(tau);
+  info.viol_qdd_bound = Scalar(qdd);
+  info.viol_force_bound = Scalar(force);
+}
+
+void clearViolations(WbcSolveInfo& info) {
+  info.viol_friction = info.viol_torque = info.viol_qdd_bound = info.viol_force_bound = 0;
+}
+
 }  // namespace
 
 void WbcStack::reset() {
@@ -83,6 +116,8 @@ void WbcStack::solveS1(const WbcTasks& t, const ControllerParams& p, VecX& x, Wb
   addPosture(t, p.w_posture, Hqq, fq);                // eq. 9
   setCost(Hqq, fq, qp::Real(p.regularization), s1_);  // + lambda ||x||^2 (eq. 13)
   setConstraints(t, true, s1_);
+  settings_.step_budget = p.qp_step_budget;
+  clearViolations(info);
   info.torque_rows = s1_.n_ineq > kNfric;
   info.torque_rows_dropped = false;
   const auto t0 = std::chrono::steady_clock::now();
@@ -109,6 +144,12 @@ void WbcStack::solveS1(const WbcTasks& t, const ControllerParams& p, VecX& x, Wb
   if (st == qp::Status::kOptimal) {
     x = s1_res_.x.template cast<Scalar>();
     info.status = WbcStatus::kOk;
+  } else if (st == qp::Status::kBudgetReached) {
+    // The GI iterate: the exact minimiser of the QP with the constraints entered so far
+    // (eq. 4 among them); rows not yet entered are violated (reported, not hidden).
+    x = s1_res_.x.template cast<Scalar>();
+    info.status = WbcStatus::kPartial;
+    setViolations(s1_, s1_res_.x, info);
   } else {
     info.status = WbcStatus::kFailed;
   }
@@ -117,6 +158,11 @@ void WbcStack::solveS1(const WbcTasks& t, const ControllerParams& p, VecX& x, Wb
 void WbcStack::solveS3(const WbcTasks& t, const ControllerParams& p, VecX& x, WbcSolveInfo& info) {
   info.torque_rows = t.n_tau_rows == kNtau;
   info.torque_rows_dropped = false;
+  // S3 is not bounded (yet): each level re-enters 6 + up to 15 priority equalities, one
+  // step each, so an S1-sized budget would cut nearly every level; the timing logs and
+  // the budget's measurements are S1 (README "Timing and memory figures").
+  settings_.step_budget = 0;
+  clearViolations(info);
   solveS3Levels(t, p, info.torque_rows, x, info);
   if (info.status == WbcStatus::kFailed && info.torque_rows) {
     // As in S1: the torque rows made the first level infeasible; the paper's cascade
@@ -203,7 +249,16 @@ void WbcStack::solveS3Levels(const WbcTasks& t, const ControllerParams& p, bool 
     }
   }
   if (!level2_done) {
-    if (!solveLevel(0, n_eq)) return;  // the first level failed: no usable solution
+    if (!solveLevel(0, n_eq)) {
+      // A budget-limited level is not optimal: the cascade falls back to the level above
+      // (kFallback, below); when the first level is budget-limited its GI iterate is used.
+      if (s3_res_[0].status == qp::Status::kBudgetReached) {
+        x = s3_res_[0].x.template cast<Scalar>();
+        info.status = WbcStatus::kPartial;
+        setViolations(qp, s3_res_[0].x, info);
+      }
+      return;  // otherwise the first level failed: no usable solution
+    }
     n_eq = addContactRows(n_eq, s3_res_[0].x.data());
     if (level2_broken || !solveLevel(1, n_eq)) {
       x = x_prev.template cast<Scalar>();  // fall back to the level above, flagged

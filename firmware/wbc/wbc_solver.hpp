@@ -20,7 +20,26 @@ enum class WbcStatus : std::uint8_t {
   kOk = 0,        ///< every level optimal
   kFallback = 1,  ///< S3: a lower level failed; the solution of the level above is used (flagged)
   kFailed = 2,    ///< no usable solution (S1 failed, or S3's first level failed)
+  kPartial = 3,   ///< the QP step budget (ControllerParams::qp_step_budget) was reached: x is
+                  ///< the GI iterate (eq. 4 met, inequality rows violated by
+                  ///< WbcSolveInfo::viol_*; the controller holds its last optimal solution
+                  ///< instead); the next tick's hot start continues from the working set
 };
+
+/// Name for logs ("ok", "fallback", "failed", "partial").
+constexpr const char* wbcStatusName(WbcStatus s) {
+  switch (s) {
+    case WbcStatus::kOk:
+      return "ok";
+    case WbcStatus::kFallback:
+      return "fallback";
+    case WbcStatus::kFailed:
+      return "failed";
+    case WbcStatus::kPartial:
+      return "partial";
+  }
+  return "unknown";
+}
 
 struct WbcSolveInfo {
   WbcStatus status = WbcStatus::kFailed;
@@ -35,6 +54,13 @@ struct WbcSolveInfo {
   Scalar objective = 0;              ///< of the last level solved
   bool torque_rows = false;          ///< the torque rows (addition to eq. 4/10-12) were in the QP
   bool torque_rows_dropped = false;  ///< ... made it infeasible: solved again without them
+  /// Largest violation by the returned x (non-zero only in a kPartial tick: the GI iterate,
+  /// which the controller does not apply): friction pyramid rows (eq. 10) [N], torque rows [N m],
+  /// acceleration bounds (eq. 11) [m/s^2 or rad/s^2], force bounds (eq. 12) [N].
+  Scalar viol_friction = 0;
+  Scalar viol_torque = 0;
+  Scalar viol_qdd_bound = 0;
+  Scalar viol_force_bound = 0;
 };
 
 class WbcStack {

@@ -18,6 +18,7 @@ wbc:
   w_orientation: 1.0e3      # eq. 8 weight
   w_posture: 1.0            # eq. 9 weight
   regularization: 1.0e-6    # Table 2 Hessian regularisation
+  qp_step_budget: 10        # GI steps per S1 solve, 0 = unbounded (issue 7, README timing) [steps]
   kp_orientation: [1000, 1000, 1000]   # §5 [1/s^2]
   kd_orientation: [100, 100, 100]      # §5 [1/s]
   posture_swing:  {kp: [75, 75, 75], kd: [2, 3, 1.25]}     # ANYmal: HyQ's /4 (legs ~4x lighter; N m/rad with inertia scaling); 300 clips swing joints
@@ -101,6 +102,7 @@ safety:
   command_timeout: 0.5
   sensor_timeout: 0.005
   max_qp_failures: 2
+  max_qp_partial_ticks: 20   # ticks in a row without an optimal QP (budget-limited or failed) -> damping
   joint_limit_margin: 0.05
   torque_limit_time: 0.5     # ANYmal: 0.5 s as HyQ (was 0.1): touch-downs on rough terrain clip the 40 N m drives for 0.1-0.2 s while the robot stays up (issue 8 suite) [s]
 terrain:

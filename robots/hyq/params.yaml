@@ -13,6 +13,7 @@ wbc:
   w_orientation: 1.0e3      # eq. 8 weight
   w_posture: 1.0            # eq. 9 weight
   regularization: 1.0e-6    # Table 2 Hessian regularisation
+  qp_step_budget: 10        # GI steps per S1 solve, 0 = unbounded (issue 7, README timing) [steps]
   kp_orientation: [1000, 1000, 1000]   # §5 [1/s^2]
   kd_orientation: [100, 100, 100]      # §5 [1/s]
   posture_swing:  {kp: [300, 300, 300], kd: [8, 12, 5]}     # §5
@@ -88,6 +89,7 @@ safety:
   command_timeout: 0.5
   sensor_timeout: 0.005
   max_qp_failures: 2
+  max_qp_partial_ticks: 20   # ticks in a row without an optimal QP (budget-limited or failed) -> damping
   joint_limit_margin: 0.05
   torque_limit_time: 0.5     # continuous torque clipping that trips damping [s]
 terrain:

@@ -6,7 +6,7 @@ target_compile_definitions(test_controller_units PRIVATE WBC_SOURCE_DIR="${CMAKE
 wbc_warnings(test_controller_units)
 gtest_discover_tests(test_controller_units)
 
-add_executable(test_wbc test_wbc.cpp)
+add_executable(test_wbc test_wbc.cpp test_qp_health.cpp)
 target_link_libraries(test_wbc PRIVATE wbc_wbc wbc_robots wbc_app_params GTest::gtest_main)
 target_compile_definitions(test_wbc PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 wbc_warnings(test_wbc)
