@@ -106,7 +106,7 @@ double mean(const std::vector<double>& v) {
 }
 
 void BM_ControllerTick(benchmark::State& state, const char* robot, bool qdd_limits,
-                       bool torque_rows) {
+                       bool torque_rows, bool step_budget = true) {
   const Recording& rec = recording(robot);
   if (!rec.error.empty()) {
     state.SkipWithError(rec.error.c_str());
@@ -132,6 +132,7 @@ void BM_ControllerTick(benchmark::State& state, const char* robot, bool qdd_limi
       ControllerParams params = rec.params;
       if (!qdd_limits) params.qdd_limit_horizon = 0;
       if (!torque_rows) params.torque_limit_fraction = 0;
+      if (!step_budget) params.qp_step_budget = 0;  // unbounded QP (before issue 7's budget)
       if (!ctrl->configure(*rec.model, params, Scalar(0.001))) {
         state.SkipWithError("configure failed");
         return;
@@ -190,10 +191,14 @@ void tickSettings(benchmark::internal::Benchmark* b) {
 BENCHMARK_CAPTURE(BM_ControllerTick, hyq, "hyq", true, true)->Apply(tickSettings);
 BENCHMARK_CAPTURE(BM_ControllerTick, hyq_no_qdd_limits, "hyq", false, true)->Apply(tickSettings);
 BENCHMARK_CAPTURE(BM_ControllerTick, hyq_no_torque_rows, "hyq", true, false)->Apply(tickSettings);
+BENCHMARK_CAPTURE(BM_ControllerTick, hyq_unbounded_qp, "hyq", true, true, false)
+    ->Apply(tickSettings);
 BENCHMARK_CAPTURE(BM_ControllerTick, anymal, "anymal", true, true)->Apply(tickSettings);
 BENCHMARK_CAPTURE(BM_ControllerTick, anymal_no_qdd_limits, "anymal", false, true)
     ->Apply(tickSettings);
 BENCHMARK_CAPTURE(BM_ControllerTick, anymal_no_torque_rows, "anymal", true, false)
+    ->Apply(tickSettings);
+BENCHMARK_CAPTURE(BM_ControllerTick, anymal_unbounded_qp, "anymal", true, true, false)
     ->Apply(tickSettings);
 
 }  // namespace
