@@ -33,6 +33,9 @@ struct Fixture {
         app::loadParams(std::string(WBC_SOURCE_DIR) + "/robots/" + robot + "/params.yaml", params);
     EXPECT_TRUE(r.ok) << r.error;
     in.q = params.q_nominal;
+    // These tests check the exact optimum of one cold solve; the QP step budget (issue 7)
+    // spreads a solve over ticks, tested in TorqueRowsInfeasibleWithABudgetConvergeOverTicks.
+    params.qp_step_budget = 0;
   }
   void build(const std::array<bool, 4>& stance) {
     model->dynamics(in, kin, dyn);
@@ -471,6 +474,43 @@ TEST_P(WbcStatic, TorqueRowsInfeasibleFallBackToThePaperQp) {
   s3.solveS3(f.tasks, f.params, x, info);
   EXPECT_NE(info.status, WbcStatus::kFailed);
   EXPECT_TRUE(info.torque_rows_dropped);
+}
+
+TEST_P(WbcStatic, TorqueRowsInfeasibleWithABudgetConvergeOverTicks) {
+  // The robots' step budget on the same static problem: the first solves are budget-limited
+  // (kPartial), the continuation across solves must reach the infeasibility of the torque
+  // rows and the paper QP's optimum, as the unbounded solve does in one go.
+  Fixture f(GetParam());
+  ASSERT_NE(f.model, nullptr);
+  ControllerParams robot;
+  ASSERT_TRUE(
+      app::loadParams(std::string(WBC_SOURCE_DIR) + "/robots/" + GetParam() + "/params.yaml", robot)
+          .ok);
+  ASSERT_GT(robot.qp_step_budget, 0);
+  f.params.torque_limit_fraction = 1.0;
+  for (int j = 0; j < kNj; ++j) {
+    f.wi.q_min[j] = f.in.q[j];
+    f.wi.q_max[j] = f.in.q[j];
+  }
+  f.wi.tau_max.setConstant(1e-3);
+  f.build({true, true, true, true});
+  WbcStack s_ref, s_budget;
+  VecX x_ref = VecX::Zero(), x = VecX::Zero();
+  WbcSolveInfo info_ref, info;
+  s_ref.solveS1(f.tasks, f.params, x_ref, info_ref);
+  ASSERT_EQ(info_ref.status, WbcStatus::kOk);
+  ControllerParams p = f.params;
+  p.qp_step_budget = robot.qp_step_budget;
+  int partial = 0;
+  for (int tick = 0; tick < 20; ++tick) {
+    s_budget.solveS1(f.tasks, p, x, info);
+    if (info.status != WbcStatus::kPartial) break;
+    ++partial;
+  }
+  EXPECT_GT(partial, 0);  // the budget really cut the solve
+  ASSERT_EQ(info.status, WbcStatus::kOk) << "after " << partial << " budget-limited solves";
+  EXPECT_TRUE(info.torque_rows_dropped);
+  EXPECT_LT((x - x_ref).norm(), kRelTol * (1 + x_ref.norm()));
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, WbcStatic, ::testing::Values("hyq", "anymal"));
