@@ -477,16 +477,12 @@ TEST_P(WbcStatic, TorqueRowsInfeasibleFallBackToThePaperQp) {
 }
 
 TEST_P(WbcStatic, TorqueRowsInfeasibleWithABudgetConvergeOverTicks) {
-  // The robots' step budget on the same static problem: the first solves are budget-limited
+  // A step budget (14, the one measured in README "Timing and memory figures") on the same
+  // static problem: the first solves are budget-limited
   // (kPartial), the continuation across solves must reach the infeasibility of the torque
   // rows and the paper QP's optimum, as the unbounded solve does in one go.
   Fixture f(GetParam());
   ASSERT_NE(f.model, nullptr);
-  ControllerParams robot;
-  ASSERT_TRUE(
-      app::loadParams(std::string(WBC_SOURCE_DIR) + "/robots/" + GetParam() + "/params.yaml", robot)
-          .ok);
-  ASSERT_GT(robot.qp_step_budget, 0);
   f.params.torque_limit_fraction = 1.0;
   for (int j = 0; j < kNj; ++j) {
     f.wi.q_min[j] = f.in.q[j];
@@ -500,7 +496,7 @@ TEST_P(WbcStatic, TorqueRowsInfeasibleWithABudgetConvergeOverTicks) {
   s_ref.solveS1(f.tasks, f.params, x_ref, info_ref);
   ASSERT_EQ(info_ref.status, WbcStatus::kOk);
   ControllerParams p = f.params;
-  p.qp_step_budget = robot.qp_step_budget;
+  p.qp_step_budget = 14;
   int partial = 0;
   for (int tick = 0; tick < 20; ++tick) {
     s_budget.solveS1(f.tasks, p, x, info);
