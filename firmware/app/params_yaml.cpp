@@ -166,6 +166,7 @@ ControllerParams read(const Reader& r) {
   if (p.rough_trot_frequency > 0 && p.rough_trot_frequency < 0.1)
     throw ParamError{"gait.rough_trot_frequency", "must be 0 (off) or at least 0.1 Hz"};
   p.rough_step_height = r.number("gait.rough_step_height", 0, 0.5);
+  p.rough_crawl_step_height = r.number("gait.rough_crawl_step_height", 0, 0.5);
   // At most 0.7: above it the WPG treats a gait as three-legged (crawl neutral point and
   // sway), which a trot is not.
   p.rough_trot_duty = r.number("gait.rough_trot_duty", 0, 0.7);

@@ -91,6 +91,9 @@ struct ControllerParams {
   /// the height of a 10 cm riser, which the foot centre then clears by less than the foot
   /// radius (HyQ's foot sphere is 2 cm).
   Scalar rough_step_height = 0;
+  /// The same for the crawl [m] (0 = off): from crawl.step_height at roughness_low to
+  /// rough_crawl_step_height at roughness_high, set at each lift-off.
+  Scalar rough_crawl_step_height = 0;
   /// With the rough timing on: the trot's duty factor at roughness_high [-] (0 = keep
   /// trot.duty_factor), interpolated like the frequency. Above 0.5 each diagonal switch
   /// gets a four-feet phase, where the support is a polygon instead of the diagonal's

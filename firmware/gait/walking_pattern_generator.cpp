@@ -108,9 +108,12 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
         l.f_sw_liftoff = f_now;
         l.H_p_liftoff = base.H_p_foot[i];
         l.step_height = gp.step_height;
-        // Rough ground (the same roughness scale as the trot timing): a higher trot apex.
+        // Rough ground (the same roughness scale as the trot timing): a higher trot apex,
+        // and in the crawl its own (rough_crawl_step_height; README: 10 cm riser).
         if (p.rough_step_height > gp.step_height && out.schedule.gait == Gait::kTrot)
           l.step_height += rough_s * (p.rough_step_height - gp.step_height);
+        if (p.rough_crawl_step_height > gp.step_height && out.schedule.gait == Gait::kCrawl)
+          l.step_height += rough_s * (p.rough_crawl_step_height - gp.step_height);
         l.reflexes = 0;
         l.H_z_apex = l.H_p_liftoff.z() + l.step_height;
         // The swing starts from where the leg is, not from the stance reference (which

@@ -1,6 +1,6 @@
-// Swing collision reflex and the rough-ground trot apex (issue 8; params.hpp
-// swing_reflex_*, rough_step_height): the swing profile with a delayed advance
-// (gait/swing.hpp), the reflex's detection gates and its re-planned swing in the walking
+// Swing collision reflex and the rough-ground trot and crawl apexes (issue 8; params.hpp
+// swing_reflex_*, rough_step_height, rough_crawl_step_height): the swing profile with a delayed
+// advance (gait/swing.hpp), the reflex's detection gates and its re-planned swing in the walking
 // pattern generator. HyQ's generated model and robots/hyq/params.yaml; no simulator.
 #include <gtest/gtest.h>
 
@@ -208,6 +208,42 @@ TEST(RoughStepHeight, FlatKeepsTheTrotApexRoughGroundRaisesIt) {
   EXPECT_NEAR(apexAfter(p, 0.03), p.rough_step_height, 0.01);
   p.rough_step_height = 0;
   EXPECT_NEAR(apexAfter(p, 0.03), p.trot.step_height, 0.01);
+}
+
+TEST(RoughCrawlStepHeight, InterpolatedOverTheRoughnessBandAndIndependentOfTheTrotKey) {
+  ControllerParams p = hyqParams();
+  ASSERT_GT(p.rough_crawl_step_height, p.crawl.step_height);
+  p.rough_step_height = 0;  // the trot's key does not touch the crawl
+  // Crawl at 0.15 m/s with the LF-RH feet `dz` above RF-LH: every touch-down then reads
+  // |2 dz / 3| off the plane through the three feet down, the filtered roughness tends to
+  // it (20 s: about 50 touch-downs). Apex of LF's swings over the last 5 s.
+  const auto apexAfter = [&](const ControllerParams& q, double dz) {
+    Rig r(q);
+    r.wi.gait = Gait::kCrawl;
+    r.wi.H_v_des = Vec2(0.15, 0);
+    r.wi.H_v_kin = r.wi.H_v_des;
+    r.base.H_p_foot[0].z() += dz;
+    r.base.H_p_foot[3].z() += dz;
+    double z_max = -1e9;
+    for (int k = 0; k < 20000; ++k) {
+      for (int i = 0; i < kNFeet; ++i)
+        r.wi.contact[i] =
+            r.out.state[i] == LegState::kSwingDown || r.out.state[i] == LegState::kReaching;
+      r.wpg.update(r.wi, r.base, r.kin, q.q_nominal, r.out);
+      if (k > 15000) z_max = std::fmax(z_max, r.out.W_p_foot_des[0].z());
+    }
+    return z_max - (r.base.W_R_B * r.kin.B_p_foot[0]).z() - dz;  // apex above the LF foot
+  };
+  const double h0 = p.crawl.step_height, h1 = p.rough_crawl_step_height;
+  EXPECT_NEAR(apexAfter(p, 0.0), h0, 0.005);
+  EXPECT_NEAR(apexAfter(p, 0.03), h1, 0.005);  // roughness 20 mm: past roughness_high
+  // Mid-band: roughness (low + high) / 2, half way between the two apexes.
+  const double dz_mid = 1.5 * (p.roughness_low + p.roughness_high) / 2;
+  EXPECT_NEAR(apexAfter(p, dz_mid), (h0 + h1) / 2, 0.003);
+  ControllerParams off = p;
+  off.rough_crawl_step_height = 0;
+  off.rough_step_height = 0.15;  // and the trot's key alone does not raise the crawl
+  EXPECT_NEAR(apexAfter(off, 0.03), h0, 0.005);
 }
 
 }  // namespace

@@ -51,6 +51,18 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
                    --require cobbles_8cm/hyq/trot>=10 --require rough_6cm/hyq/trot>=5)
   set_tests_properties(suite_rough_terrain_hyq PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
 
+  # HyQ's crawl on rough ground (10 seeds of cobbles, the 10 cm steps; README "Rough-ground
+  # crawl apex"): measured cobbles 9/10 (6/10 before the crawl apex and crawl_velocity_gain
+  # 0.05), asserted at 8 for the reshuffling of a 90 % cell (20 seeds: 18/20); 10 cm up and
+  # down 1/1 (0/1 before).
+  add_test(NAME suite_rough_terrain_hyq_crawl
+           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_hyq_crawl
+                   --seeds 10 --jobs 2 --robots hyq --gaits crawl
+                   --only cobbles_8cm,step_up_10cm,step_down_10cm
+                   --require cobbles_8cm/hyq/crawl>=8 --require step_up_10cm/hyq/crawl>=1
+                   --require step_down_10cm/hyq/crawl>=1)
+  set_tests_properties(suite_rough_terrain_hyq_crawl PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
+
   # ANYmal's +-3 cm trot over the suite's 10 seeds, at the issue's 100 % target (measured
   # 10/10 with the rough-terrain trot timing on; 9/10 before it).
   add_test(NAME suite_rough_terrain_anymal

@@ -44,6 +44,7 @@ gait:
   contact_threshold: 50     # §4.3 [N]
   rough_trot_frequency: 3.0    # trot f_sw on rough ground, 0 = off (issue 8, §7) [Hz]
   rough_step_height: 0.12      # trot swing apex on rough ground (same roughness band), 0 = off [m] (README: +-6 cm 3 -> 7/10, 0.13: 4/10, 0.15: 0/10)
+  rough_crawl_step_height: 0.12  # crawl swing apex on rough ground (same roughness band), 0 = off [m] (README: 10 cm up crawl 0 -> 1/1, 5/6 step positions)
   rough_trot_duty: 0.0         # trot duty factor at roughness_high, 0 = keep trot.duty_factor [-]
   rough_stance_tracking_xy: 0.0  # stance tracking x, y at roughness_high, 0 = keep [1/s]
   roughness_low: 0.0035        # roughness where the trot starts to speed up [m]
@@ -61,7 +62,7 @@ gait:
   swing_reflex_rise: 0.3    # re-planned swing rises this fraction of its time before advancing [-]
   max_step_length: 0.3      # leg workspace bound on L_s [m]
   foothold_velocity_gain: 0.25  # k (v_kin - v_des) on the virtual foothold [s] (0 = paper only)
-  crawl_velocity_gain: 0.25     # the same in the crawl (three feet down) [s]
+  crawl_velocity_gain: 0.05     # the same in the crawl (three feet down) [s] (README: 0.25 drove a sideways limit cycle after the 5 cm step down)
   crawl_neutral_fraction: 0.5  # crawl touch-down v_d * 0.5 T_st ahead of x_f^0 (kinematic neutral point) [-]
   stance_centering_gain: 0.5   # pull of stance references to the virtual footholds [1/s]
   stance_tracking_gain: [8, 8, 4]  # pull of stance references to the measured feet, x y z of H [1/s]
