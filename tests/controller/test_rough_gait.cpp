@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include "app/params_yaml.hpp"
@@ -80,7 +81,7 @@ TEST(GaitScheduler, SetTrotTimingGivesAFourFeetPhaseThatAbsorbsALateTouchDown) {
   s.configure(trot, crawl);
   s.reset();
   s.setTrotTiming(2.5, 0.65);  // T_sw 0.4 s, cycle 1 / (2.5 x 0.35) = 1.143 s
-  EXPECT_DOUBLE_EQ(s.params(Gait::kTrot).duty_factor, 0.65);
+  EXPECT_EQ(s.params(Gait::kTrot).duty_factor, Scalar(0.65));  // stored as given
   EXPECT_DOUBLE_EQ(s.params(Gait::kCrawl).duty_factor, 0.75);  // crawl untouched
   std::vector<double> t = lfLiftoffs(s, 3.5);
   ASSERT_GE(t.size(), 3u);
@@ -202,8 +203,9 @@ TEST(RoughTrot, AnymalUnevenFootholdsSwitchFrequencyDutyAndTracking) {
   EXPECT_GT(o2.trot_duty, p.trot.duty_factor);
   EXPECT_LT(o2.trot_duty, p.trot.duty_factor + 0.1 * (p.rough_trot_duty - p.trot.duty_factor));
   const double share = (o2.trot_frequency - 2.0) / (p.rough_trot_frequency - 2.0);
+  constexpr double kShareTol = std::is_same_v<Scalar, float> ? 1e-6 : 1e-9;  // float: ~1e-7 / 0.15
   EXPECT_NEAR((o2.trot_duty - p.trot.duty_factor) / (p.rough_trot_duty - p.trot.duty_factor), share,
-              1e-9);
+              kShareTol);
 }
 
 TEST(RoughTrot, ZeroDutyAndTrackingKeepTheTrotsOwn) {

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <functional>
+#include <type_traits>
 
 #include "app/params_yaml.hpp"
 #include "estimation/estimation.hpp"
@@ -17,6 +18,11 @@ namespace wbc {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+// eq. 26 / 29 evaluated in the firmware Scalar against double: float rounds to ~1e-7
+// relative (2e-8 on the 0.8 m/s velocities), double agrees to the last bits.
+constexpr double kPosTol = std::is_same_v<Scalar, float> ? 1e-6 : 1e-12;
+constexpr double kVelTol = std::is_same_v<Scalar, float> ? 1e-6 : 1e-10;
+constexpr double kFdTol = std::is_same_v<Scalar, float> ? 5e-4 : 1e-4;  // central difference
 
 TEST(SwingPoint, RiseZeroIsEq26) {
   const Scalar L = 0.2, h = 0.1, f = 2.5;
@@ -25,10 +31,10 @@ TEST(SwingPoint, RiseZeroIsEq26) {
     Vec3 p, v;
     swingPoint(L, h, f, t, 0.1, p, v);
     const double a = kPi * f * t;
-    EXPECT_NEAR(p.x(), L / 2 * (1 - std::cos(a)), 1e-12);
-    EXPECT_NEAR(p.z(), h * std::sin(a), 1e-12);
-    EXPECT_NEAR(v.x(), kPi * f * L / 2 * std::sin(a), 1e-10);
-    EXPECT_NEAR(v.z(), kPi * f * h * std::cos(a), 1e-10);
+    EXPECT_NEAR(p.x(), L / 2 * (1 - std::cos(a)), kPosTol);
+    EXPECT_NEAR(p.z(), h * std::sin(a), kPosTol);
+    EXPECT_NEAR(v.x(), kPi * f * L / 2 * std::sin(a), kVelTol);
+    EXPECT_NEAR(v.z(), kPi * f * h * std::cos(a), kVelTol);
   }
 }
 
@@ -40,25 +46,29 @@ TEST(SwingPoint, RiseHoldsTheAdvanceThenReachesTheFootholdWithConsistentVelocity
     const Scalar t = T * Scalar(k) / 300;
     swingPoint(L, h, f, t, 0.1, p, v, rise);
     swingPoint(L, h, f, t, 0.1, p0, v0);  // eq. 26
-    EXPECT_NEAR(p.z(), p0.z(), 1e-12);    // height profile unchanged
+    EXPECT_NEAR(p.z(), p0.z(), kPosTol);  // height profile unchanged
     if (t <= rise * T) {
       EXPECT_EQ(p.x(), 0.0);  // no advance while rising
       EXPECT_EQ(v.x(), 0.0);
     }
-    EXPECT_GE(p.x(), x_prev - 1e-12);  // monotone advance
+    EXPECT_GE(p.x(), x_prev - kPosTol);  // monotone advance
     x_prev = p.x();
     // velocity = derivative of the position (central difference)
     if (k > 0 && k < 300) {
-      const Scalar e = T * 1e-5;
+      // float: a wider step against cancellation (1e-7 x 0.2 m / 2e) and a looser bound
+      const Scalar e = T * (std::is_same_v<Scalar, float> ? 1e-3 : 1e-5);
       Vec3 pa, pb, va, vb;
       swingPoint(L, h, f, t - e, 0.1, pa, va, rise);
       swingPoint(L, h, f, t + e, 0.1, pb, vb, rise);
-      EXPECT_NEAR(v.x(), (pb.x() - pa.x()) / (2 * e), 1e-4);
+      // (not across the start of the advance, where x'' jumps from 0)
+      if (std::fabs(t - rise * T) > 2 * e) {
+        EXPECT_NEAR(v.x(), (pb.x() - pa.x()) / (2 * e), kFdTol);
+      }
     }
   }
   swingPoint(L, h, f, T, 0.1, p, v, rise);
-  EXPECT_NEAR(p.x(), L, 1e-12);  // same foothold at T_sw
-  EXPECT_NEAR(v.x(), 0.0, 1e-9);
+  EXPECT_NEAR(p.x(), L, kPosTol);  // same foothold at T_sw
+  EXPECT_NEAR(v.x(), 0.0, kVelTol);
 }
 
 ControllerParams hyqParams() {
