@@ -16,7 +16,8 @@ foreach(s trot drop1 drop10 delay silent busoff corrupt cmd_timeout sigint)
                    $<TARGET_FILE:wbc-firmware> $<TARGET_FILE:wbc-can-emulator>
                    $<TARGET_FILE:wbc-command> $<TARGET_FILE:wbc-canlog>
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  # one at a time: each runs two real-time processes (and binds its own UDP port)
-  set_tests_properties(can_e2e.${s} PROPERTIES LABELS "can;can_e2e" TIMEOUT 90
-                       RESOURCE_LOCK can_e2e)
+  # one at a time and alone (RUN_SERIAL: no other test competes for the 2 cores): each runs
+  # two real-time processes (and binds its own UDP port); up to 5 attempts of 8-25 s
+  set_tests_properties(can_e2e.${s} PROPERTIES LABELS "can;can_e2e" TIMEOUT 150
+                       RESOURCE_LOCK can_e2e RUN_SERIAL TRUE)
 endforeach()

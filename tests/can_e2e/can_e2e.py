@@ -113,9 +113,11 @@ def main():
         return 2
     # A run in which the machine stalled the firmware's real-time loop thread (its own log:
     # wake-up latency) or the emulator (every joint and the IMU too old at once) for longer
-    # than the sensor timeout, and that then failed, is inconclusive: repeated, at most 3
-    # attempts. Every other failure fails at once.
-    for attempt in range(1, 4):
+    # than the sensor timeout, and that then failed, is inconclusive: repeated, at most 5
+    # attempts (3 were not enough on a clean-clone CI run of session 4: the VM stalled all
+    # three trot attempts 33-64 ms while its cyclic test alone missed 234 deadlines in 10 s).
+    # Every other failure fails at once.
+    for attempt in range(1, 6):
         rc, stalled = run(*sys.argv[1:])
         if rc == 0 or not stalled:
             return rc
