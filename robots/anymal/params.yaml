@@ -59,7 +59,10 @@ gait:
   roughness_low: 0.003         # roughness where the rough timing starts [m]
   roughness_high: 0.005        # roughness at the full rough timing [m]
   rough_step_height: 0       # trot swing apex on rough ground (same roughness band), 0 = off [m]
-  rough_crawl_step_height: 0  # crawl swing apex on rough ground (same roughness band), 0 = off [m]
+  # ANYmal: crawl apex 8 cm on rough ground (6 cm flat; cobbles are boxes up to 8 cm): with
+  # 6 cm the crawl stubbed box sides and walked 0.19 m per step instead of 0.3 ("short" x9 on
+  # cobbles; README "Rough terrain", helper A session 5).
+  rough_crawl_step_height: 0.08  # crawl swing apex on rough ground (same roughness band), 0 = off [m]
   roughness_filter: 0.1        # low-pass weight of each touch-down's height error [-]
   max_reach_depth: 0.12     # reaching below lift-off height (§3.3) [m]
   swing_reflex_force: 0     # swing collision reflex: force against the travel direction [N], 0 = off (issue 8)
@@ -73,7 +76,7 @@ gait:
   swing_reflex_rise: 0.3    # re-planned swing rises this fraction of its time before advancing [-]
   max_step_length: 0.3      # ANYmal: 0.3 m (was 0.22) so the crawl step v_d 0.9 T_st is not clipped [m]
   foothold_velocity_gain: 0.3   # ANYmal: 0.3 (was 0.25): catches the crawl->trot switch at 0.1->0.2 m/s [s]
-  crawl_velocity_gain: 0.1      # ANYmal: 0.1 (was 0.25): v_kin in the crawl is mostly sway, not progress [s]
+  crawl_velocity_gain: 0.0      # ANYmal: 0 (HyQ 0.05; 0.1 before issue 8 session 5): v_kin in the crawl is sway, not progress; on cobbles 0.1 placed the feet short [s]
   crawl_neutral_fraction: 0.5  # crawl touch-down v_d * 0.5 T_st ahead of x_f^0 (kinematic neutral point) [-]
   stance_centering_gain: 0.2   # ANYmal: 0.2 (was 0.5): less pull-back of stance feet that land behind x_f^0 [1/s]
   stance_tracking_gain: [2, 2, 4]  # ANYmal: xy 2 (HyQ 8): 8 costs ANYmal 3% of its fastest trot

@@ -71,6 +71,17 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
                    --require rough_3cm/anymal/trot>=10)
   set_tests_properties(suite_rough_terrain_anymal PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
 
+  # ANYmal's crawl on cobbles over the suite's 10 seeds (README "ANYmal's rough-ground crawl
+  # apex"): measured 10/10 with rough_crawl_step_height 0.08 and crawl_velocity_gain 0 (0/10
+  # before: "short" x9, the 6 cm apex stubbing box sides), asserted at 8 for the reshuffling
+  # of a 90 % cell; 10 cm down 1/1 as before.
+  add_test(NAME suite_rough_terrain_anymal_crawl
+           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_anymal_crawl
+                   --seeds 10 --jobs 2 --robots anymal --gaits crawl
+                   --only cobbles_8cm,step_down_10cm
+                   --require cobbles_8cm/anymal/crawl>=8 --require step_down_10cm/anymal/crawl>=1)
+  set_tests_properties(suite_rough_terrain_anymal_crawl PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
+
   # Bad input of wbc-suite: a clear error, exit 2, nothing run.
   add_test(NAME suite_bad_input
            COMMAND sh -c "out=$($<TARGET_FILE:wbc-suite> --robots cheetah 2>&1); test $? -eq 2 && echo \"$out\" | grep -q \"unknown robot 'cheetah'\"")
