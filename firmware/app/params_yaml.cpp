@@ -238,6 +238,12 @@ ControllerParams read(const Reader& r) {
   p.push_velocity_threshold = r.number("stability.push_velocity_threshold", 0, 10);
   p.foothold_workspace_radius = r.number("stability.foothold_workspace_radius", 0.01, 2);
   p.joint_reference_margin = r.number("stability.joint_reference_margin", 0, 0.5);
+  // slope posture (issue 8 round 6, helper B)
+  p.slope_stance_spread = r.number("slope.stance_spread", 0, 1);
+  p.slope_spread_start = r.number("slope.spread_start", 0, 1);
+  p.slope_pitch_relief = r.number("slope.pitch_relief", 0, 1);
+  p.slope_timing_pitch_low = r.number("slope.timing_pitch_low", 0, 1);
+  p.slope_timing_pitch_high = r.number("slope.timing_pitch_high", 0, 1);
   return p;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/rotation.hpp"
+#include "gait/rough_terrain.hpp"
 
 namespace wbc {
 
@@ -312,7 +313,12 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
   // §4.6: on a slope the trunk reference follows the terrain inclination (in H).
   const Scalar k_t = use_terrain ? params_.terrain.trunk_alignment : Scalar(0);
   const Scalar roll_des = sc.roll + k_t * te.roll;
-  const Scalar pitch_des = sc.pitch + k_t * te.pitch;
+  // Slope posture (params.hpp slope_pitch_relief): on a steep estimated pitch the trunk
+  // follows the slope less, which keeps HyQ's front HFE (uphill) inside its range.
+  const Scalar pitch_des =
+      sc.pitch + (use_terrain ? slopeTrunkPitch(te.pitch, k_t, params_.slope_pitch_relief,
+                                                params_.slope_spread_start)
+                              : Scalar(0));
   const Mat3 W_R_des = rotRpy(roll_des, pitch_des, yaw_des);
   wbc_in_.dyn = &dyn_;
   wbc_in_.base = &base_;

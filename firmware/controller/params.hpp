@@ -204,6 +204,31 @@ struct ControllerParams {
   Scalar foothold_workspace_radius = 0.3;
   /// The postural reference stays this far inside the URDF joint limits [rad] (0 = at them).
   Scalar joint_reference_margin = 0.0;
+
+  // ---- slope posture (issue 8 round 6, helper B; §7 "the posture may need to be tuned per
+  // terrain"). Each acts on the estimated terrain pitch |theta| (terrain estimator, in H)
+  // past slope_spread_start [rad] only; 0 = off = the posture of the rounds before. ----
+  /// On an uphill pitch the virtual footholds x_f^0 of the front legs move forward and those
+  /// of the hind legs backward by slope_stance_spread * (|theta| - slope_spread_start) each,
+  /// along x of H [m/rad] (0 = off). With the trunk aligned to the slope, feet under the
+  /// hips in W (which the balance needs) add the trunk pitch to every HFE: on 20 deg up
+  /// HyQ's front HFE works at 1.0-1.2 rad against its 1.22 limit (the reference is held
+  /// 0.1 rad inside it), and a front foot behind its hip cannot lift without more HFE.
+  /// Spreading keeps the midpoints of both trot diagonals (the CoM's support lines) and
+  /// moves the front HFE back into its range.
+  Scalar slope_stance_spread = 0.0;
+  Scalar slope_spread_start = 0.2;
+  /// The trunk pitch reference (trunk_alignment x terrain pitch, §4.6) moves towards level
+  /// by slope_pitch_relief * (|theta| - slope_spread_start) [rad/rad] (0 = off): a trunk
+  /// pitched less than the slope puts the feet under the hips with less HFE.
+  Scalar slope_pitch_relief = 0.0;
+  /// Slope timing: the share of the rough-terrain gait changes (rough_trot_frequency,
+  /// rough_step_height, rough_trot_duty, rough_stance_tracking_xy) is at least |theta|
+  /// scaled from slope_timing_pitch_low (0) to slope_timing_pitch_high (1) [rad]
+  /// (high <= low = off). The roughness decays on a uniform slope, and the longer 2 Hz
+  /// stride takes a front foot further behind its hip than HyQ's HFE range allows.
+  Scalar slope_timing_pitch_low = 0.0;
+  Scalar slope_timing_pitch_high = 0.0;
 };
 
 }  // namespace wbc

@@ -63,4 +63,26 @@ inline Vec2 boundStanceSweep(const Vec2& H_v_feet, const Vec2& H_p_ref, const Ve
   return H_v_feet;
 }
 
+/// |pitch| [rad] of the terrain along x of H, from its unit normal `H_n` (in H), either
+/// sign (uphill or downhill along the heading).
+inline Scalar terrainPitchAlongX(const Vec3& H_n) {
+  return std::atan2(std::abs(H_n.x()), std::fmax(H_n.z(), Scalar(1e-3)));
+}
+
+/// How far an inclination `abs_pitch` [rad] is past `start` [rad] (0 below it): the slope
+/// posture of issue 8 (params.hpp slope_*) acts on this excess only, so flat ground, rough
+/// ground and 10 deg slopes (estimated |pitch| < start) keep the posture they had.
+inline Scalar slopeExcess(Scalar abs_pitch, Scalar start) {
+  return std::fmax(Scalar(0), abs_pitch - start);
+}
+
+/// Trunk pitch reference [rad] on an estimated terrain pitch `terrain_pitch` (in H, §4.6):
+/// `alignment` x the terrain pitch, moved towards level by `relief` x its excess past
+/// `start` (slope posture, params.hpp slope_pitch_relief). Returns alignment x pitch for
+/// relief 0.
+inline Scalar slopeTrunkPitch(Scalar terrain_pitch, Scalar alignment, Scalar relief, Scalar start) {
+  const Scalar r = relief * slopeExcess(std::abs(terrain_pitch), start);
+  return alignment * terrain_pitch - std::copysign(r, terrain_pitch);
+}
+
 }  // namespace wbc

@@ -77,8 +77,15 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   // Rough-terrain trot timing (issue 8, §7): a shorter stance on rough ground, where the
   // footholds are off and the diagonal's inverted pendulum amplifies the error over it,
   // or (rough_trot_duty > 0.5) a four-feet phase at each diagonal switch.
-  const Scalar rough_s =
+  Scalar rough_s =
       clamp((roughness_ - p.roughness_low) / (p.roughness_high - p.roughness_low), 0, 1);
+  // Slope timing (params.hpp slope_timing_pitch_*): a steep estimated slope takes the rough
+  // share too (the roughness decays on a uniform slope, the plane fits its footholds).
+  const Scalar slope_pitch = terrainPitchAlongX(in.H_n_terrain);
+  if (p.slope_timing_pitch_high > p.slope_timing_pitch_low)
+    rough_s = std::fmax(rough_s, clamp((slope_pitch - p.slope_timing_pitch_low) /
+                                           (p.slope_timing_pitch_high - p.slope_timing_pitch_low),
+                                       0, 1));
   if (p.rough_trot_frequency > 0) {
     const Scalar s = rough_s;
     rough_share_ = s;
@@ -222,6 +229,14 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   if (p.rough_stance_tracking_xy > 0 && !three_legged)
     k_track.head<2>() += rough_share_ * (Vec2::Constant(p.rough_stance_tracking_xy) -
                                          p.stance_tracking_gain.head<2>());
+  // Slope posture (params.hpp slope_stance_spread): the virtual footholds of this tick, on
+  // a steep estimated uphill pitch the front pair moved forward and the hind pair backward
+  // in H (the midpoints of both diagonals, the trot's support lines, stay where they are).
+  const bool uphill = in.H_n_terrain.x() < 0;  // the terrain rises along x of H
+  const Scalar spread =
+      uphill ? p.slope_stance_spread * slopeExcess(slope_pitch, p.slope_spread_start) : Scalar(0);
+  std::array<Vec2, kNFeet> H_p_vf = H_p_vf_;
+  for (int i = 0; i < kNFeet; ++i) H_p_vf[i].x() += i < 2 ? spread : -spread;  // LF RF | LH RH
   VecJ qd_des = VecJ::Zero();
   for (int i = 0; i < kNFeet; ++i) {
     Leg& l = legs_[i];
@@ -248,8 +263,8 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       // Leg workspace (issue 8): the sweep under the base stops outward at
       // foothold_workspace_radius from x_f^0 (long stances on rough terrain).
       const Vec2 H_v_sweep = boundStanceSweep(-v_des + H_v_turn.head<2>(), H_p_ref.head<2>(),
-                                              H_p_vf_[i], p.foothold_workspace_radius);
-      const Vec2 centre = centre_gain * (H_p_vf_[i] - sway - H_p_ref.head<2>());
+                                              H_p_vf[i], p.foothold_workspace_radius);
+      const Vec2 centre = centre_gain * (H_p_vf[i] - sway - H_p_ref.head<2>());
       //
       // The reference is also pulled towards the measured foot (stance_tracking_gain): a
       // stance lasts long in a crawl, and an open-loop reference would wander from the foot
@@ -287,8 +302,8 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       // the capture-point gain; the corrected foothold stays inside the leg workspace.
       const Scalar k_eff =
           pushFootholdGain(k_v, p.push_gain_scale * tau_lip_, dv.norm(), p.push_velocity_threshold);
-      const Vec2 H_vf = boundToWorkspace(H_p_vf_[i] + k_eff * dv + (neutral - T_sw) * v_des,
-                                         H_p_vf_[i], p.foothold_workspace_radius);
+      const Vec2 H_vf = boundToWorkspace(H_p_vf[i] + k_eff * dv + (neutral - T_sw) * v_des,
+                                         H_p_vf[i], p.foothold_workspace_radius);
       const Foothold fh =
           planFoothold(v_des, yaw_rate_des, f_sw, base.W_R_H.transpose() * kin.W_p_hip[i], H_vf,
                        l.H_p_liftoff.head<2>(), p.max_step_length);

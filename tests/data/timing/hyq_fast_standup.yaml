@@ -111,3 +111,11 @@ stability:
   push_velocity_threshold: 0.15   # |v_kin - v_d| that counts as a disturbance [m/s]
   foothold_workspace_radius: 0.25 # planned foothold within this of x_f^0 in H (leg workspace) [m]
   joint_reference_margin: 0.1     # postural reference kept this far inside the joint limits [rad]
+slope:
+  # Slope posture (issue 8 round 6; §7 "the posture may need to be tuned per terrain"): acts
+  # on the estimated terrain pitch past spread_start only; 0 = off (README "Slope posture").
+  stance_spread: 0.0        # uphill: front footholds forward, hind backward by this x (|pitch| - spread_start) [m/rad], 0 = off
+  spread_start: 0.2         # [rad]
+  pitch_relief: 0.0         # trunk pitch reference closer to level by this x (|pitch| - spread_start) [rad/rad], 0 = off
+  timing_pitch_low: 0.0     # rough-terrain gait share from 0 at this |terrain pitch| [rad] ...
+  timing_pitch_high: 0.0    # ... to 1 at this one (high <= low = off) [rad]
