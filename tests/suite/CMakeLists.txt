@@ -51,6 +51,15 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
                    --require cobbles_8cm/hyq/trot>=10 --require rough_6cm/hyq/trot>=5)
   set_tests_properties(suite_rough_terrain_hyq PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
 
+  # HyQ's 20 deg slopes (README "Slope posture"): up 0/1 before the slope posture (short,
+  # 2.51 m: the front HFE at its limit), 1/1 with it; down 1/1 before and after. Also
+  # measured with the suite's sensor noise on seeds 1-10: up 0 -> 9/10, down 8 -> 9/10.
+  add_test(NAME suite_slopes_hyq
+           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_slopes_hyq
+                   --jobs 2 --robots hyq --gaits trot --only slope_up_20deg,slope_down_20deg
+                   --require slope_up_20deg/hyq/trot>=1 --require slope_down_20deg/hyq/trot>=1)
+  set_tests_properties(suite_slopes_hyq PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
+
   # HyQ's crawl on rough ground (10 seeds of cobbles, the 10 cm steps; README "Rough-ground
   # crawl apex"): measured cobbles 9/10 (6/10 before the crawl apex and crawl_velocity_gain
   # 0.05), asserted at 8 for the reshuffling of a 90 % cell (20 seeds: 18/20); 10 cm up and

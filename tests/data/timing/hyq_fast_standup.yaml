@@ -114,8 +114,8 @@ stability:
 slope:
   # Slope posture (issue 8 round 6; §7 "the posture may need to be tuned per terrain"): acts
   # on the estimated terrain pitch past spread_start only; 0 = off (README "Slope posture").
-  stance_spread: 0.0        # uphill: front footholds forward, hind backward by this x (|pitch| - spread_start) [m/rad], 0 = off
+  stance_spread: 0.83       # uphill: front footholds forward, hind backward by this x (|pitch| - spread_start) [m/rad], 0 = off
   spread_start: 0.2         # [rad]
-  pitch_relief: 0.0         # trunk pitch reference closer to level by this x (|pitch| - spread_start) [rad/rad], 0 = off
-  timing_pitch_low: 0.0     # rough-terrain gait share from 0 at this |terrain pitch| [rad] ...
-  timing_pitch_high: 0.0    # ... to 1 at this one (high <= low = off) [rad]
+  pitch_relief: 0.23        # trunk pitch reference closer to level by this x (|pitch| - spread_start) [rad/rad], 0 = off
+  timing_pitch_low: 0.2     # rough-terrain gait share from 0 at this |terrain pitch| [rad] ...
+  timing_pitch_high: 0.25   # ... to 1 at this one (high <= low = off) [rad]
