@@ -167,6 +167,7 @@ ControllerParams read(const Reader& r) {
     throw ParamError{"gait.rough_trot_frequency", "must be 0 (off) or at least 0.1 Hz"};
   p.rough_step_height = r.number("gait.rough_step_height", 0, 0.5);
   p.rough_crawl_step_height = r.number("gait.rough_crawl_step_height", 0, 0.5);
+  p.rough_swing_rise = r.number("gait.rough_swing_rise", 0, 0.9);
   // At most 0.7: above it the WPG treats a gait as three-legged (crawl neutral point and
   // sway), which a trot is not.
   p.rough_trot_duty = r.number("gait.rough_trot_duty", 0, 0.7);

@@ -94,6 +94,9 @@ struct ControllerParams {
   /// The same for the crawl [m] (0 = off): from crawl.step_height at roughness_low to
   /// rough_crawl_step_height at roughness_high, set at each lift-off.
   Scalar rough_crawl_step_height = 0;
+  /// Trot swing on rough ground: x of eq. 26 starts after this fraction of T_sw (rise
+  /// first, swingPoint's `rise`) at roughness_high, interpolated like the apex [-] (0 = off).
+  Scalar rough_swing_rise = 0;
   /// With the rough timing on: the trot's duty factor at roughness_high [-] (0 = keep
   /// trot.duty_factor), interpolated like the frequency. Above 0.5 each diagonal switch
   /// gets a four-feet phase, where the support is a polygon instead of the diagonal's

@@ -122,6 +122,9 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
         if (p.rough_crawl_step_height > gp.step_height && out.schedule.gait == Gait::kCrawl)
           l.step_height += rough_s * (p.rough_crawl_step_height - gp.step_height);
         l.reflexes = 0;
+        // Rough-ground rise (rough_swing_rise): the trot swing rises before it advances.
+        l.rise =
+            out.schedule.gait == Gait::kTrot && i >= 2 ? rough_s * p.rough_swing_rise : Scalar(0);
         l.H_z_apex = l.H_p_liftoff.z() + l.step_height;
         // The swing starts from where the leg is, not from the stance reference (which
         // the contact task may have held away from it): no torque step at lift-off.
@@ -311,7 +314,7 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       if (fh.step_length > Scalar(1e-6))
         l.H_u_step = Vec2(std::cos(fh.step_heading), std::sin(fh.step_heading));
       swingPoint(fh.step_length, l.step_height, f_sw, l.t_swing, p.max_reach_depth, S_p, S_v,
-                 l.reflexes > 0 ? p.swing_reflex_rise : Scalar(0));
+                 l.reflexes > 0 ? p.swing_reflex_rise : l.rise);
       const Mat3 H_R_S = swingFrameOnTerrain(fh.step_heading, in.H_n_terrain);
       const Vec3 H_pd = l.H_p_liftoff + H_R_S * S_p;
       W_pd = base.W_R_H * H_pd;                            // eq. 27

@@ -92,6 +92,7 @@ class WalkingPatternGenerator {
     Scalar H_z_apex = 0;              ///< the swing's apex height in H [m]
     Vec2 H_u_step = Vec2::UnitX();    ///< travel direction of the swing (last plan), in H
     int reflexes = 0;                 ///< collision reflexes in this swing
+    Scalar rise = 0;                  ///< swingPoint's rise of this swing, set at lift-off [-]
   };
 
   const RobotModel* model_ = nullptr;

@@ -43,6 +43,7 @@ gait:
   rough_trot_frequency: 3.0    # trot f_sw on rough ground, 0 = off (issue 8, §7) [Hz]
   rough_step_height: 0.12      # trot swing apex on rough ground (same roughness band), 0 = off [m] (README: +-6 cm 3 -> 7/10, 0.13: 4/10, 0.15: 0/10)
   rough_crawl_step_height: 0.12  # crawl swing apex on rough ground (same roughness band), 0 = off [m] (README: 10 cm up crawl 0 -> 1/1, 5/6 step positions)
+  rough_swing_rise: 0.0        # trot swing rises first for this fraction of T_sw on rough ground (same band), 0 = off [-]
   rough_trot_duty: 0.0         # trot duty factor at roughness_high, 0 = keep trot.duty_factor [-]
   rough_stance_tracking_xy: 0.0  # stance tracking x, y at roughness_high, 0 = keep [1/s]
   roughness_low: 0.0035        # roughness where the trot starts to speed up [m]

@@ -28,6 +28,9 @@ Vec3 normalOfPitch(double pitch) { return Vec3(-std::sin(pitch), 0, std::cos(pit
 
 struct TrotResult {
   WpgOutput out;
+  /// Each leg's swing reference (W) on its first swing tick and 0.12 T_sw later.
+  std::array<Vec3, kNFeet> p_liftoff{}, p_early{};
+  std::array<int, kNFeet> swing_ticks{};
   /// The swing reference of each leg on the tick its first swing ended (T_sw: the planned
   /// foothold, eq. 19-27), in W relative to the base.
   std::array<Vec3, kNFeet> W_p_touchdown{};
@@ -63,7 +66,13 @@ TrotResult trotOn(const ControllerParams& p, const Vec3& H_n, double seconds) {
     for (int i = 0; i < kNFeet; ++i)
       wi.contact[i] = r.out.state[i] == LegState::kStance || r.out.state[i] == LegState::kReaching;
     wpg.update(wi, base, kin, p.q_nominal, r.out);
+    const int early_ticks = static_cast<int>(0.12 / r.out.trot_frequency / wi.dt);
     for (int i = 0; i < kNFeet; ++i) {
+      if (!r.seen[i] && r.out.state[i] == LegState::kSwingUp) {
+        if (r.swing_ticks[i] == 0) r.p_liftoff[i] = r.out.W_p_foot_des[i];
+        if (r.swing_ticks[i] == early_ticks) r.p_early[i] = r.out.W_p_foot_des[i];
+        ++r.swing_ticks[i];
+      }
       if (!r.seen[i] && prev[i] == LegState::kSwingDown && r.out.state[i] == LegState::kReaching) {
         r.W_p_touchdown[i] = r.out.W_p_foot_des[i];
         r.seen[i] = true;
@@ -147,6 +156,32 @@ TEST(SlopePosture, UphillSpreadMovesFrontFootholdsForwardAndHindOnesBack) {
   EXPECT_TRUE(trotOn(p, normalOfPitch(0.175), 2.0)
                   .W_p_touchdown[0]
                   .isApprox(trotOn(off, normalOfPitch(0.175), 2.0).W_p_touchdown[0]));
+}
+
+TEST(RoughSwingRise, HindTrotSwingsRiseBeforeTheyAdvanceOnRoughGround) {
+  // gait.rough_swing_rise (off in robots/hyq/params.yaml; README "Slope posture": HyQ's
+  // 10 cm step, a hind foot against the riser face): with the rough share at 1 (here from
+  // the slope timing on 20 deg up) a hind swing's x stays at its lift-off for rise x T_sw,
+  // while a front swing advances from its start (eq. 26).
+  ControllerParams p = hyqParams();
+  EXPECT_EQ(p.rough_swing_rise, 0);
+  ControllerParams on = p;
+  on.rough_swing_rise = 0.15;
+  const TrotResult r_on = trotOn(on, normalOfPitch(0.35), 2.0);
+  const TrotResult r_off = trotOn(p, normalOfPitch(0.35), 2.0);
+  // The advance is along the plane (x of the swing frame, eq. 27); z rises along its normal.
+  const Vec3 tangent(std::cos(0.35), 0, std::sin(0.35));
+  for (int i = 0; i < kNFeet; ++i) {
+    ASSERT_GT(r_on.swing_ticks[i], 50) << i;
+    const double adv_on = tangent.dot(r_on.p_early[i] - r_on.p_liftoff[i]);
+    const double adv_off = tangent.dot(r_off.p_early[i] - r_off.p_liftoff[i]);
+    const double sign = i < 2 ? 1.0 : -1.0;  // the spread moves hind footholds backward
+    EXPECT_GT(sign * adv_off, 1e-3) << i;    // eq. 26 advances from the start
+    if (i < 2)
+      EXPECT_NEAR(adv_on, adv_off, 1e-9) << i;  // front swings unchanged
+    else
+      EXPECT_NEAR(adv_on, 0.0, 1e-6) << i;  // hind: not yet advancing at 0.12 T_sw
+  }
 }
 
 }  // namespace

@@ -69,6 +69,7 @@ gait:
   roughness_high: 0.005        # roughness at the full rough timing [m]
   rough_step_height: 0       # trot swing apex on rough ground (same roughness band), 0 = off [m]
   rough_crawl_step_height: 0  # crawl swing apex on rough ground (same roughness band), 0 = off [m]
+  rough_swing_rise: 0.0        # trot swing rises first for this fraction of T_sw on rough ground (same band), 0 = off [-]
   roughness_filter: 0.1        # low-pass weight of each touch-down's height error [-]
   max_reach_depth: 0.12     # reaching below lift-off height (§3.3) [m]
   swing_reflex_force: 0     # swing collision reflex: force against the travel direction [N], 0 = off (issue 8)
