@@ -187,7 +187,7 @@ struct Result {
 
 /// Constraint identifiers used in the workspace active-set arrays (reduced numbering).
 namespace detail {
-enum : std::int8_t { kInactive = 0, kLower = 1, kUpper = -1, kRedundant = 2 };
+enum : std::int8_t { kInactive = 0, kLower = 1, kUpper = -1, kRedundant = 2, kDeferred = 3 };
 }
 
 /// Caller-owned solver memory. Keep one per problem stream (warm start and factorisation
@@ -291,6 +291,26 @@ inline Real dotN(const Real* a, const Real* b, int n) {
 /// same workspace struct, which otherwise defeats its alias analysis).
 inline void axpyN(Real* __restrict y, const Real* __restrict x, Real a, int n) {
   for (int k = 0; k < n; ++k) y[k] += a * x[k];
+}
+/// Fixed-length kernels for the explicit J (issue 7): every column of J is stored with N
+/// rows and rows nf..N-1 of the columns in use are kept at zero (materializeJ writes them),
+/// so a column operation can run over all N rows with a compile-time trip count — fully
+/// unrolled, no remainder loop — and adds exact zeros to the padding of its target. On
+/// the worst recorded tick a runtime-length axpy of 30 took ~136 instructions, this one ~80.
+template <int L>
+inline void axpyFixed(Real* __restrict y, const Real* __restrict x, Real a) {
+  for (int k = 0; k < L; ++k) y[k] += a * x[k];
+}
+template <int L>
+inline Real dotFixed(const Real* a, const Real* b) {
+  Real s0 = 0, s1 = 0;
+  int k = 0;
+  for (; k + 2 <= L; k += 2) {
+    s0 += a[k] * b[k];
+    s1 += a[k + 1] * b[k + 1];
+  }
+  if (k < L) s0 += a[k] * b[k];
+  return s0 + s1;
 }
 inline Real absr(Real v) { return std::fabs(v); }
 inline Real maxr(Real a, Real b) { return a > b ? a : b; }
@@ -453,6 +473,8 @@ class Engine {
   bool assembled_ = false;  ///< res_ holds x, y and residuals of the current iterate
   int steps_ = 0;           ///< GI steps counted against Settings::step_budget
   std::array<int, N> fix_{};
+  std::array<int, MaxIneq + N> deferred_{};  ///< rows set aside by enter() (kDeferred)
+  int n_deferred_ = 0;
 
   int idIneq(int i) const { return ne_ + i; }
   int idBound(int k) const { return ne_ + ni_ + k; }
@@ -541,6 +563,7 @@ class Engine {
           for (int t = 0; t < run_len[r]; ++t) dst[t] = sr[t];
           dst += run_len[r];
         }
+        for (int t = nf_; t < N; ++t) w_.Hr(t, b) = 0;  // padding rows (axpyFixed)
       }
       for (int a = 0; a < nf_; ++a) {
         const int ja = w_.free_index[a];
@@ -560,6 +583,7 @@ class Engine {
         ainf = maxr(ainf, absr(v));
         if (v != 0) w_.nz[i][cnt++] = a;
       }
+      for (int a = nf_; a < N; ++a) w_.ArT(a, i) = 0;  // padding rows (axpyFixed)
       w_.nnz[i] = cnt;
       w_.br(i) = b;
       w_.a_norm(i) = std::sqrt(nrm);
@@ -576,6 +600,7 @@ class Engine {
         cinf = maxr(cinf, absr(v));
         if (v != 0) w_.nz[ne_ + i][cnt++] = a;
       }
+      for (int a = nf_; a < N; ++a) w_.CrT(a, i) = 0;  // padding rows (axpyFixed)
       w_.nnz[ne_ + i] = cnt;
       w_.clo(i) = p_.c_lo(i) - shift;  // -inf stays -inf
       w_.chi(i) = p_.c_hi(i) - shift;
@@ -730,8 +755,8 @@ class Engine {
   /// out = J^T in.
   void jt(const Real* in, Real* out) const {
     const int n = nf_;
-    if (w_.j_explicit) {
-      for (int j = 0; j < n; ++j) out[j] = dotN(&w_.J(0, j), in, n);
+    if (w_.j_explicit) {  // padding rows of J are zero, in[nf..N) finite (zeroed per solve)
+      for (int j = 0; j < n; ++j) out[j] = dotFixed<N>(&w_.J(0, j), in);
       return;
     }
     j0t(in, out);
@@ -741,9 +766,9 @@ class Engine {
   void jmul(Real* y, Real* out) const {
     const int n = nf_;
     if (w_.j_explicit) {
-      for (int i = 0; i < n; ++i) out[i] = 0;
+      for (int i = 0; i < N; ++i) out[i] = 0;
       for (int j = 0; j < n; ++j)
-        if (y[j] != 0) axpyN(out, &w_.J(0, j), y[j], n);
+        if (y[j] != 0) axpyFixed<N>(out, &w_.J(0, j), y[j]);
       return;
     }
     for (int k = w_.n_ops - 1; k >= 0; --k) applyOp(k, y);
@@ -756,14 +781,14 @@ class Engine {
     if (w_.op_kind[k] == 0) {
       const Real* h = &w_.op_v(0, w_.op_slot[k]);
       auto& wv = w_.t2;
-      for (int r = 0; r < n; ++r) wv(r) = 0;
+      for (int r = 0; r < N; ++r) wv(r) = 0;
       for (int j = i; j < n; ++j)
-        if (h[j] != 0) axpyN(wv.data(), &J(0, j), h[j], n);
+        if (h[j] != 0) axpyFixed<N>(wv.data(), &J(0, j), h[j]);
       for (int j = i; j < n; ++j)
-        if (h[j] != 0) axpyN(&J(0, j), wv.data(), -w_.op_a[k] * h[j], n);
+        if (h[j] != 0) axpyFixed<N>(&J(0, j), wv.data(), -w_.op_a[k] * h[j]);
     } else {
       const Real cc = w_.op_a[k], ss = w_.op_b[k];
-      for (int r = 0; r < n; ++r) {
+      for (int r = 0; r < N; ++r) {
         const Real a = J(r, i), b = J(r, i + 1);
         J(r, i) = cc * a + ss * b;
         J(r, i + 1) = ss * a - cc * b;
@@ -778,7 +803,7 @@ class Engine {
     auto& J = w_.J;
     for (int c = 0; c < n; ++c) {
       Real* col = &J(0, c);
-      for (int i = 0; i < n; ++i) col[i] = 0;
+      for (int i = 0; i < N; ++i) col[i] = 0;  // incl. the padding rows (axpyFixed)
       col[c] = w_.u_inv_diag(c);
       if (c >= nd) continue;
       for (int j = c; j > 0; --j) {
@@ -832,11 +857,11 @@ class Engine {
     } else if (q + 1 < n) {
       const Real beta = 1.0 / (sigma * (sigma + d0));
       auto& wv = w_.t0;
-      for (int k = 0; k < n; ++k) wv(k) = w_.z(k) + sigma * J(k, q);
-      axpyN(&J(0, q), wv.data(), -beta * (d0 + sigma), n);
+      for (int k = 0; k < N; ++k) wv(k) = w_.z(k) + sigma * J(k, q);  // padding: 0
+      axpyFixed<N>(&J(0, q), wv.data(), -beta * (d0 + sigma));
       for (int j = q + 1; j < n; ++j) {
         const Real c = beta * d(j);
-        if (c != 0) axpyN(&J(0, j), wv.data(), -c, n);
+        if (c != 0) axpyFixed<N>(&J(0, j), wv.data(), -c);
       }
     } else {
       // 1x1 reflector = sign flip of the last column.
@@ -851,7 +876,6 @@ class Engine {
 
   /// Remove active entry at position pos (an inequality) and retriangularise R.
   void dropFromFactor(int pos) {
-    const int n = nf_;
     auto& R = w_.R;
     auto& J = w_.J;
     int q = w_.q;
@@ -898,7 +922,7 @@ class Engine {
         w_.impl_cost += 3;
         continue;
       }
-      for (int k = 0; k < n; ++k) {
+      for (int k = 0; k < N; ++k) {  // padding rows: 0 -> 0
         const Real a = J(k, j), b = J(k, j + 1);
         const Real na = a * cc + b * ss;
         J(k, j) = na;
@@ -915,13 +939,12 @@ class Engine {
   /// budget no solve gets there, and the ~100 k instructions of materialising J would
   /// land in the very ticks the budget bounds. The implicit list's own limits
   /// (implicitHasRoom) still apply.
-  bool explicitRule() const { return !w_.j_explicit && s_.step_budget == 0; }
+  bool explicitRule() const { return !w_.j_explicit; }
 
   /// Bring violated constraint (id, side) into the active set (GI Steps 2–3), including
   /// the partial steps that drop blocking inequalities on the way.
   Step enter(int id, std::int8_t side) {
     const int n = nf_;
-    const bool is_eq = id < ne_;
     Real u_new = 0;
     for (;;) {
       if (res_.iterations >= s_.max_iterations) return Step::kLimit;
@@ -961,12 +984,15 @@ class Engine {
         }
       // Full step; clamped at 0 in case rounding made p satisfied after a partial step.
       const Real t2 = dependent ? kInf : maxr(0.0, -s / d2n2);
-      if (dependent && is_eq) {
-        // Equalities are entered before any inequality: the row is in the span of the
-        // active equalities. Redundant if satisfied, else the equalities are inconsistent.
-        const Real tol = s_.primal_tol * rowScale(id, rowBound(id, side));
-        if (absr(s) <= tol) return Step::kSkipped;
-        return Step::kInfeasible;
+      if (dependent && u_new == 0 &&
+          absr(s) <= kRoundingSlack * s_.primal_tol * rowScale(id, rowBound(id, side))) {
+        // In the span of the active rows and violated only at the rounding level of the
+        // active rows it combines (recorded fall tick: 3.5e-9 N on a friction row of an
+        // unloaded foot, combination of rows ~1e6 in norm): the GI dual steps for it are
+        // ~1e17 and drop good rows until "infeasible". Set it aside until x moves again
+        // (undefer); the final residual check on the original problem still covers it.
+        defer(id);
+        return Step::kSkipped;
       }
       const Real t = t1 < t2 ? t1 : t2;
       if (t == kInf) return Step::kInfeasible;
@@ -986,18 +1012,57 @@ class Engine {
         w_.act_side[q] = side;
         w_.u(q) = u_new;
         w_.state[id] = side;
-        if (is_eq) w_.q_eq = w_.q;
+        undefer();
         return Step::kAdded;
       }
       dropFromFactor(l);  // partial step: p stays the entering constraint (GI Step 3)
     }
   }
 
+  /// A dependent row violated by less than kRoundingSlack x primal_tol x its scale is
+  /// rounding, not a constraint to enter (Engine::enter).
+  static constexpr Real kRoundingSlack = 100;
+  void defer(int id) {
+    w_.state[id] = kDeferred;
+    deferred_[n_deferred_++] = id;
+  }
+  /// x moved (a constraint was added): the rows set aside are candidates again.
+  void undefer() {
+    for (int k = 0; k < n_deferred_; ++k)
+      if (w_.state[deferred_[k]] == kDeferred) w_.state[deferred_[k]] = kInactive;
+    n_deferred_ = 0;
+  }
+
+  /// Put constraint (id, side) straight into the factors at position q with multiplier 0:
+  /// d = J^T n and one Householder reflector, no primal or dual step (the caller follows
+  /// with a KKT step). Returns false, changing nothing, if n is dependent on the active
+  /// rows (||J2^T n|| <= dependency_tol ||J^T n||).
+  bool enterDirect(int id, std::int8_t side) {
+    const int n = nf_;
+    computeD(id, side);
+    const int q = w_.q;
+    Real dn2 = 0, d2n2 = 0;
+    for (int j = 0; j < n; ++j) dn2 += w_.d(j) * w_.d(j);
+    for (int j = q; j < n; ++j) d2n2 += w_.d(j) * w_.d(j);
+    if (!(d2n2 > s_.dependency_tol * s_.dependency_tol * dn2) || dn2 == 0) return false;
+    if (q + 1 < n && !implicitHasRoom(2 * (n - q), true)) {
+      // J is explicit now: addToFactor's rank-1 update needs z = J2 d2.
+      for (int j = 0; j < n; ++j) w_.t1(j) = j < q ? 0 : w_.d(j);
+      jmul(w_.t1.data(), w_.z.data());
+    }
+    addToFactor(d2n2);
+    w_.act_id[q] = id;
+    w_.act_side[q] = side;
+    w_.u(q) = 0;
+    w_.state[id] = side;
+    return true;
+  }
+
   /// A solve still running after this many GI steps is a heavy one (a fall, rough
   /// ground: 20-80 steps): J is materialised then, because once explicit, J^T n of a bound
   /// or a friction row (eq. 10) is a gather of one or two rows of J instead of a product
   /// with the whole op list; ordinary ticks (6-12 steps) never reach it.
-  static constexpr int kExplicitAfter = 16;
+  static constexpr int kExplicitAfter = 10;
 
   /// Reduced constraint id of warm-start entry k, or -1 if it does not apply now (row
   /// gone or without free variables, bound of a now fixed variable, already active,
@@ -1048,30 +1113,25 @@ class Engine {
       any_violated = slack(id, side) < -0.5 * s_.primal_tol * rowScale(id, rowBound(id, side));
     }
     if (!any_violated) return Step::kSkipped;
+    // A hot start that will itself pass kExplicitAfter materialises J now, while the op
+    // list holds only the equalities' reflectors: applying those costs ~2 n (n - i) each,
+    // so J costs less now than after the hot start's own reflectors were added (worst
+    // recorded tick: 14 rows hot-started, materialising 76 k -> 25 k instructions).
+    if (explicitRule()) {
+      int n_hot = 0;
+      for (int k = 0; k < w_.prev_count; ++k) n_hot += prevToId(k) >= 0 ? 1 : 0;
+      if (res_.iterations + n_hot > kExplicitAfter) materializeJ();
+    }
     for (int k = 0; k < w_.prev_count && w_.q < n; ++k) {
       const int id = prevToId(k);
       if (id < 0) continue;
       const std::int8_t side = w_.prev_side[k];
       if (res_.iterations >= s_.max_iterations) return Step::kLimit;
       if (explicitRule() && res_.iterations >= kExplicitAfter) materializeJ();
-      computeD(id, side);
       const int q = w_.q;
-      Real dn2 = 0, d2n2 = 0;
-      for (int j = 0; j < n; ++j) dn2 += w_.d(j) * w_.d(j);
-      for (int j = q; j < n; ++j) d2n2 += w_.d(j) * w_.d(j);
       // Dependent on the rows already in: leave it to GI (it enters later if violated).
-      if (!(d2n2 > s_.dependency_tol * s_.dependency_tol * dn2) || dn2 == 0) continue;
+      if (!enterDirect(id, side)) continue;
       ++res_.iterations;
-      if (q + 1 < n && !implicitHasRoom(2 * (n - q), true)) {
-        // J is explicit now: addToFactor's rank-1 update needs z = J2 d2.
-        for (int j = 0; j < n; ++j) w_.t1(j) = j < q ? 0 : w_.d(j);
-        jmul(w_.t1.data(), w_.z.data());
-      }
-      addToFactor(d2n2);
-      w_.act_id[q] = id;
-      w_.act_side[q] = side;
-      w_.u(q) = 0;
-      w_.state[id] = side;
       was_violated[q] = slack(id, side) < 0 ? 1 : 0;
     }
     if (w_.q == q_start) return Step::kSkipped;
@@ -1185,10 +1245,12 @@ class Engine {
     const int n = nf_, q = w_.q;
     auto& rd = w_.t0;
     Real g_scale = 1;
+    // Fixed-length kernels: the padding rows of Hr, ArT, CrT are zero (reduce()), so rd's
+    // padding stays at zero.
     for (int a = 0; a < n; ++a) rd(a) = -w_.fr(a);
     for (int b = 0; b < n; ++b) {
       const Real xb = w_.x(b);
-      axpyN(rd.data(), &w_.Hr(0, b), -xb, n);
+      axpyFixed<N>(rd.data(), &w_.Hr(0, b), -xb);
     }
     for (int a = 0; a < n; ++a) g_scale = maxr(g_scale, absr(w_.fr(a)));
     for (int b = 0; b < n; ++b) g_scale = maxr(g_scale, w_.h_col_inf(b) * absr(w_.x(b)));
@@ -1196,10 +1258,10 @@ class Engine {
       const int id = w_.act_id[k];
       const Real us = w_.u(k) * w_.act_side[k];
       if (id < ne_) {
-        axpyN(rd.data(), &w_.ArT(0, id), us, n);
+        axpyFixed<N>(rd.data(), &w_.ArT(0, id), us);
         g_scale = maxr(g_scale, absr(us) * w_.a_inf(id));
       } else if (id < ne_ + ni_) {
-        axpyN(rd.data(), &w_.CrT(0, id - ne_), us, n);
+        axpyFixed<N>(rd.data(), &w_.CrT(0, id - ne_), us);
         g_scale = maxr(g_scale, absr(us) * w_.c_inf(id - ne_));
       } else {
         rd(id - ne_ - ni_) += us;
@@ -1272,6 +1334,10 @@ class Engine {
     w_.n_refl = 0;
     w_.j_explicit = false;
     w_.impl_cost = w_.n_dense * (w_.n_dense + 1) / 2 + n;
+    // The fixed-length kernels of the explicit J (axpyFixed) read and write the padding
+    // entries nf..N-1 of these vectors: start them at zero (a previous solve may have had
+    // more free variables), so they only ever receive exact zeros.
+    for (int k = n; k < N; ++k) w_.d(k) = w_.z(k) = w_.t0(k) = w_.t1(k) = w_.t2(k) = w_.x(k) = 0;
     if (!constantRowsFeasible()) {
       res_.message = "a constraint row on fixed variables only is violated";
       return Status::kInfeasible;
@@ -1280,7 +1346,16 @@ class Engine {
     j0t(w_.fr.data(), w_.t0.data());
     j0mul(w_.t0.data(), w_.x.data());
     for (int a = 0; a < n; ++a) w_.x(a) = -w_.x(a);
-    // Equalities first (never dropped afterwards).
+    // Equalities first (never dropped afterwards), entered as one block: each row goes
+    // straight into the factors (d = J^T n, one Householder reflector, as the hot start
+    // does) and a single KKT step (kktCorrect) moves x from the unconstrained minimiser to
+    // the minimiser on all of them. Entering them one GI step each computed a primal and a
+    // dual direction per row that the next row made obsolete: on S1 (6 rows of eq. 4) the
+    // block costs ~14 k instructions against ~31 k (issue 7). A row dependent on the rows
+    // before it (S3's priority rows, eq. 13-14) is set aside and checked after the step:
+    // redundant if the minimiser meets it, else the equalities are inconsistent.
+    int n_dep = 0;
+    std::array<int, MaxEq + 1> dep{};
     for (int i = 0; i < ne_; ++i) {
       const Real ax = rowDot(i, w_.x);
       const std::int8_t side = ax - w_.br(i) > 0 ? kUpper : kLower;
@@ -1293,16 +1368,24 @@ class Engine {
         res_.message = "equality row on fixed variables only is violated";
         return Status::kInfeasible;
       }
-      const Step st = enter(i, side);
-      if (st == Step::kLimit) return limit();
-      if (st == Step::kInfeasible) {
+      if (res_.iterations >= s_.max_iterations) return limit();
+      ++res_.iterations;
+      ++steps_;
+      if (!enterDirect(i, side)) dep[n_dep++] = i;
+    }
+    w_.q_eq = w_.q;
+    if (w_.q > 0) {
+      kktResidual();
+      kktCorrect();
+    }
+    for (int k = 0; k < n_dep; ++k) {
+      const int i = dep[k];
+      if (absr(slack(i, kLower)) > s_.primal_tol * rowScale(i, w_.br(i))) {
         res_.message = "equality constraints are inconsistent";
         return Status::kInfeasible;
       }
-      if (st == Step::kSkipped) {
-        w_.state[i] = kRedundant;
-        ++res_.n_eq_dropped;
-      }
+      w_.state[i] = kRedundant;
+      ++res_.n_eq_dropped;
     }
     // Warm start: the previous active inequalities go straight into the factorisation.
     if (s_.warm_start) {
@@ -1333,6 +1416,7 @@ class Engine {
         if (withinTolerance()) return Status::kOptimal;
       }
       refine();
+      undefer();  // x moved: re-check the rows set aside too
       assembled_ = false;
       if (!mostViolated(id, side)) return Status::kOptimal;  // re-check after refinement
     }
