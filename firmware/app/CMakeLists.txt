@@ -33,6 +33,11 @@ add_executable(wbc-timing timing/wbc_timing.cpp)
 target_link_libraries(wbc-timing PRIVATE wbc_controller wbc_robots wbc_app_params wbc_sensor_log
                                          wbc_rt)
 wbc_warnings(wbc-timing)
+# wbc-qp-sequence: a log's S1 problems re-solved by the solver alone (solver changes, issue 7).
+add_executable(wbc-qp-sequence timing/wbc_qp_sequence.cpp)
+target_link_libraries(wbc-qp-sequence PRIVATE wbc_controller wbc_robots wbc_app_params
+                                              wbc_sensor_log)
+wbc_warnings(wbc-qp-sequence)
 
 # firmware/app/hardware_yaml: robots/<name>/hardware.yaml -> CanHalConfig (start-up only).
 add_library(wbc_app_hardware STATIC hardware_yaml.cpp)

@@ -93,3 +93,15 @@ add_test(NAME timing.check_json_accepts
          COMMAND ${CMAKE_COMMAND} -DFILE=${CMAKE_CURRENT_SOURCE_DIR}/check_json_sample.json
                  "-DCHECKS=a.b.0=1;a.b.1=#;ok=ON;a.b=*" -P ${_check})
 set_tests_properties(timing.check_json_accepts PROPERTIES LABELS timing)
+
+# wbc-qp-sequence (firmware/app/timing/wbc_qp_sequence.cpp): the committed log's S1 problems
+# re-solved by the solver alone must all come back optimal; a missing log is named.
+add_test(NAME timing.qp_sequence_committed
+         COMMAND ${_emu} $<TARGET_FILE:wbc-qp-sequence> ${_data}/hyq_trot_short.wbclog --params
+                 ${_data}/hyq_fast_standup.yaml)
+set_tests_properties(timing.qp_sequence_committed PROPERTIES LABELS timing TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "S1 solves \\(budget 0, warm-started\\): [1-9][0-9]* optimal, 0 budget_reached, 0 other")
+add_test(NAME timing.qp_sequence_bad_input
+         COMMAND ${_emu} $<TARGET_FILE:wbc-qp-sequence> ${_dir}/no_such_log.wbclog)
+set_tests_properties(timing.qp_sequence_bad_input PROPERTIES LABELS timing TIMEOUT 60
+                     PASS_REGULAR_EXPRESSION "no_such_log.wbclog': cannot read")
