@@ -237,6 +237,11 @@ ControllerParams read(const Reader& r) {
   p.trot_min_stance_load = r.number("stability.trot_min_stance_load", 0, 0.5);
   p.push_gain_scale = r.number("stability.push_gain_scale", 0, 5);
   p.push_velocity_threshold = r.number("stability.push_velocity_threshold", 0, 10);
+  p.trot_sway_gain = r.number("stability.trot_sway_gain", 0, 100);
+  p.trot_sway_max = r.number("stability.trot_sway_max", 0, 0.5);
+  p.trot_sway_deadband = r.number("stability.trot_sway_deadband", 0, 0.5);
+  p.trot_hold_offset = r.number("stability.trot_hold_offset", 0, 0.5);
+  p.trot_hold_max = r.number("stability.trot_hold_max", 0, 1);
   p.foothold_workspace_radius = r.number("stability.foothold_workspace_radius", 0.01, 2);
   p.joint_reference_margin = r.number("stability.joint_reference_margin", 0, 0.5);
   // slope posture (issue 8 round 6, helper B)

@@ -385,6 +385,8 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
   tel_.leg_state = wpg_out_.state;
   tel_.roughness = wpg_out_.roughness;
   tel_.trot_frequency = wpg_out_.trot_frequency;
+  tel_.support_offset = wpg_out_.support_offset;
+  tel_.trot_hold = wpg_out_.trot_hold;
   tel_.swing_back_force = wpg_out_.swing_back_force;
   tel_.reflexes = wpg_out_.reflexes;
   tel_.stance = wpg_out_.stance;

@@ -78,10 +78,12 @@ struct ControllerTelemetry {
   VecJ tau = VecJ::Zero();                    ///< torque sent [N m]
   WbcSolveInfo qp{};
   TaskResiduals residuals{};
-  TerrainEstimate terrain{};   ///< terrain estimator output (flat when disabled)
-  int torque_saturations = 0;  ///< joints clipped this tick
-  Scalar roughness = 0;        ///< WPG's terrain roughness (touch-down height error) [m]
-  Scalar trot_frequency = 0;   ///< trot swing frequency in use (rough-terrain timing) [Hz]
+  TerrainEstimate terrain{};           ///< terrain estimator output (flat when disabled)
+  int torque_saturations = 0;          ///< joints clipped this tick
+  Scalar roughness = 0;                ///< WPG's terrain roughness (touch-down height error) [m]
+  Scalar trot_frequency = 0;           ///< trot swing frequency in use (rough-terrain timing) [Hz]
+  Vec2 support_offset = Vec2::Zero();  ///< trot: CoM to the next support line, H xy [m]
+  bool trot_hold = false;              ///< trot: a lift-off waits for that offset
   /// Swing reflex: eq. 18's force against the travel direction of each leg's current or
   /// last swing [N], and the reflexes of that swing.
   std::array<Scalar, kNFeet> swing_back_force{};

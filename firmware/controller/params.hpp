@@ -201,6 +201,18 @@ struct ControllerParams {
   /// push_velocity_threshold [m/s]; 0 scale = off [-].
   Scalar push_gain_scale = 0.0;
   Scalar push_velocity_threshold = 0.15;
+  /// Trot's next support line (issue 8, helper C session 5; gait/trot_support.hpp): in the
+  /// four-feet phase of a trot, the stance references move the base towards the line of the
+  /// diagonal that carries the next swing, at this gain [1/s] (0 = off), the offset bounded
+  /// to trot_sway_max [m] after a dead band of trot_sway_deadband [m] (a nominal trot is
+  /// 1-4 cm off by the foothold planner's neutral point; a foot that slid off a box edge
+  /// leaves 7-14 cm, README); and a diagonal's lift-off waits while that offset exceeds
+  /// trot_hold_offset [m] (0 = off), at most trot_hold_max [s] per lift-off.
+  Scalar trot_sway_gain = 0.0;
+  Scalar trot_sway_max = 0.1;
+  Scalar trot_sway_deadband = 0.0;
+  Scalar trot_hold_offset = 0.0;
+  Scalar trot_hold_max = 0.1;
   /// Leg workspace: a planned foothold stays within this radius of the leg's virtual
   /// foothold x_f^0, in H [m] (bounds the push correction; eq. 24's max_step_length bounds
   /// the step itself).

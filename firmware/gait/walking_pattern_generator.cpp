@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "gait/rough_terrain.hpp"
+#include "gait/trot_support.hpp"
 
 namespace wbc {
 
@@ -40,6 +41,7 @@ void WalkingPatternGenerator::configure(const RobotModel& model, const Controlle
   Vec2 centre = Vec2::Zero();
   for (int i = 0; i < kNFeet; ++i) centre += k.B_p_foot[i].head<2>() / Scalar(kNFeet);
   for (int i = 0; i < kNFeet; ++i) H_p_vf_[i] = k.B_p_foot[i].head<2>() + (B_c - centre);
+  B_c_ = B_c;
   // Time constant of the linear inverted pendulum at the nominal height, sqrt(h / g) [s].
   tau_lip_ = std::sqrt(params.nominal_height / model.constants->gravity);
 }
@@ -51,6 +53,8 @@ void WalkingPatternGenerator::reset(const VecJ& q_measured) {
   switch_wait_ = 0;
   roughness_ = 0;
   rough_share_ = 0;
+  ttl_prev_.fill(Scalar(-1));
+  trot_hold_time_ = 0;
   scheduler_.setTrotTiming(params_->trot.swing_frequency, params_->trot.duty_factor);
 }
 
@@ -94,7 +98,35 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
         p.trot.swing_frequency + s * (p.rough_trot_frequency - p.trot.swing_frequency),
         p.trot.duty_factor + s * (duty - p.trot.duty_factor));
   }
-  scheduler_.update(in.dt, request, in_stance, out.schedule);
+  // Trot's next support line (issue 8, gait/trot_support.hpp): the CoM relative to the base
+  // origin in H (model constant through the IMU attitude), and the lift-off hold: while the
+  // predicted CoM is more than trot_hold_offset off the next support diagonal, the
+  // scheduler sees that diagonal as not yet down and waits (bounded by trot_hold_max).
+  const Vec2 H_c = (base.W_R_H.transpose() * base.W_R_B * Vec3(B_c_.x(), B_c_.y(), 0)).head<2>();
+  const bool trotting = current == Gait::kTrot && request == Gait::kTrot;
+  std::array<bool, kNFeet> sched_stance = in_stance;
+  out.trot_hold = false;
+  if (trotting && p.trot_hold_offset > 0 && trot_hold_time_ < p.trot_hold_max) {
+    Vec2 off;
+    const Scalar T_sw = Scalar(1) / scheduler_.params(Gait::kTrot).swing_frequency;
+    if (trotNextSupportOffset(base.H_p_foot, in_stance, ttl_prev_, H_c, in.H_v_des, T_sw, off) &&
+        off.norm() > p.trot_hold_offset) {
+      // The support pair is the one lifting later: mark one of its legs as still in the air.
+      const bool a_lifts =
+          std::fmin(ttl_prev_[0], ttl_prev_[3]) <= std::fmin(ttl_prev_[1], ttl_prev_[2]);
+      sched_stance[a_lifts ? 1 : 0] = false;
+      out.trot_hold = true;
+    }
+  }
+  scheduler_.update(in.dt, request, sched_stance, out.schedule);
+  ttl_prev_ = out.schedule.time_to_liftoff;
+  bool any_liftoff = false;
+  for (int i = 0; i < kNFeet; ++i) any_liftoff = any_liftoff || out.schedule.liftoff[i];
+  if (any_liftoff || !trotting) {
+    trot_hold_time_ = 0;
+  } else if (out.trot_hold && out.schedule.held) {
+    trot_hold_time_ += in.dt;
+  }
   const GaitParams& gp =
       scheduler_.params(out.schedule.gait == Gait::kStand ? in.gait : out.schedule.gait);
   const Scalar f_now = gp.swing_frequency;  // for the swings that start this tick
@@ -240,6 +272,22 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       uphill ? p.slope_stance_spread * slopeExcess(slope_pitch, p.slope_spread_start) : Scalar(0);
   std::array<Vec2, kNFeet> H_p_vf = H_p_vf_;
   for (int i = 0; i < kNFeet; ++i) H_p_vf[i].x() += i < 2 ? spread : -spread;  // LF RF | LH RH
+  // Trot four-feet phase (issue 8, gait/trot_support.hpp): the stance references move the
+  // base towards the line of the diagonal that carries the next swing (a trot version of
+  // the crawl's sway; the feet's references move the opposite way in H).
+  Vec2 H_v_support = Vec2::Zero();
+  out.support_offset = Vec2::Zero();
+  if (!three_legged && stepping && out.schedule.gait == Gait::kTrot) {
+    Vec2 off;
+    const Scalar T_sw = Scalar(1) / scheduler_.params(Gait::kTrot).swing_frequency;
+    if (trotNextSupportOffset(base.H_p_foot, in_stance, out.schedule.time_to_liftoff, H_c, v_des,
+                              T_sw, off)) {
+      out.support_offset = off;
+      if (p.trot_sway_gain > 0)
+        H_v_support =
+            -p.trot_sway_gain * deadbandAndBound(off, p.trot_sway_deadband, p.trot_sway_max);
+    }
+  }
   VecJ qd_des = VecJ::Zero();
   for (int i = 0; i < kNFeet; ++i) {
     Leg& l = legs_[i];
@@ -274,8 +322,8 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       // by the integral of (v_d - v) over it, leaving the posture task to push the legs
       // against the ground instead of carrying the base.
       const Vec3 H_track = k_track.cwiseProduct(base.H_p_foot[i] - H_p_ref);
-      const Vec3 H_xd(H_v_sweep.x() + centre.x() + H_track.x(),
-                      H_v_sweep.y() + centre.y() + H_track.y(),
+      const Vec3 H_xd(H_v_sweep.x() + centre.x() + H_track.x() + H_v_support.x(),
+                      H_v_sweep.y() + centre.y() + H_track.y() + H_v_support.y(),
                       H_v_turn.z() + H_track.z() - p.clik_gain * dH_z);  // eq. 31-32
       W_xd = base.W_R_H * H_xd;
       W_pd = W_p_ref;  // the stance reference is the posture reference itself

@@ -67,6 +67,10 @@ struct WpgOutput {
   Scalar trot_frequency = 0;  ///< trot swing frequency for the next swings [Hz]
   Scalar trot_duty = 0;       ///< trot duty factor in effect [-]
   Vec3 stance_tracking_gain = Vec3::Zero();  ///< stance tracking gain in effect, H axes [1/s]
+  /// Trot four-feet phase: predicted CoM to the next support diagonal's line, H xy [m]
+  /// (gait/trot_support.hpp; zero outside it), and whether a lift-off waits for it.
+  Vec2 support_offset = Vec2::Zero();
+  bool trot_hold = false;
 };
 
 class WalkingPatternGenerator {
@@ -104,6 +108,9 @@ class WalkingPatternGenerator {
   Scalar switch_wait_ = 0;             ///< time a walking-gait switch has been pending [s]
   Scalar roughness_ = 0;               ///< low-passed touch-down height error [m]
   Scalar rough_share_ = 0;             ///< 0..1 place of roughness_ in the roughness band
+  Vec2 B_c_ = Vec2::Zero();            ///< CoM xy in B at the nominal posture (model constant) [m]
+  std::array<Scalar, kNFeet> ttl_prev_{};  ///< last tick's time_to_liftoff (trot hold) [s]
+  Scalar trot_hold_time_ = 0;              ///< time the current trot lift-off has been held [s]
   VecJ q_des_ = VecJ::Zero();
   ModelInput ref_in_{};
   ModelKinematics ref_kin_{};

@@ -124,6 +124,11 @@ stability:
   trot_min_stance_load: 0.0       # §6 in a trot: weight fraction kept per leg of the staying pair while the other unloads [-]
   push_gain_scale: 0.0            # push recovery: capture-point foothold gain sqrt(h/g) x this past the threshold [-]
   push_velocity_threshold: 0.15   # |v_kin - v_d| that counts as a disturbance [m/s]
+  trot_sway_gain: 5.0     # ANYmal: 5 (issue 8, helper C): trot four-feet phase pulls the base to the next support diagonal line; cobbles 10 -> 14/20 (README)
+  trot_sway_max: 0.1      # ... that offset bounded to [m]
+  trot_sway_deadband: 0.05 # ANYmal: 5 cm dead band (a nominal trot is 1-4 cm off by the planner; 3-4 cm slowed the trot to "short")
+  trot_hold_offset: 0.0   # trot lift-off waits while the offset exceeds this [m], 0 = off
+  trot_hold_max: 0.1      # ... at most this long per lift-off [s]
   foothold_workspace_radius: 0.2  # planned foothold within this of x_f^0 in H (leg workspace) [m]
   joint_reference_margin: 0.1     # postural reference kept this far inside the joint limits [rad]
 slope:

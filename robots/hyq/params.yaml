@@ -108,6 +108,11 @@ stability:
   trot_min_stance_load: 0.0       # §6 in a trot: weight fraction kept per leg of the staying pair while the other unloads [-]
   push_gain_scale: 0.0            # push recovery: capture-point foothold gain sqrt(h/g) x this past the threshold [-]
   push_velocity_threshold: 0.15   # |v_kin - v_d| that counts as a disturbance [m/s]
+  trot_sway_gain: 0.0     # trot four-feet phase: pull of the base to the next support diagonal's line [1/s], 0 = off (issue 8)
+  trot_sway_max: 0.1      # ... that offset bounded to [m]
+  trot_sway_deadband: 0.0 # ... less this dead band [m]
+  trot_hold_offset: 0.0   # trot lift-off waits while the offset exceeds this [m], 0 = off
+  trot_hold_max: 0.1      # ... at most this long per lift-off [s]
   foothold_workspace_radius: 0.25 # planned foothold within this of x_f^0 in H (leg workspace) [m]
   joint_reference_margin: 0.1     # postural reference kept this far inside the joint limits [rad]
 slope:

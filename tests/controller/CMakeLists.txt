@@ -61,6 +61,12 @@ target_compile_definitions(test_rough_gait PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURC
 wbc_warnings(test_rough_gait)
 gtest_discover_tests(test_rough_gait TEST_PREFIX "gait." PROPERTIES LABELS gait)
 
+# Trot's next support line (issue 8, helper C session 5): gait/trot_support.hpp.
+add_executable(test_trot_support test_trot_support.cpp)
+target_link_libraries(test_trot_support PRIVATE wbc_gait GTest::gtest_main)
+wbc_warnings(test_trot_support)
+gtest_discover_tests(test_trot_support TEST_PREFIX "gait." PROPERTIES LABELS gait)
+
 # Swing collision reflex and the rough-ground trot apex (issue 8).
 add_executable(test_swing_reflex test_swing_reflex.cpp)
 target_link_libraries(test_swing_reflex PRIVATE wbc_gait wbc_robots wbc_app_params GTest::gtest_main)
