@@ -240,6 +240,7 @@ ControllerParams read(const Reader& r) {
   p.trot_sway_gain = r.number("stability.trot_sway_gain", 0, 100);
   p.trot_sway_max = r.number("stability.trot_sway_max", 0, 0.5);
   p.trot_sway_deadband = r.number("stability.trot_sway_deadband", 0, 0.5);
+  p.trot_sway_kin_weight = r.number("stability.trot_sway_kin_weight", 0, 1);
   p.trot_hold_offset = r.number("stability.trot_hold_offset", 0, 0.5);
   p.trot_hold_max = r.number("stability.trot_hold_max", 0, 1);
   p.foothold_workspace_radius = r.number("stability.foothold_workspace_radius", 0.01, 2);

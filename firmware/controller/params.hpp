@@ -211,6 +211,9 @@ struct ControllerParams {
   Scalar trot_sway_gain = 0.0;
   Scalar trot_sway_max = 0.1;
   Scalar trot_sway_deadband = 0.0;
+  /// Velocity the CoM is predicted with: v_d + trot_sway_kin_weight (v_kin - v_d), v_kin
+  /// from the stance legs' kinematics (0 = the command alone, 1 = v_kin) [-].
+  Scalar trot_sway_kin_weight = 0.0;
   Scalar trot_hold_offset = 0.0;
   Scalar trot_hold_max = 0.1;
   /// Leg workspace: a planned foothold stays within this radius of the leg's virtual

@@ -109,7 +109,8 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   if (trotting && p.trot_hold_offset > 0 && trot_hold_time_ < p.trot_hold_max) {
     Vec2 off;
     const Scalar T_sw = Scalar(1) / scheduler_.params(Gait::kTrot).swing_frequency;
-    if (trotNextSupportOffset(base.H_p_foot, in_stance, ttl_prev_, H_c, in.H_v_des, T_sw, off) &&
+    const Vec2 v_pred = in.H_v_des + p.trot_sway_kin_weight * (in.H_v_kin - in.H_v_des);
+    if (trotNextSupportOffset(base.H_p_foot, in_stance, ttl_prev_, H_c, v_pred, T_sw, off) &&
         off.norm() > p.trot_hold_offset) {
       // The support pair is the one lifting later: mark one of its legs as still in the air.
       const bool a_lifts =
@@ -280,7 +281,8 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   if (!three_legged && stepping && out.schedule.gait == Gait::kTrot) {
     Vec2 off;
     const Scalar T_sw = Scalar(1) / scheduler_.params(Gait::kTrot).swing_frequency;
-    if (trotNextSupportOffset(base.H_p_foot, in_stance, out.schedule.time_to_liftoff, H_c, v_des,
+    const Vec2 v_pred = v_des + p.trot_sway_kin_weight * (in.H_v_kin - v_des);
+    if (trotNextSupportOffset(base.H_p_foot, in_stance, out.schedule.time_to_liftoff, H_c, v_pred,
                               T_sw, off)) {
       out.support_offset = off;
       if (p.trot_sway_gain > 0)

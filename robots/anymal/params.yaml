@@ -127,6 +127,7 @@ stability:
   trot_sway_gain: 5.0     # ANYmal: 5 (issue 8, helper C): trot four-feet phase pulls the base to the next support diagonal line; cobbles 10 -> 14/20 (README)
   trot_sway_max: 0.1      # ... that offset bounded to [m]
   trot_sway_deadband: 0.05 # ANYmal: 5 cm dead band (a nominal trot is 1-4 cm off by the planner; 3-4 cm slowed the trot to "short")
+  trot_sway_kin_weight: 0.5 # ANYmal: 0.5: the CoM predicted halfway between v_d and the legs' v_kin (+-6 cm 1 -> 4/20 against 0)
   trot_hold_offset: 0.0   # trot lift-off waits while the offset exceeds this [m], 0 = off
   trot_hold_max: 0.1      # ... at most this long per lift-off [s]
   foothold_workspace_radius: 0.2  # planned foothold within this of x_f^0 in H (leg workspace) [m]

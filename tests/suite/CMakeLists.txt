@@ -73,11 +73,13 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   set_tests_properties(suite_rough_terrain_hyq_crawl PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
 
   # ANYmal's +-3 cm trot over the suite's 10 seeds, at the issue's 100 % target (measured
-  # 10/10 with the rough-terrain trot timing on; 9/10 before it).
+  # 10/10 with the rough-terrain trot timing on; 9/10 before it), and its cobbles trot
+  # (README "ANYmal trot: the next support line"): measured 7/10 with the four-feet sway
+  # (4/10 without), asserted at 6 for the reshuffling of the cell.
   add_test(NAME suite_rough_terrain_anymal
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_anymal
-                   --seeds 10 --jobs 2 --robots anymal --gaits trot --only rough_3cm
-                   --require rough_3cm/anymal/trot>=10)
+                   --seeds 10 --jobs 2 --robots anymal --gaits trot --only rough_3cm,cobbles_8cm
+                   --require rough_3cm/anymal/trot>=10 --require cobbles_8cm/anymal/trot>=6)
   set_tests_properties(suite_rough_terrain_anymal PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
 
   # ANYmal's crawl on cobbles over the suite's 10 seeds (README "ANYmal's rough-ground crawl

@@ -113,6 +113,7 @@ stability:
   trot_sway_gain: 0.0     # trot four-feet phase: pull of the base to the next support diagonal's line [1/s], 0 = off (issue 8)
   trot_sway_max: 0.1      # ... that offset bounded to [m]
   trot_sway_deadband: 0.0 # ... less this dead band [m]
+  trot_sway_kin_weight: 0.0 # ... CoM predicted at v_d + this x (v_kin - v_d) [-]
   trot_hold_offset: 0.0   # trot lift-off waits while the offset exceeds this [m], 0 = off
   trot_hold_max: 0.1      # ... at most this long per lift-off [s]
   foothold_workspace_radius: 0.25 # planned foothold within this of x_f^0 in H (leg workspace) [m]
