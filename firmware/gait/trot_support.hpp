@@ -33,14 +33,16 @@ inline Vec2 offsetToLine(const Vec2& H_c, const Vec2& H_a, const Vec2& H_b) {
 /// `H_c` is the CoM's place relative to the base origin (a model constant rotated into
 /// H) [m], `H_p_foot` the measured feet from the base origin in H [m], `time_to_liftoff`
 /// the scheduler's [s] (< 0: swinging), `T_sw` the next swing's duration [s]. Returns
-/// false (and zero) unless all four feet are down and a lift-off is scheduled. On flat
+/// false (and zero) unless all four feet are down and a lift-off is scheduled; then
+/// `support_leg`, if given, is the first leg (LF 0 / RF 1) of the next support diagonal
+/// (RF-LH or LF-RH). On flat
 /// ground with symmetric footholds the offset is near zero: the nominal trot crosses its
 /// support line in the middle of the swing.
 inline bool trotNextSupportOffset(const std::array<Vec3, kNFeet>& H_p_foot,
                                   const std::array<bool, kNFeet>& stance,
                                   const std::array<Scalar, kNFeet>& time_to_liftoff,
-                                  const Vec2& H_c, const Vec2& H_v_des, Scalar T_sw,
-                                  Vec2& H_offset) {
+                                  const Vec2& H_c, const Vec2& H_v_des, Scalar T_sw, Vec2& H_offset,
+                                  int* support_leg = nullptr) {
   H_offset = Vec2::Zero();
   for (int i = 0; i < kNFeet; ++i)
     if (!stance[i] || time_to_liftoff[i] < 0) return false;
@@ -51,6 +53,7 @@ inline bool trotNextSupportOffset(const std::array<Vec3, kNFeet>& H_p_foot,
   const bool a_lifts = t_a <= t_b;
   const int s0 = a_lifts ? 1 : 0;
   const int s1 = a_lifts ? 2 : 3;
+  if (support_leg != nullptr) *support_leg = s0;
   const Scalar t_mid = std::fmin(t_a, t_b) + T_sw / 2;
   H_offset = offsetToLine(H_c + H_v_des * t_mid, H_p_foot[s0].head<2>(), H_p_foot[s1].head<2>());
   return true;

@@ -108,14 +108,14 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   out.trot_hold = false;
   if (trotting && p.trot_hold_offset > 0 && trot_hold_time_ < p.trot_hold_max) {
     Vec2 off;
+    int support_leg = 0;
     const Scalar T_sw = Scalar(1) / scheduler_.params(Gait::kTrot).swing_frequency;
     const Vec2 v_pred = in.H_v_des + p.trot_sway_kin_weight * (in.H_v_kin - in.H_v_des);
-    if (trotNextSupportOffset(base.H_p_foot, in_stance, ttl_prev_, H_c, v_pred, T_sw, off) &&
+    if (trotNextSupportOffset(base.H_p_foot, in_stance, ttl_prev_, H_c, v_pred, T_sw, off,
+                              &support_leg) &&
         off.norm() > p.trot_hold_offset) {
-      // The support pair is the one lifting later: mark one of its legs as still in the air.
-      const bool a_lifts =
-          std::fmin(ttl_prev_[0], ttl_prev_[3]) <= std::fmin(ttl_prev_[1], ttl_prev_[2]);
-      sched_stance[a_lifts ? 1 : 0] = false;
+      // Mark one leg of the next support pair as still in the air: the scheduler waits.
+      sched_stance[support_leg] = false;
       out.trot_hold = true;
     }
   }

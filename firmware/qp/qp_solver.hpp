@@ -296,7 +296,7 @@ inline void axpyN(Real* __restrict y, const Real* __restrict x, Real a, int n) {
 /// rows and rows nf..N-1 of the columns in use are kept at zero (materializeJ writes them),
 /// so a column operation can run over all N rows with a compile-time trip count — fully
 /// unrolled, no remainder loop — and adds exact zeros to the padding of its target. On
-/// the worst recorded tick a runtime-length axpy of 30 took ~136 instructions, this one ~80.
+/// the worst recorded tick a runtime-length axpy of 30 took ~136 instructions, this one ~77.
 template <int L>
 inline void axpyFixed(Real* __restrict y, const Real* __restrict x, Real a) {
   for (int k = 0; k < L; ++k) y[k] += a * x[k];
@@ -935,12 +935,6 @@ class Engine {
   enum class Step : std::uint8_t { kAdded, kSkipped, kInfeasible, kLimit };
 
   bool budgetHit() const { return s_.step_budget > 0 && steps_ >= s_.step_budget; }
-  /// The kExplicitAfter rule pays only in long solves (40-86 steps, README); with a step
-  /// budget no solve gets there, and the ~100 k instructions of materialising J would
-  /// land in the very ticks the budget bounds. The implicit list's own limits
-  /// (implicitHasRoom) still apply.
-  bool explicitRule() const { return !w_.j_explicit; }
-
   /// Bring violated constraint (id, side) into the active set (GI Steps 2–3), including
   /// the partial steps that drop blocking inequalities on the way.
   Step enter(int id, std::int8_t side) {
@@ -950,7 +944,7 @@ class Engine {
       if (res_.iterations >= s_.max_iterations) return Step::kLimit;
       ++res_.iterations;
       ++steps_;
-      if (explicitRule() && res_.iterations > kExplicitAfter) materializeJ();
+      if (!w_.j_explicit && res_.iterations > kExplicitAfter) materializeJ();
       const Real s = slack(id, side);
       computeD(id, side);
       const int q = w_.q;
@@ -1061,7 +1055,9 @@ class Engine {
   /// A solve still running after this many GI steps is a heavy one (a fall, rough
   /// ground: 20-80 steps): J is materialised then, because once explicit, J^T n of a bound
   /// or a friction row (eq. 10) is a gather of one or two rows of J instead of a product
-  /// with the whole op list; ordinary ticks (6-12 steps) never reach it.
+  /// with the whole op list; most ordinary ticks (median 6 steps) never reach it. 10
+  /// rather than 16 (recorded fall log, budget 25: worst solve 342 k -> 319 k
+  /// instructions, mean +0.5 %); it applies under a step budget too.
   static constexpr int kExplicitAfter = 10;
 
   /// Reduced constraint id of warm-start entry k, or -1 if it does not apply now (row
@@ -1117,7 +1113,7 @@ class Engine {
     // list holds only the equalities' reflectors: applying those costs ~2 n (n - i) each,
     // so J costs less now than after the hot start's own reflectors were added (worst
     // recorded tick: 14 rows hot-started, materialising 76 k -> 25 k instructions).
-    if (explicitRule()) {
+    if (!w_.j_explicit) {
       int n_hot = 0;
       for (int k = 0; k < w_.prev_count; ++k) n_hot += prevToId(k) >= 0 ? 1 : 0;
       if (res_.iterations + n_hot > kExplicitAfter) materializeJ();
@@ -1127,7 +1123,7 @@ class Engine {
       if (id < 0) continue;
       const std::int8_t side = w_.prev_side[k];
       if (res_.iterations >= s_.max_iterations) return Step::kLimit;
-      if (explicitRule() && res_.iterations >= kExplicitAfter) materializeJ();
+      if (!w_.j_explicit && res_.iterations >= kExplicitAfter) materializeJ();
       const int q = w_.q;
       // Dependent on the rows already in: leave it to GI (it enters later if violated).
       if (!enterDirect(id, side)) continue;

@@ -21,19 +21,10 @@
 
 #include "app/params_yaml.hpp"
 #include "app/sensor_log.hpp"
+#include "app/timing/callgrind.hpp"
 #include "controller/controller.hpp"
 #include "qp/qp_shapes.hpp"
 #include "registry.hpp"
-
-#if defined(__has_include)
-#if __has_include(<valgrind/callgrind.h>)
-#include <valgrind/callgrind.h>
-#define WBC_HAVE_CALLGRIND 1
-#endif
-#endif
-#ifndef WBC_HAVE_CALLGRIND
-#define WBC_HAVE_CALLGRIND 0
-#endif
 
 namespace {
 
@@ -141,19 +132,9 @@ int main(int argc, char** argv) {
   double objective_sum = 0;
   for (std::size_t i = 0; i < problems.size(); ++i) {
     const bool collect = ticks[i] == callgrind_tick;
-#if WBC_HAVE_CALLGRIND
-    if (collect) {
-      CALLGRIND_START_INSTRUMENTATION;
-      CALLGRIND_TOGGLE_COLLECT;
-    }
-#endif
+    if (collect) timing::callgrindBegin();
     const qp::Status st = qp::solve(problems[i], settings, *ws, *res);
-#if WBC_HAVE_CALLGRIND
-    if (collect) {
-      CALLGRIND_TOGGLE_COLLECT;
-      CALLGRIND_STOP_INSTRUMENTATION;
-    }
-#endif
+    if (collect) timing::callgrindEnd();
     if (collect)
       std::printf("tick %ld: %s, %d iterations, %d active\n", ticks[i], qp::statusName(st),
                   res->iterations, res->n_active);

@@ -40,20 +40,11 @@
 #include "app/params_yaml.hpp"
 #include "app/rt/rt.hpp"
 #include "app/sensor_log.hpp"
+#include "app/timing/callgrind.hpp"
 #include "app/timing/timing_stats.hpp"
 #include "controller/controller.hpp"
 #include "qp/qp_shapes.hpp"
 #include "registry.hpp"
-
-#if defined(__has_include)
-#if __has_include(<valgrind/callgrind.h>)
-#include <valgrind/callgrind.h>
-#define WBC_HAVE_CALLGRIND 1
-#endif
-#endif
-#ifndef WBC_HAVE_CALLGRIND
-#define WBC_HAVE_CALLGRIND 0
-#endif
 
 namespace {
 
@@ -924,19 +915,9 @@ int runReplayTick(const Options& o, LoadedLog& l, const RtState& rts, std::strin
   for (long long i = 0; i < repeats; ++i) {
     *ctrl = *snapshot;
     const std::int64_t t0 = rt::monotonicNs();
-#if WBC_HAVE_CALLGRIND
-    if (o.callgrind) {
-      CALLGRIND_START_INSTRUMENTATION;
-      CALLGRIND_TOGGLE_COLLECT;
-    }
-#endif
+    if (o.callgrind) timing::callgrindBegin();
     ctrl->tick(r.sensors, r.command, out);
-#if WBC_HAVE_CALLGRIND
-    if (o.callgrind) {
-      CALLGRIND_TOGGLE_COLLECT;
-      CALLGRIND_STOP_INSTRUMENTATION;
-    }
-#endif
+    if (o.callgrind) timing::callgrindEnd();
     ns.push_back(rt::monotonicNs() - t0);
     if (sameAsRecorded(out, r.actuation, max_diff)) ++identical;
   }
