@@ -157,7 +157,7 @@ int runEmulator(const EmulatorConfig& cfg, EmulatorSummary& sum) {
   int corrupt_kind = 0;
   std::uint16_t imu_seq = 0;
   bool seen_any = false, first_in_tick = false;
-  Clock::time_point tick_first{}, last_frame = Clock::now();
+  Clock::time_point tick_first{}, last_frame = Clock::now(), last_tick_end{};
   std::ofstream log;
   if (!cfg.log_path.empty()) {
     log.open(cfg.log_path);
@@ -354,6 +354,13 @@ int runEmulator(const EmulatorConfig& cfg, EmulatorSummary& sum) {
       for (auto& f : fr) sendTo(hc.imu.bus, f);
       sum.imu_frames += 3;
     }
+    if (tick > 1) {
+      if (const double gap = wallSince(last_tick_end); gap > sum.max_tick_gap) {
+        sum.max_tick_gap = gap;
+        sum.max_tick_gap_sim_time = world->time();
+      }
+    }
+    last_tick_end = Clock::now();
     // ---- ground-truth metrics (never sent to the firmware) ----
     gt = world->groundTruth();
     const double t = world->time();
@@ -410,7 +417,8 @@ bool writeSummaryJson(const std::string& path, const EmulatorConfig& cfg,
         "  \"height_min\": %.6f,\n  \"frames_in\": %llu,\n  \"commands\": %llu,\n"
         "  \"specials\": %llu,\n  \"invalid_in\": %llu,\n  \"replies\": %llu,\n"
         "  \"dropped\": %llu,\n  \"delayed\": %llu,\n  \"corrupted\": %llu,\n"
-        "  \"silent_skipped\": %llu,\n  \"bus_off_injected\": %llu,\n  \"imu_frames\": %llu\n}\n",
+        "  \"silent_skipped\": %llu,\n  \"bus_off_injected\": %llu,\n  \"imu_frames\": %llu,\n"
+        "  \"max_tick_gap_s\": %.6f,\n  \"max_tick_gap_sim_time_s\": %.4f\n}\n",
         cfg.robot.c_str(), s.end_reason.c_str(), s.ticks, s.partial_ticks, s.sim_time, s.wall_time,
         s.fell ? "true" : "false", s.fall_time, cfg.stats_start,
         std::min(cfg.stats_end, s.sim_time), s.stats_ticks, s.mean_vx, s.mean_vy, s.mean_wz,
@@ -421,7 +429,7 @@ bool writeSummaryJson(const std::string& path, const EmulatorConfig& cfg,
         static_cast<unsigned long long>(s.corrupted),
         static_cast<unsigned long long>(s.silent_skipped),
         static_cast<unsigned long long>(s.bus_off_injected),
-        static_cast<unsigned long long>(s.imu_frames));
+        static_cast<unsigned long long>(s.imu_frames), s.max_tick_gap, s.max_tick_gap_sim_time);
     f << buf;
     if (!f) return false;
   }

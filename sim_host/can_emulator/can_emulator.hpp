@@ -77,6 +77,12 @@ struct EmulatorSummary {
   std::uint64_t frames_in = 0, commands = 0, specials = 0, invalid_in = 0;
   std::uint64_t replies = 0, dropped = 0, delayed = 0, corrupted = 0, silent_skipped = 0;
   std::uint64_t bus_off_injected = 0, imu_frames = 0;
+  /// Worst wall time between two consecutive ticks' replies [s]: how long the firmware went
+  /// without data, whoever was stalled (the firmware not sending, this process not running,
+  /// the sockets). A run whose sensor-age rule fired without an injected fault is judged
+  /// against it (tests/can_e2e).
+  double max_tick_gap = 0;
+  double max_tick_gap_sim_time = 0;  ///< sim time of the tick that ended that gap [s]
   std::string end_reason;
 };
 

@@ -131,13 +131,16 @@ int main(int argc, char** argv) {
       stderr,
       "wbc-can-emulator: %s after %.3f s sim (%ld ticks, %ld partial), %.1f s wall; "
       "mean vx %.4f vy %.4f m/s wz %.4f rad/s over [%.1f, %.1f] s; fell %s; replies %llu, "
-      "dropped %llu, delayed %llu, corrupted %llu, silent %llu, bus-off %llu\n",
+      "dropped %llu, delayed %llu, corrupted %llu, silent %llu, bus-off %llu; worst gap between "
+      "ticks "
+      "%.3f ms (t = %.3f s)\n",
       s.end_reason.c_str(), s.sim_time, s.ticks, s.partial_ticks, s.wall_time, s.mean_vx, s.mean_vy,
       s.mean_wz, cfg.stats_start, std::min(cfg.stats_end, s.sim_time), s.fell ? "yes" : "no",
       static_cast<unsigned long long>(s.replies), static_cast<unsigned long long>(s.dropped),
       static_cast<unsigned long long>(s.delayed), static_cast<unsigned long long>(s.corrupted),
       static_cast<unsigned long long>(s.silent_skipped),
-      static_cast<unsigned long long>(s.bus_off_injected));
+      static_cast<unsigned long long>(s.bus_off_injected), 1e3 * s.max_tick_gap,
+      s.max_tick_gap_sim_time);
   if (!cfg.json_path.empty() && !writeSummaryJson(cfg.json_path, cfg, s)) {
     std::cerr << "wbc-can-emulator: cannot write " << cfg.json_path << "\n";
     return 3;

@@ -112,8 +112,8 @@ def main():
         print("usage: can_e2e.py SCENARIO FIRMWARE EMULATOR COMMAND_TOOL CANLOG_TOOL")
         return 2
     # A run in which the machine stalled the firmware's real-time loop thread (its own log:
-    # wake-up latency) or the emulator (every joint and the IMU too old at once) for longer
-    # than the sensor timeout, and that then failed, is inconclusive: repeated, at most 5
+    # wake-up latency) or the data path (the emulator's summary: worst gap between two ticks'
+    # replies) for longer than the sensor timeout, and that then failed, is inconclusive: repeated, at most 5
     # attempts (3 were not enough on a clean-clone CI run of session 4: the VM stalled all
     # three trot attempts 33-64 ms while its cyclic test alone missed 234 deadlines in 10 s).
     # Every other failure fails at once.
@@ -220,7 +220,15 @@ def run(name, fw, emu, cmd_tool, canlog_tool):
           "median %.3f ms, max %.3f ms, deadlines missed %d" %
           (time.time() - t_wall, len(rows), gt["ticks"], gt["partial_ticks"], 1e3 * sorted(lat)[len(lat) // 2],
            1e3 * worst, sum(int(r["missed"]) for r in rows)))
-    stalled = worst if worst > SENSOR_TIMEOUT - 0.002 else 0
+    # A sample's age is the wall time since its reply: at most the emulator's worst gap
+    # between two ticks' replies (its own clock; whoever stalled: the firmware not sending,
+    # the emulator not running). A firing can be blamed on the machine only if that gap, or
+    # the firmware's own wake-up latency, reached the timeout; otherwise a failure is the
+    # firmware's and fails at once.
+    gap = gt.get("max_tick_gap_s", 0.0)
+    print("emulator worst gap between ticks %.3f ms at t = %.3f s" % (1e3 * gap, gt.get("max_tick_gap_sim_time_s", 0)))
+    worst_stall = max(worst, gap)
+    stalled = worst_stall if worst_stall > SENSOR_TIMEOUT - 0.002 else 0
 
     # ---- the rule and the 3-tick reaction ----
     fired = None
