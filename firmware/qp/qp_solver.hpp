@@ -87,6 +87,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -297,12 +298,28 @@ inline void axpyN(Real* __restrict y, const Real* __restrict x, Real a, int n) {
 /// so a column operation can run over all N rows with a compile-time trip count — fully
 /// unrolled, no remainder loop — and adds exact zeros to the padding of its target. On
 /// the worst recorded tick a runtime-length axpy of 30 took ~136 instructions, this one ~77.
+/// Every caller passes the start of a column of an N-row Eigen matrix or vector: when
+/// N doubles are a multiple of 16 bytes those are 16-byte aligned (Eigen aligns fixed-size
+/// objects of such sizes), and saying so lets the compiler fold the loads into the
+/// arithmetic: worst recorded solve (fall 4170) 599 636 -> 563 730 instructions.
 template <int L>
 inline void axpyFixed(Real* __restrict y, const Real* __restrict x, Real a) {
+  if constexpr ((L * sizeof(Real)) % 16 == 0) {
+    assert(reinterpret_cast<std::uintptr_t>(y) % 16 == 0 &&
+           reinterpret_cast<std::uintptr_t>(x) % 16 == 0);
+    y = static_cast<Real*>(__builtin_assume_aligned(y, 16));
+    x = static_cast<const Real*>(__builtin_assume_aligned(x, 16));
+  }
   for (int k = 0; k < L; ++k) y[k] += a * x[k];
 }
 template <int L>
 inline Real dotFixed(const Real* a, const Real* b) {
+  if constexpr ((L * sizeof(Real)) % 16 == 0) {
+    assert(reinterpret_cast<std::uintptr_t>(a) % 16 == 0 &&
+           reinterpret_cast<std::uintptr_t>(b) % 16 == 0);
+    a = static_cast<const Real*>(__builtin_assume_aligned(a, 16));
+    b = static_cast<const Real*>(__builtin_assume_aligned(b, 16));
+  }
   Real s0 = 0, s1 = 0;
   int k = 0;
   for (; k + 2 <= L; k += 2) {

@@ -1,5 +1,6 @@
 #include "wbc/wbc_solver.hpp"
 
+#include <array>
 #include <chrono>
 
 namespace wbc {
@@ -40,9 +41,28 @@ void addContact(const WbcTasks& t, qp::Real w, HessQ& Hqq, GradQ& fq) {
   for (int r = 0; r < t.n_contact_rows; r += 3) {
     const Eigen::Matrix<qp::Real, 3, kNv> J =
         t.A_contact.template block<3, kNv>(r, 0).template cast<qp::Real>();
-    Hqq.noalias() += w * J.transpose() * J;
-    fq.noalias() -=
-        w * J.transpose() * t.b_contact.template segment<3>(r).template cast<qp::Real>();
+    // J^T J on J's nonzero columns only, upper triangle mirrored: a foot's Jacobian
+    // touches the 6 base columns and its own leg's 3 (9 of 18), so this is ~135
+    // multiply-adds per foot. `Hqq += w J^T J` went through Eigen's blocked GEMM (18 x 3
+    // x 18 is above its lazy-product threshold): ~5.8 k instructions per foot, 23 k of
+    // every four-feet tick (callgrind, issue 7).
+    std::array<int, kNv> nz{};
+    int cnt = 0;
+    for (int c = 0; c < kNv; ++c)
+      if (J(0, c) != 0 || J(1, c) != 0 || J(2, c) != 0) nz[static_cast<std::size_t>(cnt++)] = c;
+    const Eigen::Matrix<qp::Real, 3, 1> b =
+        t.b_contact.template segment<3>(r).template cast<qp::Real>();
+    for (int ia = 0; ia < cnt; ++ia) {
+      const int a = nz[static_cast<std::size_t>(ia)];
+      const Eigen::Matrix<qp::Real, 3, 1> wa = w * J.col(a);
+      fq[a] -= wa.dot(b);
+      for (int ib = 0; ib <= ia; ++ib) {
+        const int c = nz[static_cast<std::size_t>(ib)];
+        const qp::Real v = wa.dot(J.col(c));
+        Hqq(c, a) += v;
+        if (c != a) Hqq(a, c) += v;
+      }
+    }
   }
 }
 
