@@ -1072,10 +1072,11 @@ class Engine {
   /// A solve still running after this many GI steps is a heavy one (a fall, rough
   /// ground: 20-80 steps): J is materialised then, because once explicit, J^T n of a bound
   /// or a friction row (eq. 10) is a gather of one or two rows of J instead of a product
-  /// with the whole op list; most ordinary ticks (median 6 steps) never reach it. 10
-  /// rather than 16 (recorded fall log, budget 25: worst solve 342 k -> 319 k
-  /// instructions, mean +0.5 %); it applies under a step budget too.
-  static constexpr int kExplicitAfter = 10;
+  /// with the whole op list; most ordinary ticks never reach it. 6 since S1 is solved with
+  /// eq. 4 eliminated (no 6 equality steps counted first; 10 before, 16 before that): on the
+  /// recorded fall log, budget 15, worst solve 246 k -> 224 k instructions, the mean of the
+  /// trot and rough logs unchanged (+0.05 %); it applies under a step budget too.
+  static constexpr int kExplicitAfter = 6;
 
   /// Reduced constraint id of warm-start entry k, or -1 if it does not apply now (row
   /// gone or without free variables, bound of a now fixed variable, already active,

@@ -124,7 +124,7 @@ void clearViolations(WbcSolveInfo& info) {
 void WbcStack::reset() {
   // In place: assigning a fresh Workspace{} built a 55 kB temporary on the tick's stack
   // (scripts/tick_stack.sh) on every stand-up -> active transition and stack switch.
-  qp::resetWorkspace(s1_ws_);
+  qp::resetWorkspace(s1r_ws_);
   for (auto& w : s3_ws_) qp::resetWorkspace(w);
 }
 
@@ -140,38 +140,50 @@ void WbcStack::solveS1(const WbcTasks& t, const ControllerParams& p, VecX& x, Wb
   clearViolations(info);
   info.torque_rows = s1_.n_ineq > kNfric;
   info.torque_rows_dropped = false;
+  info.levels = 1;
+  info.eq_dropped[0] = 0;
   const auto t0 = std::chrono::steady_clock::now();
-  qp::Status st = qp::solve(s1_, settings_, s1_ws_, s1_res_);
-  int iterations = s1_res_.iterations;
-  if (st == qp::Status::kInfeasible && info.torque_rows) {
-    // The torque rows can make eq. 4 unreachable (the weight needs more torque than the
-    // drives have): solve the paper's problem instead and let the drives clip, as without
-    // the rows (the safety's torque_limit_time still watches the clipping).
-    s1_.n_ineq = kNfric;
-    info.torque_rows_dropped = true;
-    st = qp::solve(s1_, settings_, s1_ws_, s1_res_);
-    iterations += s1_res_.iterations;
+  // M_bb not positive definite (a broken model) is an invalid problem, as the solver says
+  // of an H that is not.
+  qp::Status st = qp::Status::kInvalidInput;
+  int iterations = 0;
+  if (eliminateBase(s1_, s1r_, elim_)) {
+    st = qp::solve(s1r_, settings_, s1r_ws_, s1r_res_);
+    iterations = s1r_res_.iterations;
+    if (st == qp::Status::kInfeasible && info.torque_rows) {
+      // The torque rows can make eq. 4 unreachable (the weight needs more torque than the
+      // drives have): solve the paper's problem instead and let the drives clip, as without
+      // the rows (the safety's torque_limit_time still watches the clipping).
+      s1_.n_ineq = kNfric;
+      info.torque_rows_dropped = true;
+      if (eliminateBase(s1_, s1r_, elim_)) {
+        st = qp::solve(s1r_, settings_, s1r_ws_, s1r_res_);
+        iterations += s1r_res_.iterations;
+      }
+    }
   }
   info.solve_ns[0] =
       std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0)
           .count();
-  info.levels = 1;
   info.qp_status[0] = st;
   info.iterations[0] = iterations;
-  info.eq_dropped[0] = s1_res_.n_eq_dropped;
-  info.primal_residual = Scalar(s1_res_.primal_residual);
-  info.objective = Scalar(s1_res_.objective);
-  if (st == qp::Status::kOptimal) {
-    x = s1_res_.x.template cast<Scalar>();
-    info.status = WbcStatus::kOk;
-  } else if (st == qp::Status::kBudgetReached) {
-    // The GI iterate: the exact minimiser of the QP with the constraints entered so far
-    // (eq. 4 among them); rows not yet entered are violated (reported, not hidden).
-    x = s1_res_.x.template cast<Scalar>();
-    info.status = WbcStatus::kPartial;
-    setViolations(s1_, s1_res_.x, info);
-  } else {
+  if (st != qp::Status::kOptimal && st != qp::Status::kBudgetReached) {
     info.status = WbcStatus::kFailed;
+    return;
+  }
+  Eigen::Matrix<qp::Real, kNx, 1> x_full;
+  recoverX(elim_, s1r_res_.x, x_full);
+  info.primal_residual = Scalar(s1r_res_.primal_residual);
+  info.objective = Scalar(s1r_res_.objective + elim_.objective_offset);
+  x = x_full.template cast<Scalar>();
+  if (st == qp::Status::kOptimal) {
+    info.status = WbcStatus::kOk;
+  } else {
+    // The GI iterate: the exact minimiser of the QP with the constraints entered so far
+    // (eq. 4 met by construction); rows not yet entered are violated (reported on S1's own
+    // rows, not hidden).
+    info.status = WbcStatus::kPartial;
+    setViolations(s1_, x_full, info);
   }
 }
 

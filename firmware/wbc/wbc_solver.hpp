@@ -11,6 +11,7 @@
 
 #include "controller/params.hpp"
 #include "qp/qp_shapes.hpp"
+#include "wbc/base_elimination.hpp"
 #include "wbc/tasks.hpp"
 
 namespace wbc {
@@ -69,6 +70,7 @@ class WbcStack {
   void reset();
   /// Stack S1 (eq. 15): min sum_k w_k ||A_k x - b_k||^2 + lambda ||x||^2 s.t. eq. 4, 10-12
   /// and the torque rows when built (tasks.hpp; solved again without them if infeasible).
+  /// Solved with eq. 4 eliminated (base_elimination.hpp): the same optimum, no equality rows.
   void solveS1(const WbcTasks& t, const ControllerParams& p, VecX& x, WbcSolveInfo& info);
   /// Stack S3 (eq. 13-14): contact, then orientation, then posture as strict levels. Each
   /// level keeps the optima of the levels above as equalities A_j x = A_j x_j*; rows that
@@ -80,8 +82,11 @@ class WbcStack {
   /// Solution of S3 level `k` (0 contact, 1 orientation, 2 posture) of the last solveS3()
   /// (for tests and telemetry).
   const Eigen::Matrix<qp::Real, kNx, 1>& s3LevelSolution(int k) const { return s3_res_[k].x; }
-  /// The last S1 problem (for recording instances, wbc-qp replays them).
+  /// The last S1 problem in the paper's variables x = [qdd; F] with eq. 4 as equality rows
+  /// (for recording instances, wbc-qp replays them).
   const qp::S1Problem& s1Problem() const { return s1_; }
+  /// The last S1 problem as solved: eq. 4 eliminated (base_elimination.hpp).
+  const qp::S1rProblem& s1SolvedProblem() const { return s1r_; }
   /// The last S3 problem as solved at its final level (constraints incl. priority rows).
   const qp::S3Problem& s3Problem() const { return s3_; }
 
@@ -90,9 +95,11 @@ class WbcStack {
   void solveS3Levels(const WbcTasks& t, const ControllerParams& p, bool with_torque, VecX& x,
                      WbcSolveInfo& info);
   qp::Settings settings_{};
-  qp::S1Problem s1_{};
-  qp::S1Workspace s1_ws_{};
-  qp::S1Result s1_res_{};
+  qp::S1Problem s1_{};  ///< S1 in x, built every tick, then reduced into s1r_
+  BaseElimination elim_{};
+  qp::S1rProblem s1r_{};
+  qp::S1rWorkspace s1r_ws_{};
+  qp::S1rResult s1r_res_{};
   qp::S3Problem s3_{};
   qp::S3Workspace s3_ws_[3]{};
   qp::S3Result s3_res_[3]{};

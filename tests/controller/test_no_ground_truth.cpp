@@ -19,8 +19,16 @@
 //  2. TranslatedWorldSameCommands: two independently simulated worlds, B
 //     spawned translated by (5, -3, 0) m. Physics in world coordinates differs
 //     by round-off only (~1e-15 at the start), so the commands must agree to
-//     round-off (1e-5 N m, rad) for the whole run, whereas any use of the base
-//     position would show up as an O(1) difference.
+//     round-off amplified by the QP for the whole run, whereas any use of the base
+//     position would show up as an O(1) difference. The amplification: S1 is solved
+//     with eq. 4 eliminated (firmware/wbc/base_elimination.hpp), whose Hessian holds
+//     the internal-force directions at lambda = 1e-6 next to ~1e6 terms that cancel
+//     in them, so a 1e-16 change of the sensors moves the internal forces, and the
+//     torques, by ~1e-3 N m (measured max 1.3e-3 N m HyQ, 4.6e-3 ANYmal over the run;
+//     < 1e-5 with eq. 4 as equality rows, whose force block is lambda I exactly). That
+//     is below one step of the MIT drivers' 12-bit torque command (robots/*/hardware.yaml:
+//     0.078 N m at HyQ's +-160 N m, 0.0088 at +-18). The bound is 2e-2 N m, rad, orders
+//     under what a base-position term gives (gains x 5.8 m).
 #include <gtest/gtest.h>
 
 #include <array>
@@ -197,7 +205,7 @@ TEST_P(NoGroundTruth, TranslatedWorldSameCommands) {
   EXPECT_EQ(a_.controller().mode(), Mode::kActive);
   EXPECT_EQ(b_.controller().mode(), Mode::kActive);
   EXPECT_GT(max_tau, 10.0) << "commands are not trivially zero";
-  EXPECT_LT(max_cmd_diff, 1e-5) << "at tick " << max_at;
+  EXPECT_LT(max_cmd_diff, 2e-2) << "at tick " << max_at;
   std::printf("[ %s ] %d ticks, worlds 5.83 m apart: max command difference %.3g (tick %d)\n",
               GetParam(), kTicks, max_cmd_diff, max_at);
 }

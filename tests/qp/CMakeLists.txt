@@ -19,8 +19,8 @@ if(TARGET wbc_model_hyq)
 endif()
 
 add_executable(qp_tests test_qp_random.cpp test_qp_degenerate.cpp test_qp_alglib.cpp test_qp_s1.cpp
-                        test_qp_io.cpp test_qp_budget.cpp)
-target_link_libraries(qp_tests PRIVATE wbc_qp_testutil GTest::gtest_main)
+                        test_qp_io.cpp test_qp_budget.cpp test_base_elimination.cpp)
+target_link_libraries(qp_tests PRIVATE wbc_qp_testutil wbc_wbc GTest::gtest_main)
 target_compile_definitions(qp_tests PRIVATE WBC_QP_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data/qp")
 wbc_warnings(qp_tests)
 gtest_discover_tests(qp_tests TEST_PREFIX "qp." DISCOVERY_TIMEOUT 60)

@@ -53,7 +53,7 @@ add_test(NAME timing.cyclic
 add_test(NAME timing.sizes
          COMMAND ${CMAKE_COMMAND} -DEXE=${_exe} "-DEMU=${_emu}" "-DARGS=--sizes"
                  -DJSON=${_dir}/sizes.json -DCHECK=${_check}
-                 "-DCHECKS=sizes.Controller=#;sizes.WbcStack=#;sizes.qp::S1Workspace=#"
+                 "-DCHECKS=sizes.Controller=#;sizes.WbcStack=#;sizes.qp::S1rWorkspace=#"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.cmake)
 set_tests_properties(timing.replay_committed timing.bad_input timing.cyclic timing.sizes
                      PROPERTIES LABELS timing TIMEOUT 300)

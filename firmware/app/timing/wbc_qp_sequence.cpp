@@ -110,20 +110,21 @@ int main(int argc, char** argv) {
                  params_path.c_str());
     return 2;
   }
-  // 1. Replay: every S1 problem the tick built (copied after the tick).
+  // 1. Replay: every S1 problem the tick solved (eq. 4 eliminated, base_elimination.hpp;
+  // copied after the tick).
   std::vector<long> ticks;
-  std::vector<qp::S1Problem> problems;
+  std::vector<qp::S1rProblem> problems;
   hal::ActuatorCommand out;
   for (std::size_t k = 0; k < log.records.size(); ++k) {
     const auto& r = log.records[k];
     ctrl->tick(r.sensors, r.command, out);
     if (ctrl->telemetry().qp.levels != 1) continue;  // no whole-body solve this tick
     ticks.push_back(static_cast<long>(k));
-    problems.push_back(ctrl->stack().s1Problem());
+    problems.push_back(ctrl->stack().s1SolvedProblem());
   }
   // 2. The sequence again, the solver alone.
-  auto ws = std::make_unique<qp::S1Workspace>();
-  auto res = std::make_unique<qp::S1Result>();
+  auto ws = std::make_unique<qp::S1rWorkspace>();
+  auto res = std::make_unique<qp::S1rResult>();
   qp::Settings settings;
   settings.step_budget = static_cast<int>(budget);
   settings.warm_start = !cold;

@@ -489,14 +489,15 @@ std::string sizesReport(std::string& json) {
     std::size_t bytes;
     const char* what;
   };
-  using Eng1 = qp::detail::Engine<qp::kS1Vars, qp::kS1MaxEq, qp::kS1MaxIneq>;
+  using Eng1 = qp::detail::Engine<qp::kS1rVars, 0, qp::kS1rMaxIneq>;
   using Eng3 = qp::detail::Engine<qp::kS1Vars, qp::kS3MaxEq, qp::kS1MaxIneq>;
   const Item items[] = {
       {"Controller", sizeof(Controller), "everything the tick keeps (static/member storage)"},
       {"WbcStack", sizeof(WbcStack), "part of Controller: S1 + S3 problems, workspaces, results"},
-      {"qp::S1Problem", sizeof(qp::S1Problem), "part of WbcStack"},
-      {"qp::S1Workspace", sizeof(qp::S1Workspace), "part of WbcStack (warm start, factors)"},
-      {"qp::S1Result", sizeof(qp::S1Result), "part of WbcStack"},
+      {"qp::S1Problem", sizeof(qp::S1Problem), "part of WbcStack (S1 in x, with eq. 4)"},
+      {"qp::S1rProblem", sizeof(qp::S1rProblem), "part of WbcStack (S1 as solved)"},
+      {"qp::S1rWorkspace", sizeof(qp::S1rWorkspace), "part of WbcStack (warm start, factors)"},
+      {"qp::S1rResult", sizeof(qp::S1rResult), "part of WbcStack"},
       {"qp::S3Problem", sizeof(qp::S3Problem), "part of WbcStack"},
       {"qp::S3Workspace", sizeof(qp::S3Workspace), "part of WbcStack (x3 levels)"},
       {"qp::S3Result", sizeof(qp::S3Result), "part of WbcStack (x3 levels)"},
