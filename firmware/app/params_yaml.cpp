@@ -251,6 +251,12 @@ ControllerParams read(const Reader& r) {
   p.slope_pitch_relief = r.number("slope.pitch_relief", 0, 1);
   p.slope_timing_pitch_low = r.number("slope.timing_pitch_low", 0, 1);
   p.slope_timing_pitch_high = r.number("slope.timing_pitch_high", 0, 1);
+  // step-up adaptation (issue 8 session 6, helper B)
+  p.step_up_threshold = r.number("gait.step_up_threshold", 0, 0.5);
+  p.step_up_clearance = r.number("gait.step_up_clearance", 0, 0.5);
+  p.step_up_rise = r.number("gait.step_up_rise", 0, 0.9);
+  p.step_up_swings = static_cast<int>(r.number("gait.step_up_swings", 0, 100));
+  p.step_up_across = r.boolean("gait.step_up_across");
   return p;
 }
 

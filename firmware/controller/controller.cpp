@@ -389,6 +389,7 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
   tel_.trot_hold = wpg_out_.trot_hold;
   tel_.swing_back_force = wpg_out_.swing_back_force;
   tel_.reflexes = wpg_out_.reflexes;
+  tel_.swing_height = wpg_out_.swing_height;
   tel_.stance = wpg_out_.stance;
   tel_.q_des = wpg_out_.q_des;
   tel_.rpy_des = Vec3(roll_des, pitch_des, wrapAngle(yaw_des));

@@ -88,6 +88,8 @@ struct ControllerTelemetry {
   /// last swing [N], and the reflexes of that swing.
   std::array<Scalar, kNFeet> swing_back_force{};
   std::array<int, kNFeet> reflexes{};
+  /// Apex of each leg's current or last swing above its lift-off [m] (step-up adaptation).
+  std::array<Scalar, kNFeet> swing_height{};
   StageTimes times{};
 };
 

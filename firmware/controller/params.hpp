@@ -247,6 +247,30 @@ struct ControllerParams {
   /// stride takes a front foot further behind its hip than HyQ's HFE range allows.
   Scalar slope_timing_pitch_low = 0.0;
   Scalar slope_timing_pitch_high = 0.0;
+
+  // ---- step-up adaptation (issue 8, session 6, helper B; a blind robot's memory of a riser
+  // from its own touch-downs, leg kinematics only). step_up_threshold 0 = off = the apex and
+  // swing profile of the rounds before. ----
+  /// A riser is read from two events, each larger than step_up_threshold [m] (0 = off), both
+  /// measured by leg kinematics relative to the stance feet (so a rising or sinking base does
+  /// not count) and off the estimated terrain plane (so a slope's rise does not count):
+  /// (own) a stance foot that sank that far since its touch-down while sliding back against
+  /// its travel direction slid off something as high (a riser edge): its next swing is adapted
+  /// with that height; (front) a front foot that stood that far above its previous stance at
+  /// its next lift-off (its swing's climb less any sink since: a touch-down in the air or on
+  /// an edge it slid off does not count) stepped up: the same-side hind leg's next
+  /// step_up_swings swings are adapted with that height, or until that hind foot has climbed
+  /// as much itself. An adapted swing has its apex at least the height plus step_up_clearance
+  /// [m] above lift-off and rises first for step_up_rise x T_sw (swingPoint's `rise`) [-]: a
+  /// hind foot standing at the riser's foot otherwise presses into its face from the lift-off
+  /// (README, HyQ 10 cm up).
+  Scalar step_up_threshold = 0.0;
+  Scalar step_up_clearance = 0.04;
+  Scalar step_up_rise = 0.0;
+  int step_up_swings = 6;
+  /// A front stance foot's slide off an edge also adapts the other front leg's next swing
+  /// (a riser spans the path; read as it happens, during the stance) [-] (false = off).
+  bool step_up_across = false;
 };
 
 }  // namespace wbc

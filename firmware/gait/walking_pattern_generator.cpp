@@ -1,6 +1,7 @@
 #include "gait/walking_pattern_generator.hpp"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 
 #include "gait/rough_terrain.hpp"
@@ -18,6 +19,12 @@ Vec3 legInverse(const Mat3& J, const Vec3& xd) {
 }
 
 Scalar clamp(Scalar x, Scalar lo, Scalar hi) { return std::fmin(hi, std::fmax(lo, x)); }
+
+/// Vertical height gained by a displacement `H_d` above the terrain plane of unit normal `H_n`
+/// (both in H) [m]: H_d.z() less the plane's own rise along H_d's xy (H_d.z() on flat ground).
+Scalar heightOffPlane(const Vec3& H_d, const Vec3& H_n) {
+  return H_n.dot(H_d) / std::fmax(H_n.z(), Scalar(1e-3));
+}
 
 }  // namespace
 
@@ -55,6 +62,7 @@ void WalkingPatternGenerator::reset(const VecJ& q_measured) {
   rough_share_ = 0;
   ttl_prev_.fill(Scalar(-1));
   trot_hold_time_ = 0;
+  p_prev_valid_ = false;
   scheduler_.setTrotTiming(params_->trot.swing_frequency, params_->trot.duty_factor);
 }
 
@@ -132,6 +140,54 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       scheduler_.params(out.schedule.gait == Gait::kStand ? in.gait : out.schedule.gait);
   const Scalar f_now = gp.swing_frequency;  // for the swings that start this tick
 
+  // Step-up adaptation (params.hpp step_up_*): how far each foot moved relative to the
+  // stance feet since its last lift-off or touch-down (leg kinematics in H, whose z is along
+  // gravity: a base moving or turning moves every stance foot alike, a foot sliding off an
+  // edge or swinging moves alone). A swing's climb is then measured on the ground, not on a
+  // base that rose or sank meanwhile.
+  if (p.step_up_threshold > 0 && p_prev_valid_) {
+    for (int i = 0; i < kNFeet; ++i) {
+      // The ground's motion in H: that of the stance feet down for kSettle already (a foot
+      // sliding off an edge or falling after a touch-down in the air, eq. 18 misreading
+      // another foot's impact, moves in the first 0.1 s), or of all stance feet if none is;
+      // their mean, with three their median per axis.
+      constexpr Scalar kSettle = Scalar(0.1);
+      bool settled = false;
+      for (int j = 0; j < kNFeet; ++j)
+        settled = settled || (j != i && in_stance[j] && legs_[j].t_stance >= kSettle);
+      std::array<Vec3, kNFeet - 1> d{};
+      int n = 0;
+      for (int j = 0; j < kNFeet; ++j)
+        if (j != i && in_stance[j] && (!settled || legs_[j].t_stance >= kSettle))
+          d[n++] = base.H_p_foot[j] - legs_[j].H_p_prev;
+      if (n == 0) continue;
+      const Vec3 d_ground =
+          n == 3 ? Vec3(d[0].cwiseMin(d[1]).cwiseMax(d[0].cwiseMax(d[1]).cwiseMin(d[2])))
+                 : Vec3(n == 1 ? d[0] : Vec3((d[0] + d[1]) / 2));
+      legs_[i].H_slip += (base.H_p_foot[i] - legs_[i].H_p_prev) - d_ground;
+      // A front stance foot sliding back down off an edge (the riser spans the path): with
+      // step_up_across the other front leg's next swing is adapted to it as well, read as it
+      // happens (before this one's own next lift-off); the height passed on grows with the
+      // slide until the other leg lifts off.
+      Leg& l = legs_[i];
+      if (p.step_up_across && i < 2 && in_stance[i]) {
+        const Scalar sink = -heightOffPlane(l.H_slip, in.H_n_terrain);
+        const Scalar back = -l.H_slip.head<2>().dot(l.H_u_step);
+        Leg& other = legs_[1 - i];
+        if (sink > p.step_up_threshold && back > sink / 2) {
+          if (!l.slide_read) {
+            other.step_up_height =
+                other.step_up_left > 0 ? std::fmax(other.step_up_height, sink) : sink;
+            other.step_up_left = std::max(other.step_up_left, 1);
+            l.slide_read = true;
+          } else if (other.step_up_left > 0) {
+            other.step_up_height = std::fmax(other.step_up_height, sink);
+          }
+        }
+      }
+    }
+  }
+
   // ---- per-leg state machine (Fig. 5) with haptic touch-down (§3.3, §4.3) ----
   for (int i = 0; i < kNFeet; ++i) {
     Leg& l = legs_[i];
@@ -158,6 +214,36 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
         // Rough-ground rise (rough_swing_rise): the trot swing rises before it advances.
         l.rise =
             out.schedule.gait == Gait::kTrot && i >= 2 ? rough_s * p.rough_swing_rise : Scalar(0);
+        // Step-up adaptation: a riser read from this foot's own slide off an edge (it sank and
+        // slid back against its last travel direction: a foot that sank straight down had
+        // touched down on nothing, eq. 18 misreading another foot's impact), or (hind) from
+        // the same-side front foot's climb (or, step_up_across, from the other front foot's
+        // slide); the apex clears that height and the swing rises before it advances. A front
+        // foot's climb counts where it stood at its next lift-off (touch-down height less the
+        // sink), so a touch-down in the air or on a riser edge it slid off arms nothing.
+        if (p.step_up_threshold > 0) {
+          const Scalar sink = -heightOffPlane(l.H_slip, in.H_n_terrain);
+          const Scalar back = -l.H_slip.head<2>().dot(l.H_u_step);
+          Scalar h = sink > p.step_up_threshold && back > sink / 2 ? sink : Scalar(0);
+          const Scalar stood = l.climb - sink;
+          if (i < 2 && stood > p.step_up_threshold) {
+            Leg& hind = legs_[i + 2];
+            hind.step_up_height =
+                hind.step_up_left > 0 ? std::fmax(hind.step_up_height, stood) : stood;
+            hind.step_up_left = p.step_up_swings;
+          }
+          if (i >= 2 && stood > p.step_up_threshold) l.step_up_left = 0;  // it is up
+          if (l.step_up_left > 0) {
+            h = std::fmax(h, l.step_up_height);
+            --l.step_up_left;
+          }
+          if (h > 0) {
+            l.step_height = std::fmax(l.step_height, h + p.step_up_clearance);
+            l.rise = std::fmax(l.rise, p.step_up_rise);
+          }
+        }
+        l.climb = 0;
+        l.H_slip.setZero();
         l.H_z_apex = l.H_p_liftoff.z() + l.step_height;
         // The swing starts from where the leg is, not from the stance reference (which
         // the contact task may have held away from it): no torque step at lift-off.
@@ -212,6 +298,11 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
         }
         if (n_down > 0)
           roughness_ += p.roughness_filter * (std::abs(e / Scalar(n_down)) - roughness_);
+        // Step-up adaptation: this swing's rise on the ground, off the estimated terrain plane
+        // (a slope's rise over a step is no riser).
+        l.climb = heightOffPlane(l.H_slip, in.H_n_terrain);
+        l.H_slip.setZero();
+        l.slide_read = false;
         l.state = LegState::kStance;
         l.t_stance = 0;
         // Terrain-consistent: the reference restarts where the foot touched (§3.3).
@@ -388,6 +479,7 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   for (int i = 0; i < kNFeet; ++i) {
     const Leg& l = legs_[i];
     out.reflexes[i] = l.reflexes;
+    out.swing_height[i] = l.step_height;
     out.state[i] = l.state;
     out.stance[i] = l.state == LegState::kStance;
     Scalar s = 0;
@@ -426,6 +518,8 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       out.min_load[i] = std::fmax(out.min_load[i], unloading * p.trot_min_stance_load * weight);
     }
   }
+  for (int i = 0; i < kNFeet; ++i) legs_[i].H_p_prev = base.H_p_foot[i];
+  p_prev_valid_ = true;
   out.q_des = q_des_;
   out.qd_des = qd_des;
   out.roughness = roughness_;

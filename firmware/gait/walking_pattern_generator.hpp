@@ -62,6 +62,7 @@ struct WpgOutput {
   /// last) swing [N], and the reflexes of that swing [-].
   std::array<Scalar, kNFeet> swing_back_force{};
   std::array<int, kNFeet> reflexes{};
+  std::array<Scalar, kNFeet> swing_height{};  ///< apex of the current or last swing [m]
   GaitSchedulerOutput schedule{};
   Scalar roughness = 0;       ///< measured terrain roughness (touch-down height error) [m]
   Scalar trot_frequency = 0;  ///< trot swing frequency for the next swings [Hz]
@@ -97,6 +98,14 @@ class WalkingPatternGenerator {
     Vec2 H_u_step = Vec2::UnitX();    ///< travel direction of the swing (last plan), in H
     int reflexes = 0;                 ///< collision reflexes in this swing
     Scalar rise = 0;                  ///< swingPoint's rise of this swing, set at lift-off [-]
+    // Step-up adaptation (params.hpp step_up_*):
+    Vec3 H_slip = Vec3::Zero();    ///< stance: moved relative to the other stance feet since
+                                   ///< touch-down, H axes [m]
+    Vec3 H_p_prev = Vec3::Zero();  ///< foot in H last tick [m]
+    Scalar climb = 0;              ///< last touch-down's height above its lift-off, H z [m]
+    Scalar step_up_height = 0;     ///< height read by another foot (front climb, slide) [m]
+    int step_up_left = 0;          ///< swings still adapted to it [-]
+    bool slide_read = false;       ///< this stance's slide already passed to the other front leg
   };
 
   const RobotModel* model_ = nullptr;
@@ -111,6 +120,7 @@ class WalkingPatternGenerator {
   Vec2 B_c_ = Vec2::Zero();            ///< CoM xy in B at the nominal posture (model constant) [m]
   std::array<Scalar, kNFeet> ttl_prev_{};  ///< last tick's time_to_liftoff (trot hold) [s]
   Scalar trot_hold_time_ = 0;              ///< time the current trot lift-off has been held [s]
+  bool p_prev_valid_ = false;              ///< Leg::H_p_prev holds last tick's feet [-]
   VecJ q_des_ = VecJ::Zero();
   ModelInput ref_in_{};
   ModelKinematics ref_kin_{};

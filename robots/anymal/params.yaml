@@ -64,6 +64,14 @@ gait:
   # cobbles; README "Rough terrain", helper A session 5).
   rough_crawl_step_height: 0.08  # crawl swing apex on rough ground (same roughness band), 0 = off [m]
   rough_swing_rise: 0.0        # trot swing rises first for this fraction of T_sw on rough ground (same band), 0 = off [-]
+  # Riser memory (issue 8 session 6, README "Step-up adaptation"): 8 cm up trot 0/1 (fall) -> 1/1,
+  # crawl 0/1 (short) -> 1/1, six step positions trot 0/6 -> 5/6, crawl 2/6 -> 6/6; cobbles crawl
+  # 10 -> 9/10 (README).
+  step_up_threshold: 0.04      # riser memory: a stance foot sinking / a front foot climbing more than this adapts the next swings, 0 = off (issue 8) [m]
+  step_up_clearance: 0.04     # adapted apex: at least the read height + this above lift-off [m]
+  step_up_rise: 0.15           # adapted swing rises first for this fraction of T_sw [-]
+  step_up_swings: 6           # the same-side hind leg's swings adapted after a front foot climbed [-]
+  step_up_across: true       # true: a front foot's slide off an edge also adapts the other front leg's next swing [-]
   roughness_filter: 0.1        # low-pass weight of each touch-down's height error [-]
   max_reach_depth: 0.12     # reaching below lift-off height (§3.3) [m]
   swing_reflex_force: 0     # swing collision reflex: force against the travel direction [N], 0 = off (issue 8)

@@ -44,6 +44,13 @@ gait:
   rough_step_height: 0.12      # trot swing apex on rough ground (same roughness band), 0 = off [m] (README: +-6 cm 3 -> 7/10, 0.13: 4/10, 0.15: 0/10)
   rough_crawl_step_height: 0.12  # crawl swing apex on rough ground (same roughness band), 0 = off [m] (README: 10 cm up crawl 0 -> 1/1, 5/6 step positions)
   rough_swing_rise: 0.0        # trot swing rises first for this fraction of T_sw on rough ground (same band), 0 = off [-]
+  # Riser memory (issue 8 session 6, README "Step-up adaptation"): 10 cm up trot 0/1 (short,
+  # RH against the riser face) -> 1/1, six step positions 3/6 -> 5/6, +-6 cm 7/10 as before.
+  step_up_threshold: 0.07      # riser memory: a stance foot sinking / a front foot climbing more than this adapts the next swings, 0 = off (issue 8) [m]
+  step_up_clearance: 0.04     # adapted apex: at least the read height + this above lift-off [m]
+  step_up_rise: 0.15           # adapted swing rises first for this fraction of T_sw [-]
+  step_up_swings: 6           # the same-side hind leg's swings adapted after a front foot climbed [-]
+  step_up_across: false       # true: a front foot's slide off an edge also adapts the other front leg's next swing [-]
   rough_trot_duty: 0.0         # trot duty factor at roughness_high, 0 = keep trot.duty_factor [-]
   rough_stance_tracking_xy: 0.0  # stance tracking x, y at roughness_high, 0 = keep [1/s]
   roughness_low: 0.0035        # roughness where the trot starts to speed up [m]

@@ -123,3 +123,9 @@ target_link_libraries(test_slope_posture PRIVATE wbc_gait wbc_robots wbc_app_par
 target_compile_definitions(test_slope_posture PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 wbc_warnings(test_slope_posture)
 gtest_discover_tests(test_slope_posture TEST_PREFIX "gait." PROPERTIES LABELS gait)
+
+add_executable(test_step_up test_step_up.cpp)
+target_link_libraries(test_step_up PRIVATE wbc_gait wbc_robots wbc_app_params GTest::gtest_main)
+target_compile_definitions(test_step_up PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+wbc_warnings(test_step_up)
+gtest_discover_tests(test_step_up TEST_PREFIX "gait." PROPERTIES LABELS gait)

@@ -101,6 +101,20 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
                    --require cobbles_8cm/anymal/crawl>=8 --require step_down_10cm/anymal/crawl>=1)
   set_tests_properties(suite_rough_terrain_anymal_crawl PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
 
+  # The 10 cm steps (8 cm for ANYmal) up and down, both robots and gaits (README "Step-up
+  # adaptation"): up 0/1 before the step-up adaptation for HyQ trot ("short" 2.92 m), ANYmal
+  # trot (a fall at 1.11 m) and ANYmal crawl ("short" 2.87 m), 1/1 with it; HyQ crawl up and
+  # every step down 1/1 before and after.
+  add_test(NAME suite_steps_10cm
+           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_steps_10cm
+                   --jobs 2 --robots hyq,anymal --gaits trot,crawl
+                   --only step_up_10cm,step_down_10cm
+                   --require step_up_10cm/hyq/trot>=1 --require step_up_10cm/hyq/crawl>=1
+                   --require step_up_10cm/anymal/trot>=1 --require step_up_10cm/anymal/crawl>=1
+                   --require step_down_10cm/hyq/trot>=1 --require step_down_10cm/anymal/trot>=1
+                   --require step_down_10cm/anymal/crawl>=1)
+  set_tests_properties(suite_steps_10cm PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
+
   # Bad input of wbc-suite: a clear error, exit 2, nothing run.
   add_test(NAME suite_bad_input
            COMMAND sh -c "out=$($<TARGET_FILE:wbc-suite> --robots cheetah 2>&1); test $? -eq 2 && echo \"$out\" | grep -q \"unknown robot 'cheetah'\"")

@@ -70,6 +70,11 @@ gait:
   rough_step_height: 0       # trot swing apex on rough ground (same roughness band), 0 = off [m]
   rough_crawl_step_height: 0  # crawl swing apex on rough ground (same roughness band), 0 = off [m]
   rough_swing_rise: 0.0        # trot swing rises first for this fraction of T_sw on rough ground (same band), 0 = off [-]
+  step_up_threshold: 0.0      # riser memory: a stance foot sinking / a front foot climbing more than this adapts the next swings, 0 = off (issue 8) [m]
+  step_up_clearance: 0.04     # adapted apex: at least the read height + this above lift-off [m]
+  step_up_rise: 0.0           # adapted swing rises first for this fraction of T_sw [-]
+  step_up_swings: 6           # the same-side hind leg's swings adapted after a front foot climbed [-]
+  step_up_across: false       # true: a front foot's slide off an edge also adapts the other front leg's next swing [-]
   roughness_filter: 0.1        # low-pass weight of each touch-down's height error [-]
   max_reach_depth: 0.12     # reaching below lift-off height (§3.3) [m]
   swing_reflex_force: 0     # swing collision reflex: force against the travel direction [N], 0 = off (issue 8)

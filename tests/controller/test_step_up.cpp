@@ -1,0 +1,227 @@
+// Step-up adaptation (issue 8, session 6; params.hpp step_up_*): a riser read from the feet's
+// own measured motion, relative to the stance feet, adapts the next swings (apex, rise first).
+// HyQ's generated model and robots/hyq/params.yaml; the measured feet are scripted per tick
+// (no simulator): a front foot that climbs arms its same-side hind leg, a stance foot that
+// slides back down off an edge adapts its own next swing, and neither a foot sinking straight
+// down nor the base rising or sinking under all four feet adapts anything.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <functional>
+#include <vector>
+
+#include "app/params_yaml.hpp"
+#include "estimation/estimation.hpp"
+#include "gait/walking_pattern_generator.hpp"
+#include "registry.hpp"
+
+namespace wbc {
+namespace {
+
+ControllerParams hyqParams() {
+  ControllerParams p;
+  EXPECT_TRUE(app::loadParams(std::string(WBC_SOURCE_DIR) + "/robots/hyq/params.yaml", p).ok);
+  return p;
+}
+
+/// The step-up keys as measured for HyQ (robots/hyq/params.yaml; set here so the tests do not
+/// follow a retuned file).
+ControllerParams stepUpOn() {
+  ControllerParams p = hyqParams();
+  p.step_up_threshold = 0.07;
+  p.step_up_clearance = 0.04;
+  p.step_up_rise = 0.15;
+  p.step_up_swings = 6;
+  return p;
+}
+
+/// Foot offsets in H added to the nominal feet, per leg, as a function of the tick's time and
+/// of the legs' states (what the scripted terrain does to the measured feet).
+using Script = std::function<void(double t, const WpgOutput& out, std::array<Vec3, kNFeet>& d)>;
+
+struct Swings {
+  /// Apex of each swing, per leg, in lift-off order [m]; and whether its x reference stayed at
+  /// the lift-off over the first 0.1 T_sw (rise first).
+  std::array<std::vector<double>, kNFeet> apex;
+  std::array<std::vector<bool>, kNFeet> rose_first;
+};
+
+/// HyQ trotting at 0.25 m/s (command = measured velocity), touch-down as soon as detection is
+/// on; `script` moves the measured feet. Runs `seconds` and records every swing.
+Swings trot(const ControllerParams& p, const Script& script, double seconds) {
+  const RobotModel* model = findRobotModel("hyq");
+  WalkingPatternGenerator wpg;
+  wpg.configure(*model, p);
+  wpg.reset(p.q_nominal);
+  ModelInput in;
+  in.q = p.q_nominal;
+  ModelKinematics kin;
+  model->kinematics(in, kin);
+  BaseState base;
+  updateBaseState(Quat::Identity(), Vec3::Zero(), kin, {true, true, true, true}, base);
+  const std::array<Vec3, kNFeet> nominal = base.H_p_foot;
+  WpgInput wi;
+  wi.dt = 0.001;
+  wi.gait = Gait::kTrot;
+  wi.H_v_des = Vec2(0.25, 0);
+  wi.H_v_kin = wi.H_v_des;
+  wi.height_des = p.nominal_height;
+  WpgOutput out;
+  Swings s;
+  std::array<double, kNFeet> t_lift{};
+  std::array<double, kNFeet> x_lift{};
+  std::array<bool, kNFeet> swinging{};
+  std::array<Vec3, kNFeet> d{};
+  for (int k = 0; k < static_cast<int>(seconds / wi.dt); ++k) {
+    const double t = k * wi.dt;
+    script(t, out, d);
+    for (int i = 0; i < kNFeet; ++i) {
+      base.H_p_foot[i] = nominal[i] + d[i];
+      wi.contact[i] = out.state[i] == LegState::kSwingDown || out.state[i] == LegState::kReaching;
+    }
+    wpg.update(wi, base, kin, p.q_nominal, out);
+    const double T_sw = 1.0 / out.trot_frequency;
+    for (int i = 0; i < kNFeet; ++i) {
+      const bool sw = out.state[i] != LegState::kStance;
+      if (sw && !swinging[i]) {
+        t_lift[i] = t;
+        x_lift[i] = out.W_p_foot_des[i].x();
+        s.apex[i].push_back(out.swing_height[i]);
+        s.rose_first[i].push_back(true);
+      }
+      if (sw && t - t_lift[i] < 0.1 * T_sw && std::fabs(out.W_p_foot_des[i].x() - x_lift[i]) > 1e-3)
+        s.rose_first[i].back() = false;
+      swinging[i] = sw;
+    }
+  }
+  return s;
+}
+
+constexpr int kLF = 0, kRF = 1, kLH = 2, kRH = 3;
+
+TEST(StepUp, FlatGroundReadsNothingOnOrOff) {
+  ControllerParams p = hyqParams();
+  p.step_up_threshold = 0;  // off (robots/hyq/params.yaml has it on)
+  const Script none = [](double, const WpgOutput&, std::array<Vec3, kNFeet>&) {};
+  const Swings s = trot(p, none, 5.0);
+  const Swings s_on = trot(stepUpOn(), none, 5.0);
+  for (int i = 0; i < kNFeet; ++i) {
+    ASSERT_GE(s.apex[i].size(), 4u) << i;
+    ASSERT_EQ(s.apex[i].size(), s_on.apex[i].size()) << i;
+    for (std::size_t k = 0; k < s.apex[i].size(); ++k) {
+      EXPECT_EQ(s.apex[i][k], p.trot.step_height) << i << " " << k;  // flat: the paper's apex
+      EXPECT_EQ(s_on.apex[i][k], s.apex[i][k]) << i << " " << k;     // nothing read on flat
+      EXPECT_FALSE(s_on.rose_first[i][k]) << i << " " << k;
+    }
+  }
+}
+
+/// LF's first swing lands on a 10 cm step (its foot rises 0.1 m over that swing and stays).
+Script lfStepsUp() {
+  return [phase = 0](double, const WpgOutput& out, std::array<Vec3, kNFeet>& d) mutable {
+    const bool swinging = out.state[kLF] != LegState::kStance;
+    if (phase == 0 && swinging) phase = 1;
+    if (phase == 1 && !swinging) phase = 2;
+    if (phase == 1) d[kLF].z() = std::fmin(0.1, d[kLF].z() + 0.002);
+  };
+}
+
+TEST(StepUp, AFrontFootThatClimbedAdaptsTheSameSideHindSwings) {
+  const ControllerParams p = stepUpOn();
+  const Swings s = trot(p, lfStepsUp(), 3.0);
+  ASSERT_GE(s.apex[kLH].size(), 4u);
+  // LF's climb counts at its next lift-off (where it stood); LH's swings after that clear the
+  // climb plus the clearance and rise first; RH keeps its apex (the rough-ground apex once the
+  // 10 cm touch-down raised the roughness, trot.step_height before).
+  int adapted = 0;
+  for (std::size_t k = 0; k < s.apex[kLH].size(); ++k) {
+    if (s.apex[kLH][k] >= 0.1 + p.step_up_clearance - 1e-3) {
+      ++adapted;
+      EXPECT_TRUE(s.rose_first[kLH][k]) << k;
+    }
+  }
+  EXPECT_GE(adapted, 2);
+  for (std::size_t k = 0; k < s.apex[kRH].size(); ++k) {
+    EXPECT_LE(s.apex[kRH][k], p.rough_step_height + 1e-6) << k;
+    EXPECT_FALSE(s.rose_first[kRH][k]) << k;
+  }
+  // The front feet themselves are not adapted by a climb.
+  for (std::size_t k = 0; k < s.apex[kLF].size(); ++k) EXPECT_FALSE(s.rose_first[kLF][k]) << k;
+  // Off: the same climb adapts nothing.
+  ControllerParams off = p;
+  off.step_up_threshold = 0;
+  const Swings s_off = trot(off, lfStepsUp(), 3.0);
+  for (std::size_t k = 0; k < s_off.apex[kLH].size(); ++k) {
+    EXPECT_LE(s_off.apex[kLH][k], p.rough_step_height + 1e-6) << k;
+    EXPECT_FALSE(s_off.rose_first[kLH][k]) << k;
+  }
+}
+
+/// After RF's first touch-down its foot slides `back` m backwards and 0.12 m down within
+/// 50 ms (off a riser edge), then stays.
+Script rfSlides(double back) {
+  // phase 0 before, 1 in the first swing, 2 sliding, 3 done
+  return [back, phase = 0, ticks = 0](double, const WpgOutput& out,
+                                      std::array<Vec3, kNFeet>& d) mutable {
+    if (phase == 0 && out.state[kRF] != LegState::kStance) phase = 1;
+    if (phase == 1 && out.state[kRF] == LegState::kStance) phase = 2;
+    if (phase == 2) {
+      d[kRF] += Vec3(Scalar(-back), 0, Scalar(-0.12)) / 50;
+      if (++ticks == 50) phase = 3;
+    }
+  };
+}
+
+TEST(StepUp, AFootThatSlidBackDownOffAnEdgeAdaptsItsNextSwing) {
+  const ControllerParams p = stepUpOn();
+  const Swings s = trot(p, rfSlides(0.1), 3.0);
+  ASSERT_GE(s.apex[kRF].size(), 3u);
+  EXPECT_EQ(s.apex[kRF][0], p.trot.step_height);
+  EXPECT_NEAR(s.apex[kRF][1], 0.12 + p.step_up_clearance, 0.005);  // the slide read as a riser
+  EXPECT_TRUE(s.rose_first[kRF][1]);
+  EXPECT_LT(s.apex[kRF][2], s.apex[kRF][1]);  // the next one is not (nothing new read)
+  for (int i : {kLF, kLH, kRH})
+    for (std::size_t k = 0; k < s.apex[i].size(); ++k) EXPECT_FALSE(s.rose_first[i][k]) << i;
+}
+
+TEST(StepUp, AcrossAFrontFootsSlideAdaptsTheOtherFrontLegsNextSwing) {
+  ControllerParams p = stepUpOn();
+  p.step_up_across = true;
+  const Swings s = trot(p, rfSlides(0.1), 3.0);
+  // LF lifts off after RF's slide and before RF's next lift-off: adapted to the slide's full
+  // 0.12 m; RF's own next swing as without step_up_across; the hind legs not.
+  ASSERT_GE(s.apex[kLF].size(), 3u);
+  int lf_adapted = 0;
+  for (std::size_t k = 0; k < s.apex[kLF].size(); ++k)
+    if (s.rose_first[kLF][k]) {
+      ++lf_adapted;
+      EXPECT_NEAR(s.apex[kLF][k], 0.12 + p.step_up_clearance, 0.005) << k;
+    }
+  EXPECT_EQ(lf_adapted, 1);
+  EXPECT_NEAR(s.apex[kRF][1], 0.12 + p.step_up_clearance, 0.005);
+  for (int i : {kLH, kRH})
+    for (std::size_t k = 0; k < s.apex[i].size(); ++k) EXPECT_FALSE(s.rose_first[i][k]) << i;
+}
+
+TEST(StepUp, AFootSinkingStraightDownOrTheBaseMovingAdaptsNothing) {
+  const ControllerParams p = stepUpOn();
+  // Straight down: a touch-down in the air (eq. 18 misread), the foot then falls to the ground.
+  const Swings s = trot(p, rfSlides(0.0), 3.0);
+  for (int i = 0; i < kNFeet; ++i)
+    for (std::size_t k = 0; k < s.apex[i].size(); ++k) EXPECT_FALSE(s.rose_first[i][k]) << i;
+  // The base rises 0.15 m and sinks again under all four feet (every foot moves alike in H).
+  const Script base_moves = [](double t, const WpgOutput&, std::array<Vec3, kNFeet>& d) {
+    const double z = -0.15 * std::sin(3.14159265358979 * t / 3.0);
+    for (auto& di : d) di.z() = Scalar(z);
+  };
+  const Swings sb = trot(p, base_moves, 3.0);
+  for (int i = 0; i < kNFeet; ++i)
+    for (std::size_t k = 0; k < sb.apex[i].size(); ++k) {
+      EXPECT_EQ(sb.apex[i][k], p.trot.step_height) << i << " " << k;
+      EXPECT_FALSE(sb.rose_first[i][k]) << i << " " << k;
+    }
+}
+
+}  // namespace
+}  // namespace wbc
