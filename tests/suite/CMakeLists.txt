@@ -92,8 +92,8 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
 
   # ANYmal's crawl on cobbles over the suite's 10 seeds (README "ANYmal's rough-ground crawl
   # apex"): measured 10/10 with rough_crawl_step_height 0.08 and crawl_velocity_gain 0 (0/10
-  # before: "short" x9, the 6 cm apex stubbing box sides), asserted at 8 for the reshuffling
-  # of a 90 % cell; 10 cm down 1/1 as before.
+  # before: "short" x9, the 6 cm apex stubbing box sides), 9/10 with the step-up adaptation
+  # (session 6), asserted at 8 for the reshuffling of a 90 % cell; 10 cm down 1/1 as before.
   add_test(NAME suite_rough_terrain_anymal_crawl
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_anymal_crawl
                    --seeds 10 --jobs 2 --robots anymal --gaits crawl
