@@ -41,10 +41,11 @@ ControllerParams stepUpOn() {
 using Script = std::function<void(double t, const WpgOutput& out, std::array<Vec3, kNFeet>& d)>;
 
 struct Swings {
-  /// Apex of each swing, per leg, in lift-off order [m]; and whether its x reference stayed at
-  /// the lift-off over the first 0.1 T_sw (rise first).
+  /// Apex of each swing, per leg, in lift-off order [m]; and how far its x reference moved from
+  /// the lift-off over the first 0.1 T_sw [m] (0: it rises first; eq. 26 alone advances it by
+  /// L/2 (1 - cos(0.1 pi)), 2.5 % of the step).
   std::array<std::vector<double>, kNFeet> apex;
-  std::array<std::vector<bool>, kNFeet> rose_first;
+  std::array<std::vector<double>, kNFeet> advance;
 };
 
 /// HyQ trotting at 0.25 m/s (command = measured velocity), touch-down as soon as detection is
@@ -72,7 +73,8 @@ Swings trot(const ControllerParams& p, const Script& script, double seconds) {
   std::array<double, kNFeet> t_lift{};
   std::array<double, kNFeet> x_lift{};
   std::array<bool, kNFeet> swinging{};
-  std::array<Vec3, kNFeet> d{};
+  std::array<Vec3, kNFeet> d;
+  d.fill(Vec3::Zero());  // (Eigen does not zero-initialise)
   for (int k = 0; k < static_cast<int>(seconds / wi.dt); ++k) {
     const double t = k * wi.dt;
     script(t, out, d);
@@ -88,10 +90,11 @@ Swings trot(const ControllerParams& p, const Script& script, double seconds) {
         t_lift[i] = t;
         x_lift[i] = out.W_p_foot_des[i].x();
         s.apex[i].push_back(out.swing_height[i]);
-        s.rose_first[i].push_back(true);
+        s.advance[i].push_back(0.0);
       }
-      if (sw && t - t_lift[i] < 0.1 * T_sw && std::fabs(out.W_p_foot_des[i].x() - x_lift[i]) > 1e-3)
-        s.rose_first[i].back() = false;
+      if (sw && t - t_lift[i] < 0.1 * T_sw)
+        s.advance[i].back() =
+            std::fmax(s.advance[i].back(), std::fabs(out.W_p_foot_des[i].x() - x_lift[i]));
       swinging[i] = sw;
     }
   }
@@ -100,20 +103,34 @@ Swings trot(const ControllerParams& p, const Script& script, double seconds) {
 
 constexpr int kLF = 0, kRF = 1, kLH = 2, kRH = 3;
 
+/// A swing that rises first has not advanced at all over its first 0.1 T_sw (x of eq. 26 held
+/// at 0 exactly); one of eq. 26 moves by 2.5 % of its step.
+bool risesFirst(double advance) { return advance < 1e-7; }
+
+/// Leg `i`'s swings equal in both runs (apex, advance).
+void expectSameSwings(const Swings& a, const Swings& b, int i) {
+  ASSERT_EQ(a.apex[i].size(), b.apex[i].size()) << i;
+  for (std::size_t k = 0; k < a.apex[i].size(); ++k) {
+    EXPECT_EQ(a.apex[i][k], b.apex[i][k]) << i << " " << k;
+    EXPECT_EQ(a.advance[i][k], b.advance[i][k]) << i << " " << k;
+  }
+}
+
+ControllerParams off(ControllerParams p) {
+  p.step_up_threshold = 0;
+  return p;
+}
+
 TEST(StepUp, FlatGroundReadsNothingOnOrOff) {
-  ControllerParams p = hyqParams();
-  p.step_up_threshold = 0;  // off (robots/hyq/params.yaml has it on)
+  const ControllerParams p = off(hyqParams());  // robots/hyq/params.yaml has it on
   const Script none = [](double, const WpgOutput&, std::array<Vec3, kNFeet>&) {};
   const Swings s = trot(p, none, 5.0);
   const Swings s_on = trot(stepUpOn(), none, 5.0);
   for (int i = 0; i < kNFeet; ++i) {
     ASSERT_GE(s.apex[i].size(), 4u) << i;
-    ASSERT_EQ(s.apex[i].size(), s_on.apex[i].size()) << i;
-    for (std::size_t k = 0; k < s.apex[i].size(); ++k) {
+    for (std::size_t k = 0; k < s.apex[i].size(); ++k)
       EXPECT_EQ(s.apex[i][k], p.trot.step_height) << i << " " << k;  // flat: the paper's apex
-      EXPECT_EQ(s_on.apex[i][k], s.apex[i][k]) << i << " " << k;     // nothing read on flat
-      EXPECT_FALSE(s_on.rose_first[i][k]) << i << " " << k;
-    }
+    expectSameSwings(s, s_on, i);                                    // nothing read on flat
   }
 }
 
@@ -130,32 +147,25 @@ Script lfStepsUp() {
 TEST(StepUp, AFrontFootThatClimbedAdaptsTheSameSideHindSwings) {
   const ControllerParams p = stepUpOn();
   const Swings s = trot(p, lfStepsUp(), 3.0);
+  const Swings s_off = trot(off(p), lfStepsUp(), 3.0);
   ASSERT_GE(s.apex[kLH].size(), 4u);
+  ASSERT_EQ(s.apex[kLH].size(), s_off.apex[kLH].size());
   // LF's climb counts at its next lift-off (where it stood); LH's swings after that clear the
-  // climb plus the clearance and rise first; RH keeps its apex (the rough-ground apex once the
-  // 10 cm touch-down raised the roughness, trot.step_height before).
+  // climb plus the clearance and rise first (off: the rough-ground apex, advancing at once);
+  // the other legs' swings are those of the run without the adaptation.
   int adapted = 0;
   for (std::size_t k = 0; k < s.apex[kLH].size(); ++k) {
+    EXPECT_LE(s_off.apex[kLH][k], p.rough_step_height + 1e-6) << k;
+    EXPECT_FALSE(risesFirst(s_off.advance[kLH][k])) << k;
     if (s.apex[kLH][k] >= 0.1 + p.step_up_clearance - 1e-3) {
       ++adapted;
-      EXPECT_TRUE(s.rose_first[kLH][k]) << k;
+      EXPECT_TRUE(risesFirst(s.advance[kLH][k])) << k;
+    } else {
+      EXPECT_FALSE(risesFirst(s.advance[kLH][k])) << k;
     }
   }
   EXPECT_GE(adapted, 2);
-  for (std::size_t k = 0; k < s.apex[kRH].size(); ++k) {
-    EXPECT_LE(s.apex[kRH][k], p.rough_step_height + 1e-6) << k;
-    EXPECT_FALSE(s.rose_first[kRH][k]) << k;
-  }
-  // The front feet themselves are not adapted by a climb.
-  for (std::size_t k = 0; k < s.apex[kLF].size(); ++k) EXPECT_FALSE(s.rose_first[kLF][k]) << k;
-  // Off: the same climb adapts nothing.
-  ControllerParams off = p;
-  off.step_up_threshold = 0;
-  const Swings s_off = trot(off, lfStepsUp(), 3.0);
-  for (std::size_t k = 0; k < s_off.apex[kLH].size(); ++k) {
-    EXPECT_LE(s_off.apex[kLH][k], p.rough_step_height + 1e-6) << k;
-    EXPECT_FALSE(s_off.rose_first[kLH][k]) << k;
-  }
+  for (int i : {kLF, kRF, kRH}) expectSameSwings(s, s_off, i);
 }
 
 /// After RF's first touch-down its foot slides `back` m backwards and 0.12 m down within
@@ -176,51 +186,55 @@ Script rfSlides(double back) {
 TEST(StepUp, AFootThatSlidBackDownOffAnEdgeAdaptsItsNextSwing) {
   const ControllerParams p = stepUpOn();
   const Swings s = trot(p, rfSlides(0.1), 3.0);
+  const Swings s_off = trot(off(p), rfSlides(0.1), 3.0);
   ASSERT_GE(s.apex[kRF].size(), 3u);
   EXPECT_EQ(s.apex[kRF][0], p.trot.step_height);
   EXPECT_NEAR(s.apex[kRF][1], 0.12 + p.step_up_clearance, 0.005);  // the slide read as a riser
-  EXPECT_TRUE(s.rose_first[kRF][1]);
+  EXPECT_TRUE(risesFirst(s.advance[kRF][1]));
+  EXPECT_FALSE(risesFirst(s_off.advance[kRF][1]));
   EXPECT_LT(s.apex[kRF][2], s.apex[kRF][1]);  // the next one is not (nothing new read)
-  for (int i : {kLF, kLH, kRH})
-    for (std::size_t k = 0; k < s.apex[i].size(); ++k) EXPECT_FALSE(s.rose_first[i][k]) << i;
+  EXPECT_FALSE(risesFirst(s.advance[kRF][2]));
+  for (int i : {kLF, kLH, kRH}) expectSameSwings(s, s_off, i);
 }
 
 TEST(StepUp, AcrossAFrontFootsSlideAdaptsTheOtherFrontLegsNextSwing) {
   ControllerParams p = stepUpOn();
   p.step_up_across = true;
   const Swings s = trot(p, rfSlides(0.1), 3.0);
+  const Swings s_off = trot(off(p), rfSlides(0.1), 3.0);
   // LF lifts off after RF's slide and before RF's next lift-off: adapted to the slide's full
   // 0.12 m; RF's own next swing as without step_up_across; the hind legs not.
   ASSERT_GE(s.apex[kLF].size(), 3u);
   int lf_adapted = 0;
   for (std::size_t k = 0; k < s.apex[kLF].size(); ++k)
-    if (s.rose_first[kLF][k]) {
+    if (risesFirst(s.advance[kLF][k])) {
       ++lf_adapted;
       EXPECT_NEAR(s.apex[kLF][k], 0.12 + p.step_up_clearance, 0.005) << k;
+      EXPECT_FALSE(risesFirst(s_off.advance[kLF][k])) << k;
     }
   EXPECT_EQ(lf_adapted, 1);
   EXPECT_NEAR(s.apex[kRF][1], 0.12 + p.step_up_clearance, 0.005);
-  for (int i : {kLH, kRH})
-    for (std::size_t k = 0; k < s.apex[i].size(); ++k) EXPECT_FALSE(s.rose_first[i][k]) << i;
+  for (int i : {kLH, kRH}) expectSameSwings(s, s_off, i);
 }
 
 TEST(StepUp, AFootSinkingStraightDownOrTheBaseMovingAdaptsNothing) {
   const ControllerParams p = stepUpOn();
   // Straight down: a touch-down in the air (eq. 18 misread), the foot then falls to the ground.
   const Swings s = trot(p, rfSlides(0.0), 3.0);
-  for (int i = 0; i < kNFeet; ++i)
-    for (std::size_t k = 0; k < s.apex[i].size(); ++k) EXPECT_FALSE(s.rose_first[i][k]) << i;
+  const Swings s_off = trot(off(p), rfSlides(0.0), 3.0);
+  for (int i = 0; i < kNFeet; ++i) expectSameSwings(s, s_off, i);
   // The base rises 0.15 m and sinks again under all four feet (every foot moves alike in H).
   const Script base_moves = [](double t, const WpgOutput&, std::array<Vec3, kNFeet>& d) {
     const double z = -0.15 * std::sin(3.14159265358979 * t / 3.0);
     for (auto& di : d) di.z() = Scalar(z);
   };
   const Swings sb = trot(p, base_moves, 3.0);
-  for (int i = 0; i < kNFeet; ++i)
-    for (std::size_t k = 0; k < sb.apex[i].size(); ++k) {
+  const Swings sb_off = trot(off(p), base_moves, 3.0);
+  for (int i = 0; i < kNFeet; ++i) {
+    expectSameSwings(sb, sb_off, i);
+    for (std::size_t k = 0; k < sb.apex[i].size(); ++k)
       EXPECT_EQ(sb.apex[i][k], p.trot.step_height) << i << " " << k;
-      EXPECT_FALSE(sb.rose_first[i][k]) << i << " " << k;
-    }
+  }
 }
 
 }  // namespace
