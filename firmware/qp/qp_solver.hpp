@@ -1191,15 +1191,22 @@ class Engine {
     for (int i = 0; i < ni_; ++i) {
       const int id = idIneq(i);
       if (w_.state[id] != kInactive || w_.c_norm(i) == 0) continue;
-      Real ax = 0, sc = 0;
+      // C x on the row's pattern when it is sparse (eq. 10: 3 of 24-30 entries), with a
+      // fixed-length dot over the zero-padded column of C^T when it is not (the torque and
+      // eliminated base rows): the gather costs ~5 instructions per entry against ~1.
+      // The scale sum |c_j x_j| is only needed for a row that is violated.
       const int cnt = w_.nnz[id];
       const auto& nz = w_.nz[id];
-      for (int c = 0; c < cnt; ++c) {
-        const Real v = w_.CrT(nz[c], i) * w_.x(nz[c]);
-        ax += v;
-        sc += absr(v);
+      Real ax = 0;
+      if (4 * cnt > nf_) {
+        ax = dotFixed<N>(&w_.CrT(0, i), w_.x.data());
+      } else {
+        for (int c = 0; c < cnt; ++c) ax += w_.CrT(nz[c], i) * w_.x(nz[c]);
       }
       const Real lo = w_.clo(i), hi = w_.chi(i);
+      if (!(ax < lo) && !(ax > hi)) continue;
+      Real sc = 0;
+      for (int c = 0; c < cnt; ++c) sc += absr(w_.CrT(nz[c], i) * w_.x(nz[c]));
       if (ax < lo) {
         const Real v = lo - ax;
         if (v > tol * maxr(1.0, maxr(sc, absr(lo))) && v / w_.c_norm(i) > worst) {
