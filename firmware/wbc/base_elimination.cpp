@@ -63,10 +63,12 @@ bool eliminateBase(const qp::S1Problem& px, qp::S1rProblem& py, BaseElimination&
   const auto H_bb = px.H.template topLeftCorner<kNb, kNb>();
   const Mat6Y S = Real(0.5) * H_bb.lazyProduct(e.T) + px.H.template block<kNb, kNy>(0, kNb);
   const Eigen::Matrix<Real, kNy, kNb> TT = e.T.transpose();
-  const Eigen::Matrix<Real, kNy, kNy> W = TT.lazyProduct(S);
+  // W is formed in py.H itself and symmetrised in place (each pair (i, j), (j, i) is read
+  // before either is written): a 24 x 24 temporary was 4.6 kB of the tick's stack.
+  py.H.noalias() = TT.lazyProduct(S);
   for (int j = 0; j < kNy; ++j)
     for (int i = 0; i <= j; ++i) {
-      const Real v = px.H(kNb + i, kNb + j) + (W(i, j) + W(j, i));
+      const Real v = px.H(kNb + i, kNb + j) + (py.H(i, j) + py.H(j, i));
       py.H(i, j) = v;
       py.H(j, i) = v;
     }
