@@ -95,8 +95,11 @@ double urdfEffort(const std::string& urdf, const std::string& name) {
       urdf.substr(start, end == std::string::npos ? std::string::npos : end - start);
   std::smatch m;
   if (!std::regex_search(body, m, std::regex(R"(\beffort\s*=\s*"([^"]+)\")"))) return -1;
+  // The string must outlive `e`, which points into it (a temporary m[1].str() did not:
+  // ASan, stack-use-after-scope).
+  const std::string text = m[1].str();
   char* e = nullptr;
-  const double v = std::strtod(m[1].str().c_str(), &e);
+  const double v = std::strtod(text.c_str(), &e);
   return (e != nullptr && *e == '\0' && std::isfinite(v)) ? v : -1;
 }
 
