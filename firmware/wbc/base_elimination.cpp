@@ -73,11 +73,11 @@ bool eliminateBase(const qp::S1Problem& px, qp::S1rProblem& py, BaseElimination&
       py.H(j, i) = v;
     }
   // f_y = f_y + T^T (H_bb t + f_b) + H_yb t.
-  const Eigen::Matrix<Real, kNb, 1> g = H_bb.lazyProduct(e.t) + px.f.template head<kNb>();
+  const Eigen::Matrix<Real, kNb, 1> Ht = H_bb.lazyProduct(e.t);
+  const Eigen::Matrix<Real, kNb, 1> g = Ht + px.f.template head<kNb>();
   py.f = px.f.template tail<kNy>() + TT.lazyProduct(g) +
          px.H.template block<kNy, kNb>(kNb, 0).lazyProduct(e.t);
-  e.objective_offset =
-      Real(0.5) * e.t.dot(H_bb.lazyProduct(e.t)) + px.f.template head<kNb>().dot(e.t);
+  e.objective_offset = Real(0.5) * e.t.dot(Ht) + px.f.template head<kNb>().dot(e.t);
 
   // Inequality rows: c^T x = (c_y^T + c_b^T T) y + c_b^T t. The friction rows (eq. 10) act on
   // forces only and are copied; the torque rows carry M_ab and are transformed.
