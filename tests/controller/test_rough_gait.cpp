@@ -15,6 +15,7 @@
 #include "gait/gait_scheduler.hpp"
 #include "gait/walking_pattern_generator.hpp"
 #include "registry.hpp"
+#include "wpg_rig.hpp"
 
 namespace wbc {
 namespace {
@@ -107,17 +108,11 @@ TEST(GaitScheduler, SetTrotTimingGivesAFourFeetPhaseThatAbsorbsALateTouchDown) {
 /// count of LF.
 WpgOutput trotAfter(const char* robot, const ControllerParams& p, double dz, double seconds,
                     int& lf_liftoffs) {
-  const RobotModel* model = findRobotModel(robot);
-  EXPECT_NE(model, nullptr);
-  WalkingPatternGenerator wpg;
-  wpg.configure(*model, p);
-  wpg.reset(p.q_nominal);
-  ModelInput in;
-  in.q = p.q_nominal;
-  ModelKinematics kin;
-  model->kinematics(in, kin);
-  BaseState base;
-  updateBaseState(Quat::Identity(), Vec3::Zero(), kin, {true, true, true, true}, base);
+  test::NominalWpg rig;
+  if (!test::makeNominalWpg(robot, p, rig)) return {};
+  WalkingPatternGenerator& wpg = rig.wpg;
+  const ModelKinematics& kin = rig.kin;
+  BaseState& base = rig.base;
   base.H_p_foot[0].z() += dz;  // LF
   base.H_p_foot[3].z() += dz;  // RH
   WpgInput wi;

@@ -13,6 +13,7 @@
 #include "gait/rough_terrain.hpp"
 #include "gait/walking_pattern_generator.hpp"
 #include "registry.hpp"
+#include "wpg_rig.hpp"
 
 namespace wbc {
 namespace {
@@ -42,17 +43,11 @@ struct TrotResult {
 /// swing foot reports contact only once its swing time is over (kReaching), so each swing
 /// runs its whole eq. 26 profile to the planned foothold.
 TrotResult trotOn(const ControllerParams& p, const Vec3& H_n, double seconds) {
-  const RobotModel* model = findRobotModel("hyq");
-  EXPECT_NE(model, nullptr);
-  WalkingPatternGenerator wpg;
-  wpg.configure(*model, p);
-  wpg.reset(p.q_nominal);
-  ModelInput in;
-  in.q = p.q_nominal;
-  ModelKinematics kin;
-  model->kinematics(in, kin);
-  BaseState base;
-  updateBaseState(Quat::Identity(), Vec3::Zero(), kin, {true, true, true, true}, base);
+  test::NominalWpg rig;
+  if (!test::makeNominalWpg("hyq", p, rig)) return {};
+  WalkingPatternGenerator& wpg = rig.wpg;
+  const ModelKinematics& kin = rig.kin;
+  BaseState& base = rig.base;
   // The measured feet on that plane (the roughness is their height off it: 0 here).
   for (int i = 0; i < kNFeet; ++i) base.H_p_foot[i].z() -= base.H_p_foot[i].x() * H_n.x() / H_n.z();
   WpgInput wi;

@@ -15,6 +15,7 @@
 #include "estimation/estimation.hpp"
 #include "gait/walking_pattern_generator.hpp"
 #include "registry.hpp"
+#include "wpg_rig.hpp"
 
 namespace wbc {
 namespace {
@@ -51,16 +52,11 @@ struct Swings {
 /// HyQ trotting at 0.25 m/s (command = measured velocity), touch-down as soon as detection is
 /// on; `script` moves the measured feet. Runs `seconds` and records every swing.
 Swings trot(const ControllerParams& p, const Script& script, double seconds) {
-  const RobotModel* model = findRobotModel("hyq");
-  WalkingPatternGenerator wpg;
-  wpg.configure(*model, p);
-  wpg.reset(p.q_nominal);
-  ModelInput in;
-  in.q = p.q_nominal;
-  ModelKinematics kin;
-  model->kinematics(in, kin);
-  BaseState base;
-  updateBaseState(Quat::Identity(), Vec3::Zero(), kin, {true, true, true, true}, base);
+  test::NominalWpg rig;
+  if (!test::makeNominalWpg("hyq", p, rig)) return {};
+  WalkingPatternGenerator& wpg = rig.wpg;
+  const ModelKinematics& kin = rig.kin;
+  BaseState& base = rig.base;
   const std::array<Vec3, kNFeet> nominal = base.H_p_foot;
   WpgInput wi;
   wi.dt = 0.001;

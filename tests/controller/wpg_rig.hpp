@@ -1,0 +1,34 @@
+// tests/controller — the common start of the WPG-only tests (no simulator): a walking
+// pattern generator configured for a robot at q_nominal, level, its four feet measured on
+// the ground where the kinematics put them.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include "estimation/estimation.hpp"
+#include "gait/walking_pattern_generator.hpp"
+#include "registry.hpp"
+
+namespace wbc::test {
+
+struct NominalWpg {
+  WalkingPatternGenerator wpg;
+  ModelKinematics kin;  ///< at q_nominal
+  BaseState base;       ///< level, four feet in stance (H_p_foot: the nominal feet in H [m])
+};
+
+/// Fills `r` for `robot` with params `p` (false, and a test failure, if the robot is unknown).
+inline bool makeNominalWpg(const char* robot, const ControllerParams& p, NominalWpg& r) {
+  const RobotModel* model = findRobotModel(robot);
+  EXPECT_NE(model, nullptr) << robot;
+  if (model == nullptr) return false;
+  r.wpg.configure(*model, p);
+  r.wpg.reset(p.q_nominal);
+  ModelInput in;
+  in.q = p.q_nominal;
+  model->kinematics(in, r.kin);
+  updateBaseState(Quat::Identity(), Vec3::Zero(), r.kin, {true, true, true, true}, r.base);
+  return true;
+}
+
+}  // namespace wbc::test
