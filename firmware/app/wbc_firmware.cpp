@@ -146,7 +146,7 @@ struct LogRecord {
   // CAN Hal fault counters (cumulative)
   std::uint64_t missing = 0, stale_flags = 0, stale_replies = 0, out_of_range = 0, wrong_id = 0,
                 wrong_length = 0, bad_flags = 0, unexpected = 0, error_frames = 0, bus_off = 0,
-                tx_failures = 0, imu_missing = 0, replies = 0;
+                tx_failures = 0, imu_missing = 0, replies = 0, late_reads = 0;
 };
 
 constexpr std::size_t kRingSize = 8192;
@@ -158,7 +158,7 @@ void writeHeader(std::FILE* f, const RobotConstants& rc) {
                "max_age,imu_age,latency_ns,tick_ns,missed,can_missing,can_stale_flags,"
                "can_stale_replies,can_out_of_range,can_wrong_id,can_wrong_length,can_bad_flags,"
                "can_unexpected,can_error_frames,can_bus_off,can_tx_failures,can_imu_missing,"
-               "can_replies");
+               "can_replies,can_late_reads");
   for (const char* pre : {"q_", "qd_", "tau_", "tau_cmd_", "status_"})
     for (int j = 0; j < kNj; ++j)
       std::fprintf(f, ",%s%s", pre, rc.joint_names[static_cast<std::size_t>(j)]);
@@ -169,7 +169,7 @@ void writeRecord(std::FILE* f, const LogRecord& r) {
   std::fprintf(
       f,
       "%.6f,%u,%u,%u,%u,%u,%u,%u,%u,%u,%.6f,%.6f,%lld,%lld,%u,%llu,%llu,%llu,%llu,%llu,"
-      "%llu,%llu,%llu,%llu,%llu,%llu,%llu,%llu",
+      "%llu,%llu,%llu,%llu,%llu,%llu,%llu,%llu,%llu",
       r.t, r.seq, r.mode, r.faults, r.gait, r.hal_read, r.act_damping, r.act_torque, r.status_or,
       r.imu_status, static_cast<double>(r.max_age), static_cast<double>(r.imu_age),
       static_cast<long long>(r.latency_ns), static_cast<long long>(r.tick_ns), r.missed,
@@ -180,7 +180,8 @@ void writeRecord(std::FILE* f, const LogRecord& r) {
       static_cast<unsigned long long>(r.unexpected),
       static_cast<unsigned long long>(r.error_frames), static_cast<unsigned long long>(r.bus_off),
       static_cast<unsigned long long>(r.tx_failures),
-      static_cast<unsigned long long>(r.imu_missing), static_cast<unsigned long long>(r.replies));
+      static_cast<unsigned long long>(r.imu_missing), static_cast<unsigned long long>(r.replies),
+      static_cast<unsigned long long>(r.late_reads));
   for (const auto* a : {&r.q, &r.qd, &r.tau, &r.tau_cmd})
     for (float v : *a) std::fprintf(f, ",%.5g", static_cast<double>(v));
   for (std::uint16_t s : r.status) std::fprintf(f, ",%u", s);
@@ -557,6 +558,7 @@ int main(int argc, char** argv) {
     r.missing = hs.missing_replies;
     r.stale_flags = hs.stale_flags;
     r.stale_replies = hs.stale_replies;
+    r.late_reads = hs.late_reads;
     r.out_of_range = hs.out_of_range;
     r.wrong_id = hs.wrong_id;
     r.wrong_length = hs.wrong_length;
@@ -593,30 +595,33 @@ int main(int argc, char** argv) {
     }
   }
   const can::CanHalStats& hs = hal.stats();
-  std::fprintf(stderr,
-               "wbc-firmware: stopped (%s) after %u ticks, %llu deadlines missed, max wake latency "
-               "%.3f ms; CAN: %llu replies, %llu missing, %llu stale flags, %llu stale replies, "
-               "%llu out of range, %llu wrong id, %llu wrong length, %llu bad flags, %llu "
-               "unexpected, %llu error frames, %llu bus-off, %llu tx failures, %llu IMU missing; "
-               "log records dropped %llu (CAN log %llu); faults 0x%x; UDP packets %llu valid, %llu "
-               "invalid\n",
-               stop_reason, seq, static_cast<unsigned long long>(clk.missedTotal()),
-               1e-6 * static_cast<double>(max_latency), static_cast<unsigned long long>(hs.replies),
-               static_cast<unsigned long long>(hs.missing_replies),
-               static_cast<unsigned long long>(hs.stale_flags),
-               static_cast<unsigned long long>(hs.stale_replies),
-               static_cast<unsigned long long>(hs.out_of_range),
-               static_cast<unsigned long long>(hs.wrong_id),
-               static_cast<unsigned long long>(hs.wrong_length),
-               static_cast<unsigned long long>(hs.bad_flags),
-               static_cast<unsigned long long>(hs.unexpected_frames),
-               static_cast<unsigned long long>(hs.error_frames),
-               static_cast<unsigned long long>(hs.bus_off_events),
-               static_cast<unsigned long long>(hs.tx_failures),
-               static_cast<unsigned long long>(hs.imu_missing),
-               static_cast<unsigned long long>(ring->dropped()),
-               static_cast<unsigned long long>(can_ring->dropped()), ctrl.faults(),
-               static_cast<unsigned long long>(udp.stats().valid),
-               static_cast<unsigned long long>(udp.stats().invalid));
+  std::fprintf(
+      stderr,
+      "wbc-firmware: stopped (%s) after %u ticks, %llu deadlines missed, max wake latency "
+      "%.3f ms; CAN: %llu replies, %llu missing, %llu stale flags, %llu stale replies, %llu "
+      "late reads, "
+      "%llu out of range, %llu wrong id, %llu wrong length, %llu bad flags, %llu "
+      "unexpected, %llu error frames, %llu bus-off, %llu tx failures, %llu IMU missing; "
+      "log records dropped %llu (CAN log %llu); faults 0x%x; UDP packets %llu valid, %llu "
+      "invalid\n",
+      stop_reason, seq, static_cast<unsigned long long>(clk.missedTotal()),
+      1e-6 * static_cast<double>(max_latency), static_cast<unsigned long long>(hs.replies),
+      static_cast<unsigned long long>(hs.missing_replies),
+      static_cast<unsigned long long>(hs.stale_flags),
+      static_cast<unsigned long long>(hs.stale_replies),
+      static_cast<unsigned long long>(hs.late_reads),
+      static_cast<unsigned long long>(hs.out_of_range),
+      static_cast<unsigned long long>(hs.wrong_id),
+      static_cast<unsigned long long>(hs.wrong_length),
+      static_cast<unsigned long long>(hs.bad_flags),
+      static_cast<unsigned long long>(hs.unexpected_frames),
+      static_cast<unsigned long long>(hs.error_frames),
+      static_cast<unsigned long long>(hs.bus_off_events),
+      static_cast<unsigned long long>(hs.tx_failures),
+      static_cast<unsigned long long>(hs.imu_missing),
+      static_cast<unsigned long long>(ring->dropped()),
+      static_cast<unsigned long long>(can_ring->dropped()), ctrl.faults(),
+      static_cast<unsigned long long>(udp.stats().valid),
+      static_cast<unsigned long long>(udp.stats().invalid));
   return 0;
 }

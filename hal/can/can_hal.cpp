@@ -175,11 +175,20 @@ void CanHal::handleFrame(int bus, const CanFrame& f, double now) {
     ++stats_.wrong_id;
     return;
   }
-  if (now - t > cfg_.max_reply_age || outstanding_[u(joint)] <= 0) {
+  // None outstanding: an MIT driver answers each frame once, so this belongs to an earlier
+  // tick and may be older than the data in hand (a delayed frame can follow a newer one).
+  if (outstanding_[u(joint)] <= 0) {
     ++stats_.stale_replies;
     return;
   }
   --outstanding_[u(joint)];
+  // The answer to the last command, read late: the loop woke late (or the transport held
+  // the frame). Its data is still the driver's newest and its receive stamp says how old it
+  // is; the controller's sensor_timeout judges that. Dropping it, as this Hal once did, threw
+  // away every answer after a wake-up later than max_reply_age, so two late wake-ups in a
+  // row (CI, session 6: 18 ms then 4 ms) aged the joints past the timeout and tripped
+  // damping while the IMU, read the same way, was fresh.
+  if (now - t > cfg_.max_reply_age) ++stats_.late_reads;
   const JointMapEntry& m = cfg_.joints[u(joint)];
   const double q = jointFromMotorPos(m, rep.p);
   if (d == DecodeResult::kOutOfRange || !(q >= m.q_min && q <= m.q_max)) {

@@ -12,8 +12,10 @@
 //              - no reply to the last command: counted (missing reply, CanIface::
 //                countTimeout), kStale; older than reply_deadline also kCommError;
 //              - a reply when none is outstanding (an MIT driver answers every frame
-//                exactly once, so it belongs to an earlier tick) or one that sat in the
-//                queue longer than max_reply_age: stale, counted, not used;
+//                exactly once, so it belongs to an earlier tick): stale, counted, not used;
+//              - an answer that sat in the queue longer than max_reply_age (the loop woke
+//                late): counted as a late read, used with its receive stamp (joint_stamp
+//                carries its age to the controller's sensor_timeout);
 //              - a position/velocity code at the end of its range, or a position outside
 //                the joint's plausible range: kOutOfRange (value not used);
 //              - its bus bus-off: kDriverFault | kCommError (latched until deactivate(),
@@ -50,8 +52,9 @@ struct CanHalStats {
   std::uint64_t replies = 0;            ///< replies decoded and used
   std::uint64_t missing_replies = 0;    ///< commands without a reply by the next read()
   std::uint64_t stale_flags = 0;        ///< joint-ticks flagged kCommError (older than deadline)
-  std::uint64_t stale_replies = 0;      ///< late replies (none outstanding, or older than
-                                        ///< max_reply_age when read): counted, dropped
+  std::uint64_t stale_replies = 0;      ///< replies when none was outstanding: dropped
+  std::uint64_t late_reads = 0;         ///< answers older than max_reply_age when read():
+                                        ///< used, with their receive stamp
   std::uint64_t out_of_range = 0;       ///< replies with a value out of range
   std::uint64_t wrong_id = 0;           ///< replies from a driver id not configured on the bus
   std::uint64_t wrong_length = 0;       ///< reply-id frames with the wrong length

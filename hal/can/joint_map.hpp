@@ -58,8 +58,9 @@ struct CanHalConfig {
   double kd_damp = 4.0;           ///< damping gain of the safe state, joint side [N m s/rad]
   double reply_deadline = 0.002;  ///< a joint without a fresh reply for this long is flagged
                                   ///< kStale | kCommError and counted as a timeout [s]
-  double max_reply_age = 0.003;   ///< a reply whose receive stamp is older than this when
-                                  ///< read() sees it is stale: counted, not used [s]
+  double max_reply_age = 0.003;   ///< an answer whose receive stamp is older than this when
+                                  ///< read() sees it is counted as a late read (still used,
+                                  ///< with that stamp) [s]
   double startup_timeout = 0.5;   ///< activate(): every driver must answer within this [s]
   double loop_rate = 1000;        ///< control rate the buses must carry [Hz]
   double max_bus_load = 0.8;      ///< largest accepted fraction of a bus's bit time [-]

@@ -20,7 +20,7 @@ max_bus_load: 0.8      # largest accepted fraction of a bus's bit time [-]
 hal:
   kd_damp: 4.0            # joint damping in the safe state [N m s/rad] (the Hal's own, not the command's)
   reply_deadline: 0.002   # a joint without a reply for this long is flagged kCommError [s]
-  max_reply_age: 0.003    # a reply older than this when read is stale, dropped [s]
+  max_reply_age: 0.003    # an answer older than this when read is counted as a late read (used, with its stamp) [s]
   startup_timeout: 1.0    # every driver must answer the start-up read within this [s]
   plausible_margin: 0.3   # a position beyond the URDF limits by more is out of range [rad]
 

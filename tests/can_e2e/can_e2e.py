@@ -349,8 +349,31 @@ def run(name, fw, emu, cmd_tool, canlog_tool):
         got = sum(int(last[k]) for k in ("can_wrong_length", "can_wrong_id", "can_unexpected", "can_error_frames"))
         if gt["corrupted"] < 10 or abs(got - gt["corrupted"]) > 12:
             fail(msgs, "%d frames corrupted, %d counted" % (gt["corrupted"], got))
-    if name == "trot" and miss > 0.01 * len(rows) * 12:
-        fail(msgs, "%d missing replies without any injected fault (> 1%%)" % miss)
+    if name == "trot":
+        # Without injected faults a reply can go missing two ways. Every driver of the tick at
+        # once: the emulator's whole tick came after the firmware's read (that process starved
+        # of CPU on this shared VM: 1-5% of the ticks on a noisy day, at normal firmware
+        # wake-up latency). Some drivers only: a reply lost between the emulator and the
+        # controller, the transport's or the Hal's bug; or the emulator mid-send at the read
+        # (0-24 replies a run in session 7, against a bound of ~130).
+        whole = partial = prev = 0
+        for r in rows:
+            m = int(r["can_missing"])
+            d, prev = m - prev, m
+            if int(r["mode"]) != MODE_ACTIVE or d == 0:
+                continue
+            if d >= 12:
+                whole += 1
+            else:
+                partial += d
+        active = sum(1 for r in rows if int(r["mode"]) == MODE_ACTIVE)
+        print("missing replies while active: %d whole ticks late of %d (%.2f%%), %d replies lost on "
+              "their own" % (whole, active, 100.0 * whole / max(active, 1), partial))
+        if partial > 0.001 * active * 12:
+            fail(msgs, "%d replies lost on their own without any injected fault (> 0.1%%)" % partial)
+        if whole > 0.10 * active:
+            fail(msgs, "%d of %d ticks without any reply in time (> 10%%): firmware and emulator out of step"
+                 % (whole, active))
     if name == "trot":
         check_can_log(msgs, canlog_tool, can_log, os.path.join(work, "can.csv"), rows, last)
     if msgs:

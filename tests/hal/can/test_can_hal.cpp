@@ -317,20 +317,34 @@ TEST(CanHal, ErrorFramesAndBusOffLatchedUntilExplicitRecovery) {
     EXPECT_EQ(s.joint_status[static_cast<std::size_t>(j)], status::kOk) << j;
 }
 
-TEST(CanHal, StaleRepliesDropped) {
+TEST(CanHal, AnswerReadLateIsUsedWithItsReceiveStamp) {
   Rig r;
   r.start();
   SensorData s;
+  ActuatorCommand cmd;
+  cmd.setAll(JointMode::kDamping);
   (void)r.hal->read(s);
-  // A reply that sat in the queue for 10 ms (receive stamp on the Hal clock).
+  // Joint 0's answer to this command reaches the queue at once, but the loop reads it 10 ms
+  // later (a late wake-up): it is the driver's newest data, so it is used, and its receive
+  // stamp tells the controller how old it is (sensor_timeout judges; here kCommError, older
+  // than reply_deadline). Dropping it left joint 0 on the data before it, older still.
+  r.driver(0).silent = true;
+  ASSERT_EQ(r.hal->write(cmd), HalResult::kOk);
   CanFrame f;
   const MitCodec codec(r.cfg.joints[0].ranges, 0);
   codec.encodeReplyDriver(1, 0.7, 0, 0, f);
-  f.stamp = g_now - 0.010;
+  const double received = g_now;
+  f.stamp = received;
   r.bus[0]->push(f);
-  (void)r.hal->read(s);
-  EXPECT_EQ(r.hal->stats().stale_replies, 1u);
-  EXPECT_NE(s.q[0], 0.7);
+  g_now += 0.010;
+  ASSERT_EQ(r.hal->read(s), HalResult::kOk);  // answered: not missing
+  EXPECT_NEAR(s.q[0], 0.7, 1e-3);
+  EXPECT_DOUBLE_EQ(s.joint_stamp[0], received);
+  EXPECT_EQ(s.joint_status[0] & status::kStale, 0);
+  EXPECT_NE(s.joint_status[0] & status::kCommError, 0);
+  EXPECT_EQ(r.hal->stats().late_reads, 1u);
+  EXPECT_EQ(r.hal->stats().stale_replies, 0u);
+  EXPECT_EQ(r.hal->stats().missing_replies, 0u);
 }
 
 TEST(CanHal, LateRepliesCountedNotUsed) {
