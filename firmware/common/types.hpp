@@ -47,6 +47,17 @@ using MatV = Eigen::Matrix<Scalar, kNv, kNv>;
 using Mat3V = Eigen::Matrix<Scalar, 3, kNv>;
 using Quat = Eigen::Quaternion<Scalar>;
 
+/// N zero Eigen fixed-size objects. `std::array<Vec3, N> a{}` does not zero them (Eigen's
+/// default constructor leaves the coefficients indeterminate), so an output struct
+/// default-constructed that way and copied (`out = Output{}`) copied garbage (GCC -O2
+/// -Wuninitialized in the sanitizer build, scripts/sanitize.sh).
+template <class T, std::size_t N>
+std::array<T, N> zeroArray() {
+  std::array<T, N> a;
+  for (T& x : a) x.setZero();
+  return a;
+}
+
 /// Index of joint `j` (0 = HAA, 1 = HFE, 2 = KFE) of leg `leg` in a joint vector.
 constexpr int jointIndex(int leg, int j) { return kJointsPerLeg * leg + j; }
 

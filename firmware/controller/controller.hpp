@@ -63,19 +63,21 @@ struct ControllerTelemetry {
   Scalar phase = 0;
   std::array<LegState, kNFeet> leg_state{};
   std::array<bool, kNFeet> stance{};
-  std::array<bool, kNFeet> contact{};         ///< haptic estimate (eq. 18)
-  std::array<Scalar, kNFeet> normal_force{};  ///< estimated [N]
-  std::array<Vec3, kNFeet> W_F_qp{};          ///< QP contact forces [N]
-  std::array<Vec3, kNFeet> W_p_foot_des{};    ///< foot references rel. to the base, in W [m]
-  std::array<Vec3, kNFeet> W_p_foot{};        ///< measured feet rel. to the base, in W [m]
-  Vec3 rpy = Vec3::Zero();                    ///< measured base roll/pitch/yaw [rad]
-  Vec3 rpy_des = Vec3::Zero();                ///< references [rad]
-  Scalar height = 0;                          ///< estimated base height, eq. 17 [m]
-  Scalar height_des = 0;                      ///< [m]
-  Vec2 H_v_cmd = Vec2::Zero();                ///< shaped velocity command [m/s]
-  Scalar wz_cmd = 0;                          ///< shaped yaw-rate command [rad/s]
-  VecJ q_des = VecJ::Zero();                  ///< postural reference [rad]
-  VecJ tau = VecJ::Zero();                    ///< torque sent [N m]
+  std::array<bool, kNFeet> contact{};                           ///< haptic estimate (eq. 18)
+  std::array<Scalar, kNFeet> normal_force{};                    ///< estimated [N]
+  std::array<Vec3, kNFeet> W_F_qp = zeroArray<Vec3, kNFeet>();  ///< QP contact forces [N]
+  std::array<Vec3, kNFeet> W_p_foot_des =
+      zeroArray<Vec3, kNFeet>();  ///< foot references rel. to the base, in W [m]
+  std::array<Vec3, kNFeet> W_p_foot =
+      zeroArray<Vec3, kNFeet>();  ///< measured feet rel. to the base, in W [m]
+  Vec3 rpy = Vec3::Zero();        ///< measured base roll/pitch/yaw [rad]
+  Vec3 rpy_des = Vec3::Zero();    ///< references [rad]
+  Scalar height = 0;              ///< estimated base height, eq. 17 [m]
+  Scalar height_des = 0;          ///< [m]
+  Vec2 H_v_cmd = Vec2::Zero();    ///< shaped velocity command [m/s]
+  Scalar wz_cmd = 0;              ///< shaped yaw-rate command [rad/s]
+  VecJ q_des = VecJ::Zero();      ///< postural reference [rad]
+  VecJ tau = VecJ::Zero();        ///< torque sent [N m]
   WbcSolveInfo qp{};
   TaskResiduals residuals{};
   TerrainEstimate terrain{};           ///< terrain estimator output (flat when disabled)

@@ -14,16 +14,17 @@ namespace wbc {
 
 /// Base orientation, horizontal frame and base height (§2.4.1, eq. 16-17).
 struct BaseState {
-  Mat3 W_R_B = Mat3::Identity();        ///< base orientation from the IMU
-  Quat W_q_B = Quat::Identity();        ///< same, as a quaternion (w, x, y, z)
-  Vec3 rpy = Vec3::Zero();              ///< roll, pitch, yaw of W_R_B [rad]
-  Scalar yaw = 0;                       ///< yaw of H (base heading) [rad]
-  Mat3 W_R_H = Mat3::Identity();        ///< H -> W, a rotation about z by yaw
-  Mat3 H_R_B = Mat3::Identity();        ///< B -> H, roll and pitch only
-  Vec3 W_omega_B = Vec3::Zero();        ///< base angular velocity in W [rad/s]
-  Vec3 B_omega_B = Vec3::Zero();        ///< base angular velocity in B (gyro) [rad/s]
-  std::array<Vec3, kNFeet> H_p_foot{};  ///< feet in H from the base origin, eq. 16 [m]
-  Scalar height = 0;                    ///< base height above the stance feet, eq. 17 [m]
+  Mat3 W_R_B = Mat3::Identity();  ///< base orientation from the IMU
+  Quat W_q_B = Quat::Identity();  ///< same, as a quaternion (w, x, y, z)
+  Vec3 rpy = Vec3::Zero();        ///< roll, pitch, yaw of W_R_B [rad]
+  Scalar yaw = 0;                 ///< yaw of H (base heading) [rad]
+  Mat3 W_R_H = Mat3::Identity();  ///< H -> W, a rotation about z by yaw
+  Mat3 H_R_B = Mat3::Identity();  ///< B -> H, roll and pitch only
+  Vec3 W_omega_B = Vec3::Zero();  ///< base angular velocity in W [rad/s]
+  Vec3 B_omega_B = Vec3::Zero();  ///< base angular velocity in B (gyro) [rad/s]
+  std::array<Vec3, kNFeet> H_p_foot =
+      zeroArray<Vec3, kNFeet>();  ///< feet in H from the base origin, eq. 16 [m]
+  Scalar height = 0;              ///< base height above the stance feet, eq. 17 [m]
   /// Base velocity in H from the stance legs' kinematics, -(W_R_B J_leg qd + omega x p_foot)
   /// averaged over the stance feet [m/s]. Instantaneous (no integration, no drift); used only
   /// by the foothold velocity correction, never as a CoM or base-velocity task.
@@ -44,7 +45,8 @@ void updateKinematicVelocity(const ModelKinematics& kin, const VecJ& qd,
 /// Contact estimation from joint torques (eq. 18) with a threshold along the
 /// terrain normal (§2.4.3, §4.3).
 struct ContactEstimate {
-  std::array<Vec3, kNFeet> W_F_foot{};  ///< estimated ground reaction force on each foot, in W [N]
+  std::array<Vec3, kNFeet> W_F_foot =
+      zeroArray<Vec3, kNFeet>();  ///< estimated ground reaction force on each foot, in W [N]
   std::array<Scalar, kNFeet> normal_force{};  ///< W_F_foot . n [N]
   std::array<bool, kNFeet> contact{};         ///< normal_force > threshold
 };

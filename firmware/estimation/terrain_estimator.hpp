@@ -98,7 +98,7 @@ class TerrainEstimator {
   TerrainEstimatorParams p_{};
   std::array<Entry, kTerrainRing> ring_{};
   int next_ = 0;
-  std::array<Vec3, kNFeet> W_p_prev_{};
+  std::array<Vec3, kNFeet> W_p_prev_ = zeroArray<Vec3, kNFeet>();
   std::array<bool, kNFeet> stance_prev_{};
   bool first_ = true;
   TerrainEstimate est_{};

@@ -45,18 +45,19 @@ struct WpgInput {
   Vec3 H_n_terrain = Vec3::UnitZ();
   std::array<bool, kNFeet> contact{};  ///< haptic contact from eq. 18
   /// Estimated ground/obstacle force on each foot from eq. 18, in W [N] (swing reflex).
-  std::array<Vec3, kNFeet> W_F_foot{};
+  std::array<Vec3, kNFeet> W_F_foot = zeroArray<Vec3, kNFeet>();
 };
 
 struct WpgOutput {
-  VecJ q_des = VecJ::Zero();                   ///< postural reference q_a,d [rad]
-  VecJ qd_des = VecJ::Zero();                  ///< its rate [rad/s]
-  std::array<bool, kNFeet> stance{};           ///< contact task active, forces allowed
-  std::array<LegState, kNFeet> state{};        ///< leg state machine
-  std::array<Scalar, kNFeet> load_scale{};     ///< 0..1 scale of the F_z upper bound (§4.2)
-  std::array<Scalar, kNFeet> min_load{};       ///< §6 minimum load on the swing leg's opposite [N]
-  std::array<Vec3, kNFeet> W_p_foot_des{};     ///< swing/stance foot reference in W [m]
-  std::array<Vec3, kNFeet> W_v_foot_des{};     ///< its velocity [m/s]
+  VecJ q_des = VecJ::Zero();                ///< postural reference q_a,d [rad]
+  VecJ qd_des = VecJ::Zero();               ///< its rate [rad/s]
+  std::array<bool, kNFeet> stance{};        ///< contact task active, forces allowed
+  std::array<LegState, kNFeet> state{};     ///< leg state machine
+  std::array<Scalar, kNFeet> load_scale{};  ///< 0..1 scale of the F_z upper bound (§4.2)
+  std::array<Scalar, kNFeet> min_load{};    ///< §6 minimum load on the swing leg's opposite [N]
+  std::array<Vec3, kNFeet> W_p_foot_des =
+      zeroArray<Vec3, kNFeet>();  ///< swing/stance foot reference in W [m]
+  std::array<Vec3, kNFeet> W_v_foot_des = zeroArray<Vec3, kNFeet>();  ///< its velocity [m/s]
   std::array<bool, kNFeet> blind_touchdown{};  ///< touch-down forced after max reach (flag)
   /// Swing reflex: eq. 18's force against the travel direction of each leg's current (or
   /// last) swing [N], and the reflexes of that swing [-].
@@ -112,12 +113,12 @@ class WalkingPatternGenerator {
   const ControllerParams* params_ = nullptr;
   GaitScheduler scheduler_{};
   std::array<Leg, kNFeet> legs_{};
-  std::array<Vec2, kNFeet> H_p_vf_{};  ///< virtual footholds x_f^0
-  Scalar tau_lip_ = Scalar(0.22);      ///< sqrt(h/g) at the nominal height [s]
-  Scalar switch_wait_ = 0;             ///< time a walking-gait switch has been pending [s]
-  Scalar roughness_ = 0;               ///< low-passed touch-down height error [m]
-  Scalar rough_share_ = 0;             ///< 0..1 place of roughness_ in the roughness band
-  Vec2 B_c_ = Vec2::Zero();            ///< CoM xy in B at the nominal posture (model constant) [m]
+  std::array<Vec2, kNFeet> H_p_vf_ = zeroArray<Vec2, kNFeet>();  ///< virtual footholds x_f^0
+  Scalar tau_lip_ = Scalar(0.22);  ///< sqrt(h/g) at the nominal height [s]
+  Scalar switch_wait_ = 0;         ///< time a walking-gait switch has been pending [s]
+  Scalar roughness_ = 0;           ///< low-passed touch-down height error [m]
+  Scalar rough_share_ = 0;         ///< 0..1 place of roughness_ in the roughness band
+  Vec2 B_c_ = Vec2::Zero();        ///< CoM xy in B at the nominal posture (model constant) [m]
   std::array<Scalar, kNFeet> ttl_prev_{};  ///< last tick's time_to_liftoff (trot hold) [s]
   Scalar trot_hold_time_ = 0;              ///< time the current trot lift-off has been held [s]
   bool p_prev_valid_ = false;              ///< Leg::H_p_prev holds last tick's feet [-]

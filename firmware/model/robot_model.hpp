@@ -26,22 +26,27 @@ struct ModelInput {
 
 /// Kinematics only (cheap): what estimation, CLIK and contact detection need.
 struct ModelKinematics {
-  Mat3 W_R_B = Mat3::Identity();        ///< base orientation as a rotation matrix
-  std::array<Vec3, kNFeet> B_p_foot{};  ///< foot positions in B, from the base origin [m]
-  std::array<Vec3, kNFeet> W_p_foot{};  ///< foot positions in W (= W_R_B * B_p_foot) [m]
-  std::array<Vec3, kNFeet> B_p_hip{};   ///< HAA joint origins in B [m]
-  std::array<Vec3, kNFeet> W_p_hip{};   ///< HAA joint origins in W [m]
-  std::array<Mat3, kNFeet> B_J_leg{};   ///< d(B_p_foot)/d(q_leg), 3x3 leg Jacobian in B [m/rad]
+  Mat3 W_R_B = Mat3::Identity();  ///< base orientation as a rotation matrix
+  std::array<Vec3, kNFeet> B_p_foot =
+      zeroArray<Vec3, kNFeet>();  ///< foot positions in B, from the base origin [m]
+  std::array<Vec3, kNFeet> W_p_foot =
+      zeroArray<Vec3, kNFeet>();  ///< foot positions in W (= W_R_B * B_p_foot) [m]
+  std::array<Vec3, kNFeet> B_p_hip = zeroArray<Vec3, kNFeet>();  ///< HAA joint origins in B [m]
+  std::array<Vec3, kNFeet> W_p_hip = zeroArray<Vec3, kNFeet>();  ///< HAA joint origins in W [m]
+  std::array<Mat3, kNFeet> B_J_leg =
+      zeroArray<Mat3, kNFeet>();  ///< d(B_p_foot)/d(q_leg), 3x3 leg Jacobian in B [m/rad]
 };
 
 /// Full model: kinematics + Jacobians + dynamics at (q, v).
 struct ModelDynamics {
-  std::array<Mat3V, kNFeet> W_J_foot{};   ///< foot linear-velocity Jacobians in W (3x18)
-  Mat3V W_J_base_ang = Mat3V::Zero();     ///< base angular-velocity Jacobian in W (3x18)
-  std::array<Vec3, kNFeet> W_Jdv_foot{};  ///< Jdot*v of each foot in W [m/s^2]
-  MatV M = MatV::Zero();                  ///< joint-space inertia (CRBA) [kg, kg m, kg m^2]
-  VecV h = VecV::Zero();                  ///< gravity + Coriolis/centrifugal (RNEA, qdd=0) [N, N m]
-  VecV g = VecV::Zero();                  ///< gravity alone (RNEA, v=0, qdd=0) [N, N m]
+  std::array<Mat3V, kNFeet> W_J_foot =
+      zeroArray<Mat3V, kNFeet>();      ///< foot linear-velocity Jacobians in W (3x18)
+  Mat3V W_J_base_ang = Mat3V::Zero();  ///< base angular-velocity Jacobian in W (3x18)
+  std::array<Vec3, kNFeet> W_Jdv_foot =
+      zeroArray<Vec3, kNFeet>();  ///< Jdot*v of each foot in W [m/s^2]
+  MatV M = MatV::Zero();          ///< joint-space inertia (CRBA) [kg, kg m, kg m^2]
+  VecV h = VecV::Zero();          ///< gravity + Coriolis/centrifugal (RNEA, qdd=0) [N, N m]
+  VecV g = VecV::Zero();          ///< gravity alone (RNEA, v=0, qdd=0) [N, N m]
 };
 
 /// Compile-time facts about one robot (emitted as constexpr data).

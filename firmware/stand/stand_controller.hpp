@@ -44,14 +44,15 @@ struct StandInput {
 
 /// Per-joint actuation for the drivers (torque law in the header comment).
 struct StandOutput {
-  VecJ tau_ff = VecJ::Zero();           ///< feed-forward torque (ramped weight compensation) [N m]
-  VecJ q_ref = VecJ::Zero();            ///< position reference [rad]
-  VecJ qd_ref = VecJ::Zero();           ///< rate reference [rad/s]
-  VecJ kp = VecJ::Zero();               ///< [N m/rad]
-  VecJ kd = VecJ::Zero();               ///< [N m s/rad]
-  Scalar progress = 0;                  ///< ramp progress s in [0, 1] [-]
-  std::array<Vec3, kNFeet> W_f_foot{};  ///< planned ground force on each foot in W [N]
-  bool ok = false;                      ///< false: non-finite input or model output; outputs zeroed
+  VecJ tau_ff = VecJ::Zero();  ///< feed-forward torque (ramped weight compensation) [N m]
+  VecJ q_ref = VecJ::Zero();   ///< position reference [rad]
+  VecJ qd_ref = VecJ::Zero();  ///< rate reference [rad/s]
+  VecJ kp = VecJ::Zero();      ///< [N m/rad]
+  VecJ kd = VecJ::Zero();      ///< [N m s/rad]
+  Scalar progress = 0;         ///< ramp progress s in [0, 1] [-]
+  /// planned ground force on each foot in W [N]
+  std::array<Vec3, kNFeet> W_f_foot = zeroArray<Vec3, kNFeet>();
+  bool ok = false;  ///< false: non-finite input or model output; outputs zeroed
 };
 
 class StandController {
