@@ -13,8 +13,17 @@ if(CMAKE_CROSSCOMPILING)
 endif()
 
 if(WBC_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
-  add_link_options(-fsanitize=address,undefined)
+  # -fno-sanitize=vptr: UBSan's dynamic-type check needs RTTI in every object, and the
+  # firmware and HAL libraries are built without it (wbc_embedded): the apps that use them
+  # would not link. -Wno-maybe-uninitialized: GCC documents false positives of that warning
+  # under -fsanitize=address (libstdc++'s std::regex/std::function in the host tools); the
+  # sanitizers themselves check what it guesses at. (scripts/sanitize.sh)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
 endif()
 
 # Warnings as errors for the project's own targets (not for third-party code).

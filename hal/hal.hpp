@@ -72,7 +72,9 @@ namespace status {
 inline constexpr std::uint16_t kOk = 0;
 inline constexpr std::uint16_t kStale =
     1u << 0;  ///< no fresh sample this tick (value is the last one)
-inline constexpr std::uint16_t kCommError = 1u << 1;   ///< frame missing/corrupt on the bus
+inline constexpr std::uint16_t kCommError =
+    1u
+    << 1;  ///< frame missing/corrupt on the bus, or the newest sample older than the Hal's deadline
 inline constexpr std::uint16_t kOutOfRange = 1u << 2;  ///< value outside the sensor's range
 inline constexpr std::uint16_t kDriverFault =
     1u << 3;  ///< driver reports a fault (over-current, temp)

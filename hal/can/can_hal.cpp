@@ -131,9 +131,12 @@ void CanHal::handleFrame(int bus, const CanFrame& f, double now) {
     return;
   }
   // Receive time: the frame's stamp when it is on our clock (the transport's monotonic
-  // clock), else now (a kernel timestamp on another clock, or none).
+  // clock: 0 < t <= now), else now (none, or a kernel timestamp on CLOCK_REALTIME, which is
+  // decades ahead). An old stamp is kept however old: the joint's age is what the
+  // controller's sensor_timeout judges (it once became `now` past 1 s, so a frame held
+  // through a long stall passed as fresh).
   double t = f.stamp;
-  if (!(t > 0 && t <= now && now - t < 1.0)) t = now;
+  if (!(t > 0 && t <= now)) t = now;
   if (cfg_.imu.enabled && bus == cfg_.imu.bus && !f.extended && !f.rtr && !f.fd &&
       f.id >= cfg_.imu.base_id && f.id <= cfg_.imu.base_id + 2) {
     if (f.len != 8) {
@@ -176,19 +179,22 @@ void CanHal::handleFrame(int bus, const CanFrame& f, double now) {
     return;
   }
   // None outstanding: an MIT driver answers each frame once, so this belongs to an earlier
-  // tick and may be older than the data in hand (a delayed frame can follow a newer one).
+  // tick and may be older than the data in hand (the tick's answer came first in this read).
   if (outstanding_[u(joint)] <= 0) {
     ++stats_.stale_replies;
     return;
   }
   --outstanding_[u(joint)];
-  // The answer to the last command, read late: the loop woke late (or the transport held
-  // the frame). Its data is still the driver's newest and its receive stamp says how old it
-  // is; the controller's sensor_timeout judges that. Dropping it, as this Hal once did, threw
-  // away every answer after a wake-up later than max_reply_age, so two late wake-ups in a
-  // row (CI, session 6: 18 ms then 4 ms) aged the joints past the timeout and tripped
-  // damping while the IMU, read the same way, was fresh.
-  if (now - t > cfg_.max_reply_age) ++stats_.late_reads;
+  // The first reply since the last command is its answer however late it is read (the loop
+  // woke late, or the transport held the frame): a driver's replies keep their order on one
+  // bus, so it is the newest data there is, and its receive stamp says how old; the
+  // controller's sensor_timeout judges that. Dropping it, as this Hal once did past
+  // max_reply_age, threw away every answer after a late wake-up, so two in a row (CI,
+  // session 6: 18 ms then 4 ms) aged the joints to 27 ms, past the 25 ms timeout, and
+  // tripped damping while the IMU, read the same way, was fresh. (A frame that an emulator
+  // delays past a newer one and that arrives first in a read is not told apart: not a CAN
+  // bus's behaviour; tests/can_e2e's delay fault.)
+  const bool read_late = now - t > cfg_.max_reply_age;
   const JointMapEntry& m = cfg_.joints[u(joint)];
   const double q = jointFromMotorPos(m, rep.p);
   if (d == DecodeResult::kOutOfRange || !(q >= m.q_min && q <= m.q_max)) {
@@ -198,6 +204,7 @@ void CanHal::handleFrame(int bus, const CanFrame& f, double now) {
     return;
   }
   out_of_range_[u(joint)] = false;
+  if (read_late) ++stats_.late_reads;
   q_[u(joint)] = q;
   qd_[u(joint)] = jointFromMotorVel(m, rep.v);
   tau_[u(joint)] = jointFromMotorTorque(m, rep.t);
@@ -229,12 +236,26 @@ void CanHal::drain(double now) {
   }
 }
 
+void CanHal::discardQueued() {
+  for (int b = 0; b < cfg_.n_buses; ++b) {
+    for (int k = 0; k < kMaxDiscard; ++k) {
+      CanFrame f;
+      const CanResult r = bus_[u(b)]->receive(f);
+      if (r != CanResult::kOk && r != CanResult::kInvalidFrame) break;
+    }
+  }
+}
+
 HalResult CanHal::onActivate() {
   resetState();
   // The explicit recovery path (deactivate, configure, activate) also clears a transport's
   // latched bus-off; a bus still bus-off after that fails the start-up below.
   for (int b = 0; b < cfg_.n_buses; ++b)
     if (bus_[u(b)]->stats().bus_off) (void)bus_[u(b)]->recover();
+  // Whatever is queued predates this start-up (answers to deactivate()'s frames, a driver's
+  // own frames): the first of them would pass as the answer to the start-up's first command
+  // and its position would be checked instead of the driver's current one.
+  discardQueued();
   const double t0 = clock_();
   MotorCommand zero;  // kp = kd = t_ff = 0: no torque, whatever mode the driver is in
   // Start-up step 1: read every position with the drivers in their rest mode.

@@ -15,7 +15,8 @@
 //                exactly once, so it belongs to an earlier tick): stale, counted, not used;
 //              - an answer that sat in the queue longer than max_reply_age (the loop woke
 //                late): counted as a late read, used with its receive stamp (joint_stamp
-//                carries its age to the controller's sensor_timeout);
+//                carries its age to the controller's sensor_timeout; past reply_deadline
+//                it is also kCommError, not kStale);
 //              - a position/velocity code at the end of its range, or a position outside
 //                the joint's plausible range: kOutOfRange (value not used);
 //              - its bus bus-off: kDriverFault | kCommError (latched until deactivate(),
@@ -28,9 +29,9 @@
 //            to the motor side (tau_ff clamped to the joint effort limit); kDamping -> kp 0,
 //            kd = kd_damp from THIS config (never from the command), refs 0; kDisabled ->
 //            all zero (no torque).
-// Start-up (activate()): every driver gets a zero command (kp = kd = t_ff = 0) while it is
-// still in its rest mode and must answer with a plausible position within
-// startup_timeout; only then are the drivers put in motor mode (FF..FC), in damping.
+// Start-up (activate()): frames queued before it are dropped; every driver gets a zero command (kp
+// = kd = t_ff = 0) while it is still in its rest mode and must answer with a plausible position
+// within startup_timeout; only then are the drivers put in motor mode (FF..FC), in damping.
 // deactivate(): damping, then exit motor mode (FF..FD).
 //
 // Faults are counted in CanHalStats (monotonic; reset only by configure()).
@@ -72,6 +73,7 @@ struct CanHalStats {
 class CanHal final : public Hal {
  public:
   static constexpr int kMaxFramesPerRead = 64;  ///< per bus per read() (bounded work)
+  static constexpr int kMaxDiscard = 4096;      ///< per bus, frames dropped by activate()
   /// Monotonic clock [s]; nullptr = CLOCK_MONOTONIC.
   using ClockFn = double (*)();
 
@@ -98,6 +100,7 @@ class CanHal final : public Hal {
  private:
   void resetState();
   void drain(double now);
+  void discardQueued();  ///< activate(): drops every frame queued before the start-up
   void handleFrame(int bus, const CanFrame& f, double now);
   void handleImu(const CanFrame& f, double now);
   bool sendTo(int joint, const CanFrame& f);

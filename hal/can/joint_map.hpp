@@ -56,8 +56,9 @@ struct CanHalConfig {
   std::array<JointMapEntry, kNj> joints{};
   ImuBusConfig imu{};
   double kd_damp = 4.0;           ///< damping gain of the safe state, joint side [N m s/rad]
-  double reply_deadline = 0.002;  ///< a joint without a fresh reply for this long is flagged
-                                  ///< kStale | kCommError and counted as a timeout [s]
+  double reply_deadline = 0.002;  ///< a joint whose newest sample is older than this is
+                                  ///< flagged kCommError (with kStale if this tick's reply
+                                  ///< is missing) [s]
   double max_reply_age = 0.003;   ///< an answer whose receive stamp is older than this when
                                   ///< read() sees it is counted as a late read (still used,
                                   ///< with that stamp) [s]

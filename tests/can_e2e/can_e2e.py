@@ -338,9 +338,10 @@ def run(name, fw, emu, cmd_tool, canlog_tool):
             fail(msgs, "too few delays injected (%d)" % gt["delayed"])
         # A delayed reply that arrives while a reply is outstanding (that tick's own reply
         # was delayed too, 5% of the time) passes as that tick's reply, so that tick counts
-        # neither a missing nor a late reply: >= 90% of the delays are counted both ways.
+        # neither a missing nor a stale reply (one with none outstanding, dropped): >= 90% of
+        # the delays are counted both ways.
         if miss < 0.9 * gt["delayed"] - 12 or stale < 0.9 * gt["delayed"] - 12:
-            fail(msgs, "%d replies delayed: %d counted missing, %d counted late" % (gt["delayed"], miss, stale))
+            fail(msgs, "%d replies delayed: %d counted missing, %d counted stale" % (gt["delayed"], miss, stale))
     if name == "silent" and gt["silent_skipped"] > 0 and miss < gt["silent_skipped"] - 12:
         fail(msgs, "silent driver: %d replies withheld, %d counted missing" % (gt["silent_skipped"], miss))
     if name == "busoff" and int(last["can_bus_off"]) != 1:
@@ -357,10 +358,13 @@ def run(name, fw, emu, cmd_tool, canlog_tool):
         # controller, the transport's or the Hal's bug; or the emulator mid-send at the read
         # (0-24 replies a run in session 7, against a bound of ~130).
         whole = partial = prev = 0
+        prev_seq = None
         for r in rows:
-            m = int(r["can_missing"])
+            m, seq = int(r["can_missing"]), int(r["seq"])
             d, prev = m - prev, m
-            if int(r["mode"]) != MODE_ACTIVE or d == 0:
+            # a row the log ring dropped would merge two ticks' counts: skip the tick after it
+            gap, prev_seq = prev_seq is not None and seq != prev_seq + 1, seq
+            if int(r["mode"]) != MODE_ACTIVE or d == 0 or gap:
                 continue
             if d >= 12:
                 whole += 1

@@ -342,12 +342,56 @@ TEST(CanHal, AnswerReadLateIsUsedWithItsReceiveStamp) {
   EXPECT_DOUBLE_EQ(s.joint_stamp[0], received);
   EXPECT_EQ(s.joint_status[0] & status::kStale, 0);
   EXPECT_NE(s.joint_status[0] & status::kCommError, 0);
+  // (the other drivers' answers carry no stamp, so they are received "now": not late)
   EXPECT_EQ(r.hal->stats().late_reads, 1u);
   EXPECT_EQ(r.hal->stats().stale_replies, 0u);
   EXPECT_EQ(r.hal->stats().missing_replies, 0u);
 }
 
-TEST(CanHal, LateRepliesCountedNotUsed) {
+TEST(CanHal, AnswerHeldForSecondsKeepsItsAge) {
+  Rig r;
+  r.start();
+  SensorData s;
+  ActuatorCommand cmd;
+  cmd.setAll(JointMode::kDamping);
+  (void)r.hal->read(s);
+  // A frame the transport held through a 2 s stall: its stamp is kept, so the joint's age is
+  // 2 s and the controller's sensor_timeout trips (the Hal once replaced a stamp more than
+  // 1 s old by the read time: the stalled data looked fresh).
+  r.driver(0).silent = true;
+  ASSERT_EQ(r.hal->write(cmd), HalResult::kOk);
+  CanFrame f;
+  const MitCodec codec(r.cfg.joints[0].ranges, 0);
+  codec.encodeReplyDriver(1, 0.7, 0, 0, f);
+  const double received = g_now;
+  f.stamp = received;
+  r.bus[0]->push(f);
+  g_now += 2.0;
+  (void)r.hal->read(s);
+  EXPECT_DOUBLE_EQ(s.joint_stamp[0], received);
+  EXPECT_GT(s.stamp - s.joint_stamp[0], 1.9);
+  EXPECT_NE(s.joint_status[0] & status::kCommError, 0);
+  EXPECT_EQ(r.hal->stats().late_reads, 1u);
+}
+
+TEST(CanHal, ActivateDropsFramesQueuedBeforeIt) {
+  Rig r;
+  r.driver(2).p = 0.1;
+  // A frame from before the start-up (say an answer to the last deactivate()) with a position
+  // outside joint 2's range: were it taken as the answer to the start-up's first command, the
+  // start-up would refuse a healthy driver (or accept a stale plausible position).
+  CanFrame f;
+  const MitCodec codec(r.cfg.joints[2].ranges, 0);
+  codec.encodeReplyDriver(3, 5.0, 0, 0, f);
+  r.bus[0]->push(f);
+  r.start();
+  SensorData s;
+  (void)r.hal->read(s);
+  EXPECT_NEAR(s.q[2], 0.1, 1e-3);
+  EXPECT_EQ(r.hal->stats().out_of_range, 0u);
+}
+
+TEST(CanHal, RepliesWithNoneOutstandingDropped) {
   Rig r;
   r.start();
   SensorData s;
