@@ -27,7 +27,7 @@ YAML::Node child(const YAML::Node& n, const std::string& key, const std::string&
 double number(const YAML::Node& n, const std::string& key, double lo, double hi) {
   if (!n.IsScalar()) throw HwError{key, "expected a number"};
   double v = 0;
-  const std::string s = n.Scalar();
+  const std::string& s = n.Scalar();
   try {
     v = n.as<double>();
   } catch (const YAML::Exception&) {

@@ -40,7 +40,7 @@ class Reader {
     const YAML::Node n = node(key);
     if (!n.IsScalar()) throw ParamError{key, "expected a number"};
     double v = 0;
-    const std::string s = n.Scalar();
+    const std::string& s = n.Scalar();
     if (s == ".nan" || s == ".NaN" || s == ".NAN" || s == "nan" || s == "NaN")
       throw ParamError{key, "is NaN"};
     try {

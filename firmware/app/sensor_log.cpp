@@ -2,6 +2,7 @@
 // host code: std::string, std::vector and stdio are fine here.
 #include "app/sensor_log.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -60,9 +61,11 @@ void encodeHeader(const SensorLogHeader& h, unsigned char* b) {
   o.put<std::uint64_t>(h.params_hash);
   o.put<std::uint8_t>(h.use_s3 ? 1 : 0);
   o.put<std::uint8_t>(h.recorder_scalar_bytes);
-  std::memcpy(b + kRobotOff, h.robot.data(), h.robot.size());
-  std::memcpy(b + kParamsOff, h.params_file.data(), h.params_file.size());
-  std::memcpy(b + kDescOff, h.description.data(), h.description.size());
+  // NUL-padded fixed fields (memset above); checkHeaderFields refuses longer strings, and the
+  // copy is bounded here too, so a caller that skipped it cannot write past a field.
+  std::memcpy(b + kRobotOff, h.robot.data(), std::min(h.robot.size(), kRobotLen - 1));
+  std::memcpy(b + kParamsOff, h.params_file.data(), std::min(h.params_file.size(), kParamsLen - 1));
+  std::memcpy(b + kDescOff, h.description.data(), std::min(h.description.size(), kDescLen - 1));
 }
 
 std::string fixedString(const unsigned char* b, std::size_t n) {
