@@ -8,6 +8,11 @@
 if(CMAKE_CROSSCOMPILING OR NOT WBC_HOST_TOOLS OR NOT CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   return()
 endif()
+# The guests are static executables for a busybox initramfs: no ASan runtime there.
+if(WBC_SANITIZE)
+  message(STATUS "tests/can_vm: not in the sanitizer build (static guest executables)")
+  return()
+endif()
 set(WBC_CAN_VM_GUESTS "")
 
 # can_vm_guest(NAME SOURCES... [LIBS lib...]): a statically linked gtest executable

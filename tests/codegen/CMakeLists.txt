@@ -72,7 +72,12 @@ function(wbc_codegen_test name)
 endfunction()
 
 # Oracles (host only).
-if(DART_FOUND)
+# Not in the sanitizer build: Eigen switches to its own aligned allocator under
+# -fsanitize=address (__SANITIZE_ADDRESS__), Debian's libdart was built with glibc's, and the
+# oracle frees matrices DART allocated (ASan: heap-buffer-overflow in handmade_aligned_free).
+if(DART_FOUND AND WBC_SANITIZE)
+  message(STATUS "tests/codegen: DART oracle not in the sanitizer build (Eigen allocator ABI)")
+elseif(DART_FOUND)
   wbc_codegen_test(test_codegen_oracle_dart test_oracle_dart.cpp)
   target_link_libraries(test_codegen_oracle_dart PRIVATE dart dart-utils-urdf)
   add_test(NAME codegen_oracle_dart COMMAND test_codegen_oracle_dart)

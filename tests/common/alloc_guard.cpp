@@ -52,6 +52,7 @@ inline void onFree(const void* p, const char* what) {
   g_frees.fetch_add(1, std::memory_order_relaxed);
 }
 
+#if !WBC_ALLOC_GUARD_HOOKS
 void* alignedImpl(std::size_t align, std::size_t n) {
   return __libc_memalign(std::max(align, sizeof(void*)), n == 0 ? 1 : n);
 }
@@ -71,6 +72,7 @@ void deleteImpl(void* p, const char* what) {
   onFree(p, what);
   __libc_free(p);
 }
+#endif
 }  // namespace
 
 namespace wbc::test {
@@ -85,6 +87,20 @@ long frees() { return g_frees.load(); }
 const char* lastAllocation() { return g_last.load(); }
 }  // namespace wbc::test
 
+#if WBC_ALLOC_GUARD_HOOKS
+// Sanitizer build: ASan owns malloc and operator new (a second definition would take its
+// allocations away from it), so the guard listens through ASan's allocator hooks instead,
+// called on every allocation and free whatever the entry point (the name reported is
+// "malloc" / "free" for all of them).
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
+                                                                             std::size_t),
+                                                         void (*free_hook)(const volatile void*));
+namespace {
+void mallocHook(const volatile void*, std::size_t) { onAlloc("malloc"); }
+void freeHook(const volatile void* p) { onFree(const_cast<const void*>(p), "free"); }
+const int g_hooks_installed = __sanitizer_install_malloc_and_free_hooks(&mallocHook, &freeHook);
+}  // namespace
+#else
 extern "C" {
 void* malloc(std::size_t n) noexcept {
   onAlloc("malloc");
@@ -170,3 +186,4 @@ void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept 
 void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept {
   deleteImpl(p, "operator delete[]");
 }
+#endif

@@ -4,7 +4,9 @@
 // test binary replaces malloc / calloc / realloc / free / aligned_alloc / memalign /
 // valloc / posix_memalign and every replaceable operator new / delete with versions that
 // forward to glibc's own entry points (__libc_malloc, ...) and, while the guard is set,
-// count the call or abort the process. Not for sanitizer builds (ASan owns the allocator).
+// count the call or abort the process. In sanitizer builds (WBC_ALLOC_GUARD_HOOKS) ASan owns
+// the allocator and the guard listens through its malloc/free hooks (every entry point is then
+// reported as "malloc" or "free").
 //
 //   kOff    forward only (start-up, test set-up)
 //   kCount  count allocations and non-null frees (allocations(), frees()), remember the

@@ -134,6 +134,12 @@ TEST(NoAllocGuard, SeesEveryAllocatorEntryWhileArmed) {
 // "threadsafe" style re-executes the test binary, which the kernel cannot do for an
 // aarch64 binary without binfmt_misc, so the emulated build forks only ("fast": this
 // test starts no threads before it).
+#if WBC_ALLOC_GUARD_HOOKS
+constexpr const char* kNewDeathMessage = "wbc-no-alloc: malloc after start-up";  // ASan's hook
+#else
+constexpr const char* kNewDeathMessage = "wbc-no-alloc: operator new after start-up";
+#endif
+
 TEST(NoAllocGuardDeathTest, AbortsWhileArmed) {
 #if defined(WBC_TEST_EMULATED) && WBC_TEST_EMULATED
   GTEST_FLAG_SET(death_test_style, "fast");
@@ -152,7 +158,7 @@ TEST(NoAllocGuardDeathTest, AbortsWhileArmed) {
         std::string s(100, 'x');
         g_sink = s.data();
       },
-      "wbc-no-alloc: operator new after start-up");
+      kNewDeathMessage);
   void* p = std::malloc(8);
   g_sink = p;  // escapes: the compiler may not pair this malloc with the free below away
   EXPECT_DEATH(
