@@ -135,11 +135,7 @@ double trotFrequencyAfter(const ControllerParams& p, double dz, double seconds, 
   return trotAfter("hyq", p, dz, seconds, lf_liftoffs).trot_frequency;
 }
 
-ControllerParams hyqParams() {
-  ControllerParams p;
-  EXPECT_TRUE(app::loadParams(std::string(WBC_SOURCE_DIR) + "/robots/hyq/params.yaml", p).ok);
-  return p;
-}
+using test::hyqParams;
 
 TEST(RoughTrot, FlatFootholdsKeepThePaperFrequency) {
   const ControllerParams p = hyqParams();
@@ -162,11 +158,7 @@ TEST(RoughTrot, UnevenFootholdsRaiseTheFrequencyAndTheStepRate) {
   EXPECT_DOUBLE_EQ(trotFrequencyAfter(p, 0.5 * p.roughness_low, 6.0, n), p.trot.swing_frequency);
 }
 
-ControllerParams anymalParams() {
-  ControllerParams p;
-  EXPECT_TRUE(app::loadParams(std::string(WBC_SOURCE_DIR) + "/robots/anymal/params.yaml", p).ok);
-  return p;
-}
+ControllerParams anymalParams() { return test::robotParams("anymal"); }
 
 TEST(RoughTrot, AnymalFlatFootholdsKeepThePaperTimingAndTracking) {
   const ControllerParams p = anymalParams();

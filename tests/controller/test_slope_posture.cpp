@@ -18,11 +18,7 @@
 namespace wbc {
 namespace {
 
-ControllerParams hyqParams() {
-  ControllerParams p;
-  EXPECT_TRUE(app::loadParams(std::string(WBC_SOURCE_DIR) + "/robots/hyq/params.yaml", p).ok);
-  return p;
-}
+using test::hyqParams;
 
 /// Unit normal in H of a terrain rising by `pitch` [rad] along x of H (uphill for > 0).
 Vec3 normalOfPitch(double pitch) { return Vec3(-std::sin(pitch), 0, std::cos(pitch)); }

@@ -20,11 +20,7 @@
 namespace wbc {
 namespace {
 
-ControllerParams hyqParams() {
-  ControllerParams p;
-  EXPECT_TRUE(app::loadParams(std::string(WBC_SOURCE_DIR) + "/robots/hyq/params.yaml", p).ok);
-  return p;
-}
+using test::hyqParams;
 
 /// The step-up keys as measured for HyQ (robots/hyq/params.yaml; set here so the tests do not
 /// follow a retuned file).

@@ -13,6 +13,7 @@
 #include "gait/swing.hpp"
 #include "gait/walking_pattern_generator.hpp"
 #include "registry.hpp"
+#include "wpg_rig.hpp"
 
 namespace wbc {
 namespace {
@@ -71,11 +72,7 @@ TEST(SwingPoint, RiseHoldsTheAdvanceThenReachesTheFootholdWithConsistentVelocity
   EXPECT_NEAR(v.x(), 0.0, kVelTol);
 }
 
-ControllerParams hyqParams() {
-  ControllerParams p;
-  EXPECT_TRUE(app::loadParams(std::string(WBC_SOURCE_DIR) + "/robots/hyq/params.yaml", p).ok);
-  return p;
-}
+using test::hyqParams;
 
 /// HyQ at q_nominal trotting at 0.25 m/s command and measured velocity (the feet do not move:
 /// measured feet fixed); swing feet report contact as soon as detection is on. `force(t)`

@@ -5,11 +5,25 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
+#include "app/params_yaml.hpp"
 #include "estimation/estimation.hpp"
 #include "gait/walking_pattern_generator.hpp"
 #include "registry.hpp"
 
 namespace wbc::test {
+
+/// robots/<robot>/params.yaml as committed (a test failure if it does not load). Needs
+/// WBC_SOURCE_DIR and wbc_app_params.
+inline ControllerParams robotParams(const char* robot) {
+  ControllerParams p;
+  EXPECT_TRUE(
+      app::loadParams(std::string(WBC_SOURCE_DIR) + "/robots/" + robot + "/params.yaml", p).ok)
+      << robot;
+  return p;
+}
+inline ControllerParams hyqParams() { return robotParams("hyq"); }
 
 struct NominalWpg {
   WalkingPatternGenerator wpg;

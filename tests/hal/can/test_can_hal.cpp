@@ -317,26 +317,35 @@ TEST(CanHal, ErrorFramesAndBusOffLatchedUntilExplicitRecovery) {
     EXPECT_EQ(s.joint_status[static_cast<std::size_t>(j)], status::kOk) << j;
 }
 
-TEST(CanHal, AnswerReadLateIsUsedWithItsReceiveStamp) {
-  Rig r;
-  r.start();
-  SensorData s;
+/// After one read: a command to every driver; joint 0's answer (q = 0.7) reaches its queue
+/// at once (stamp: the returned time) and the clock then runs on `read_after` [s] before the
+/// caller's next read.
+double answerJoint0ThenWait(Rig& r, double read_after) {
   ActuatorCommand cmd;
   cmd.setAll(JointMode::kDamping);
+  SensorData s;
   (void)r.hal->read(s);
-  // Joint 0's answer to this command reaches the queue at once, but the loop reads it 10 ms
-  // later (a late wake-up): it is the driver's newest data, so it is used, and its receive
-  // stamp tells the controller how old it is (sensor_timeout judges; here kCommError, older
-  // than reply_deadline). Dropping it left joint 0 on the data before it, older still.
   r.driver(0).silent = true;
-  ASSERT_EQ(r.hal->write(cmd), HalResult::kOk);
+  EXPECT_EQ(r.hal->write(cmd), HalResult::kOk);
   CanFrame f;
   const MitCodec codec(r.cfg.joints[0].ranges, 0);
   codec.encodeReplyDriver(1, 0.7, 0, 0, f);
   const double received = g_now;
   f.stamp = received;
   r.bus[0]->push(f);
-  g_now += 0.010;
+  g_now += read_after;
+  return received;
+}
+
+TEST(CanHal, AnswerReadLateIsUsedWithItsReceiveStamp) {
+  Rig r;
+  r.start();
+  // Joint 0's answer to this command reaches the queue at once, but the loop reads it 10 ms
+  // later (a late wake-up): it is the driver's newest data, so it is used, and its receive
+  // stamp tells the controller how old it is (sensor_timeout judges; here kCommError, older
+  // than reply_deadline). Dropping it left joint 0 on the data before it, older still.
+  const double received = answerJoint0ThenWait(r, 0.010);
+  SensorData s;
   ASSERT_EQ(r.hal->read(s), HalResult::kOk);  // answered: not missing
   EXPECT_NEAR(s.q[0], 0.7, 1e-3);
   EXPECT_DOUBLE_EQ(s.joint_stamp[0], received);
@@ -351,22 +360,11 @@ TEST(CanHal, AnswerReadLateIsUsedWithItsReceiveStamp) {
 TEST(CanHal, AnswerHeldForSecondsKeepsItsAge) {
   Rig r;
   r.start();
-  SensorData s;
-  ActuatorCommand cmd;
-  cmd.setAll(JointMode::kDamping);
-  (void)r.hal->read(s);
   // A frame the transport held through a 2 s stall: its stamp is kept, so the joint's age is
   // 2 s and the controller's sensor_timeout trips (the Hal once replaced a stamp more than
   // 1 s old by the read time: the stalled data looked fresh).
-  r.driver(0).silent = true;
-  ASSERT_EQ(r.hal->write(cmd), HalResult::kOk);
-  CanFrame f;
-  const MitCodec codec(r.cfg.joints[0].ranges, 0);
-  codec.encodeReplyDriver(1, 0.7, 0, 0, f);
-  const double received = g_now;
-  f.stamp = received;
-  r.bus[0]->push(f);
-  g_now += 2.0;
+  const double received = answerJoint0ThenWait(r, 2.0);
+  SensorData s;
   (void)r.hal->read(s);
   EXPECT_DOUBLE_EQ(s.joint_stamp[0], received);
   EXPECT_GT(s.stamp - s.joint_stamp[0], 1.9);
