@@ -8,7 +8,8 @@
 #                               files rejected by name, uncommitted writer leaves nothing
 #   timing.record_short         wbc-sim --record-sensors: HyQ trot, 2.3 s (fixture; host only)
 #   timing.replay_json          wbc-timing on that log, 2 passes: --json has the expected
-#                               fields, the replay reproduces every recorded command bit for bit
+#                               fields (incl. the own cost / excess split and the build),
+#                               the replay reproduces every recorded command bit for bit
 #   timing.replay_tick          --replay-tick: one tick alone, output equal to the recording
 #   timing.replay_committed     the committed < 1 MB log (tests/data/timing), also under qemu
 #   timing.bad_input            missing / truncated / foreign files, wrong robot, wrong params,
@@ -68,7 +69,7 @@ if(TARGET wbc-sim)
   add_test(NAME timing.replay_json
            COMMAND ${CMAKE_COMMAND} -DEXE=${_exe} "-DARGS=${_short};--passes;2"
                    -DJSON=${_dir}/replay.json -DCHECK=${_check}
-                   "-DCHECKS=tool=wbc-timing;mode=replay;passes=2;logs.0.ticks=2300;ticks_timed=4600;logs.0.replay_identical_ticks==logs.0.ticks;logs.0.replay_mode_mismatches=0;logs.0.final_mode=active;tick.median_us=#;tick.p999_us=#;tick.max_us=#;tick_wbc.count=#;stages.estimation.median_us=#;stages.model.median_us=#;stages.gait.median_us=#;stages.qp_build.median_us=#;stages.qp_solve.p999_us=#;stages.torques.max_us=#;worst.tick=*;worst.log=*;conditions.mlockall.requested=OFF;conditions.cpus_online=#"
+                   "-DCHECKS=tool=wbc-timing;mode=replay;passes=2;logs.0.ticks=2300;ticks_timed=4600;logs.0.replay_identical_ticks==logs.0.ticks;logs.0.replay_mode_mismatches=0;logs.0.final_mode=active;tick.median_us=#;tick.p999_us=#;tick.max_us=#;tick_wbc.count=#;stages.estimation.median_us=#;stages.model.median_us=#;stages.gait.median_us=#;stages.qp_build.median_us=#;stages.qp_solve.p999_us=#;stages.torques.max_us=#;worst.tick=*;worst.log=*;conditions.mlockall.requested=OFF;conditions.cpus_online=#;conditions.march=*;conditions.vector_isa=*;tick_own_cost.count=2300;tick_excess.count==ticks_timed;tick_own_cost.min_us==tick.min_us;tick_own_cost.median_us=#;tick_excess.p999_us=*"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.cmake)
   add_test(NAME timing.replay_tick
            COMMAND ${CMAKE_COMMAND} -DEXE=${_exe} "-DARGS=--replay-tick;2000;${_short};--repeat;50"

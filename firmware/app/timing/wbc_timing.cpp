@@ -148,6 +148,31 @@ double stealMs() {
   return static_cast<double>(v[7]) * 1000.0 / static_cast<double>(hz);
 }
 
+#ifndef WBC_MARCH_STRING
+#define WBC_MARCH_STRING ""
+#endif
+/// The CPU the tick was compiled for (CMake WBC_MARCH) and the widest vector ISA the
+/// compiler was allowed: instruction counts and tick times depend on both.
+std::string buildMarch() {
+  const std::string m = WBC_MARCH_STRING;
+  return m.empty() ? std::string("compiler default") : "-march=" + m;
+}
+const char* buildVectorIsa() {
+#if defined(__AVX512F__)
+  return "AVX-512";
+#elif defined(__AVX2__) && defined(__FMA__)
+  return "AVX2 + FMA";
+#elif defined(__AVX__)
+  return "AVX";
+#elif defined(__SSE2__)
+  return "SSE2";
+#elif defined(__ARM_NEON)
+  return "NEON";
+#else
+  return "none";
+#endif
+}
+
 std::string cpuModel() {
   std::ifstream f("/proc/cpuinfo");
   std::string line;
@@ -267,6 +292,8 @@ RtState setUpRealTime(const Options& o, LoadGenerator& load) {
                   "; kernel " + u.release + (preempt_rt ? " (PREEMPT_RT)" : " (no PREEMPT_RT)") +
                   "; " + std::to_string(ncpu) + " CPUs online (" + cpuModel() +
                   "); loadavg at start " + loadavg);
+  lines.push_back("  build: " + buildMarch() + " (vector ISA " + buildVectorIsa() + "), scalar " +
+                  (sizeof(Scalar) == 4 ? "float" : "double"));
   lines.push_back("  RT throttling: sched_rt_runtime_us " + rt_runtime + " of sched_rt_period_us " +
                   rt_period + "; replay pacing: " +
                   (o.cyclic_s > 0   ? std::string("n/a (cyclic mode)")
@@ -286,6 +313,8 @@ RtState setUpRealTime(const Options& o, LoadGenerator& load) {
                   {"preempt_rt", jbool(preempt_rt)},
                   {"cpus_online", jint(ncpu)},
                   {"cpu_model", jstr(cpuModel())},
+                  {"march", jstr(buildMarch())},
+                  {"vector_isa", jstr(buildVectorIsa())},
                   {"loadavg_start", jstr(loadavg)},
                   {"sched_rt_runtime_us", jstr(rt_runtime)},
                   {"sched_rt_period_us", jstr(rt_period)},
@@ -632,6 +661,22 @@ int runReplay(const Options& o, std::vector<LoadedLog>& logs, const RtState& rts
   hist_ns = all;
 
   const Summary s_all = summarize(all), s_wbc = summarize(wbc_ticks), s_int = summarize(internal);
+  // The platform's share of the tail: every tick is replayed `passes` times on the same
+  // input, so its minimum over the passes is what the tick itself costs here, and a
+  // sample's excess over that minimum is time the tick did not use (preemption, interrupts,
+  // the hypervisor, cache eviction by others). `all` is in pass, log, tick order.
+  std::vector<std::int64_t> own, excess;
+  if (passes >= 2) {
+    own.reserve(per_pass);
+    excess.reserve(all.size());
+    for (std::size_t li = 0; li < logs.size(); ++li)
+      own.insert(own.end(), tick_min[li].begin(), tick_min[li].end());
+    std::size_t i = 0;
+    for (long long pass = 0; pass < passes; ++pass)
+      for (std::size_t li = 0; li < logs.size(); ++li)
+        for (const std::int64_t m : tick_min[li]) excess.push_back(all[i++] - m);
+  }
+  const Summary s_own = summarize(own), s_excess = summarize(excess);
   Summary s_stage[kStages];
   for (int s = 0; s < kStages; ++s) s_stage[s] = summarize(stage[s]);
   std::vector<std::int64_t> iters64(iters_all.begin(), iters_all.end());
@@ -789,6 +834,15 @@ int runReplay(const Options& o, std::vector<LoadedLog>& logs, const RtState& rts
   text += fmtSummary("all ticks", s_all);
   text += fmtSummary("whole-body", s_wbc);
   text += fmtSummary("internal", s_int);
+  if (passes >= 2) {
+    text += "per tick, the tick's own cost and the platform's share (" + std::to_string(passes) +
+            " passes): own cost = each tick's minimum over the passes, excess = each sample minus "
+            "its tick's own cost (0 for one sample of each tick, by definition):\n";
+    text += fmtSummary("own cost", s_own);
+    text += fmtSummary("excess", s_excess);
+  } else {
+    text += "own cost / platform share: needs --passes >= 2\n";
+  }
   text += "per stage (the controller's own stage timestamps, whole-body ticks):\n";
   for (int s = 0; s < kStages; ++s) text += fmtSummary(stage_names[s], s_stage[s]);
   std::snprintf(b, sizeof b,
@@ -824,6 +878,14 @@ int runReplay(const Options& o, std::vector<LoadedLog>& logs, const RtState& rts
   text += "targets (issue #7, all ticks):\n";
   text += target("median", s_all.median_ns, 25) + target("p99.9", s_all.p999_ns, 60) +
           target("max", s_all.max_ns, 150);
+  if (passes >= 2) {
+    // Not the issue's measure (that is every sample): what the same targets say of the
+    // tick's own cost, to tell a slow tick from a slow platform.
+    text +=
+        "  the same targets on the ticks' own cost (min over passes; not the issue's measure):\n";
+    text += target("median", s_own.median_ns, 25) + target("p99.9", s_own.p999_ns, 60) +
+            target("max", s_own.max_ns, 150);
+  }
 
   // ---- json
   JFields stages_j;
@@ -840,6 +902,8 @@ int runReplay(const Options& o, std::vector<LoadedLog>& logs, const RtState& rts
        {"tick", jsummary(s_all)},
        {"tick_wbc", jsummary(s_wbc)},
        {"tick_internal", jsummary(s_int)},
+       {"tick_own_cost", passes >= 2 ? jsummary(s_own) : std::string("null")},
+       {"tick_excess", passes >= 2 ? jsummary(s_excess) : std::string("null")},
        {"stages", jobj(stages_j)},
        {"qp_iterations", jobj({{"median", jint(s_iter.median_ns)},
                                {"p999", jint(s_iter.p999_ns)},
