@@ -5,11 +5,27 @@ option(WBC_BUILD_BENCHMARKS "Build Google Benchmark targets" ON)
 option(WBC_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(WBC_USE_FLOAT "Firmware scalar is float instead of double" OFF)
 option(WBC_STACK_USAGE "Firmware libraries also write -fstack-usage (.su) and -fcallgraph-info=su (.ci) files (scripts/tick_stack.sh)" OFF)
+set(WBC_MARCH "" CACHE STRING
+    "Target CPU of every target (-march=VALUE), e.g. x86-64-v3 for an AVX2 + FMA robot computer; empty = the compiler's default (x86-64: SSE2)")
 set(WBC_CODEGEN_EXECUTABLE "" CACHE FILEPATH
     "Host-built wbc-codegen to use instead of building one (cross builds)")
 
 if(CMAKE_CROSSCOMPILING)
   set(WBC_HOST_TOOLS OFF CACHE BOOL "" FORCE)
+endif()
+
+if(WBC_MARCH)
+  # The solver's kernels are fixed-length column operations over 24-30 doubles (issue 7):
+  # 256-bit FMA instead of SSE2's 128-bit multiply + add takes ~25 % of the heavy ticks'
+  # instructions (README, "Deterministic figures"). Every target gets it, so the simulator's
+  # recorded logs and the replayed tick come from one build.
+  include(CheckCXXCompilerFlag)
+  string(MAKE_C_IDENTIFIER "WBC_MARCH_OK_${WBC_MARCH}" _wbc_march_ok)
+  check_cxx_compiler_flag("-march=${WBC_MARCH}" ${_wbc_march_ok})
+  if(NOT ${_wbc_march_ok})
+    message(FATAL_ERROR "WBC_MARCH=${WBC_MARCH}: ${CMAKE_CXX_COMPILER} rejects -march=${WBC_MARCH}")
+  endif()
+  add_compile_options(-march=${WBC_MARCH})
 endif()
 
 if(WBC_SANITIZE)

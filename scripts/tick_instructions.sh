@@ -2,7 +2,7 @@
 # Instruction count of the worst recorded controller ticks (deterministic, unlike
 # wall time on a shared VM), with valgrind --tool=callgrind.
 #
-#   scripts/tick_instructions.sh [BUILD_DIR [OUT_DIR]]   # defaults: build, BUILD_DIR/timing-figures
+#   [TIMING_LOGS=DIR] scripts/tick_instructions.sh [BUILD_DIR [OUT_DIR]]   # defaults: build, BUILD_DIR/timing-figures
 #
 #  1. the sensor logs of scripts/record_timing_logs.sh (recorded if BUILD_DIR/timing-logs
 #     has none) are replayed by wbc-timing (3 passes) to pick the candidates: the 5
@@ -26,7 +26,7 @@ command -v valgrind >/dev/null || { echo "tick_instructions: valgrind missing (s
 [ -f /usr/include/valgrind/callgrind.h ] || { echo "tick_instructions: /usr/include/valgrind/callgrind.h missing (package valgrind)" >&2; exit 1; }
 cmake --build "$build" --target wbc-timing >/dev/null
 timing=$build/firmware/app/wbc-timing
-logs=$build/timing-logs
+logs=${TIMING_LOGS:-$build/timing-logs}  # TIMING_LOGS=DIR: another set of recorded logs
 [ -f "$logs/trot.wbclog" ] || "$src/scripts/record_timing_logs.sh" "$build" "$logs"
 "$timing" "$logs"/{trot,crawl,switch,rough,fall}.wbclog --passes 3 --json "$out/candidates.json" >/dev/null
 

@@ -33,6 +33,8 @@ add_executable(wbc-timing timing/wbc_timing.cpp)
 target_link_libraries(wbc-timing PRIVATE wbc_controller wbc_robots wbc_app_params wbc_sensor_log
                                          wbc_rt)
 wbc_warnings(wbc-timing)
+# The report says which CPU the tick was compiled for (instruction counts depend on it).
+target_compile_definitions(wbc-timing PRIVATE WBC_MARCH_STRING="${WBC_MARCH}")
 # wbc-qp-sequence: a log's S1 problems re-solved by the solver alone (solver changes, issue 7).
 add_executable(wbc-qp-sequence timing/wbc_qp_sequence.cpp)
 target_link_libraries(wbc-qp-sequence PRIVATE wbc_controller wbc_robots wbc_app_params
