@@ -26,7 +26,7 @@ wbc:
   w_orientation: 1.0e3      # eq. 8 weight
   w_posture: 1.0            # eq. 9 weight
   regularization: 1.0e-6    # Table 2 Hessian regularisation
-  qp_step_budget: 0         # GI steps per S1 solve [steps], 0 = unbounded; 15 bounds the worst recorded tick to ~0.27 M instructions but costs rough-ground runs (README timing)
+  qp_step_budget: 40        # GI steps per S1 solve [steps], 0 = unbounded; as robots/hyq (README timing)
   kp_orientation: [1000, 1000, 1000]   # §5 [1/s^2]
   kd_orientation: [100, 100, 100]      # §5 [1/s]
   posture_swing:  {kp: [300, 300, 300], kd: [8, 12, 5]}     # §5
