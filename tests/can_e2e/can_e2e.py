@@ -49,13 +49,6 @@ DRIVER_FAULT, OUT_OF_RANGE = 1 << 3, 1 << 2
 STALE, COMM = 1 << 0, 1 << 1
 MODE_ACTIVE, MODE_DAMPING = 2, 4
 TRIPPING = ("silent", "busoff")  # faults the controller's rule must turn into damping
-# The longest run of one joint's replies the injected fault itself may cost next to a machine
-# stall [s]: at a per-reply rate p, a run of k lost replies of one joint happens about
-# 12 joints x 5000 ticks x p^k times per run; k is the longest run with >= 0.05 of them
-# (drop1 p = 0.01: 3; drop10 0.1: 6; delay 0.05: 4; corrupt 0.02: 3). A stall that,
-# with such a run, reaches the sensor timeout makes the run inconclusive (session 8's
-# CI: drop10, an emulator stall of 19.4 ms, then 6 ms of that joint's replies lost).
-FAULT_RUN_S = {"drop1": 0.003, "drop10": 0.006, "delay": 0.004, "corrupt": 0.003}
 
 SCENARIOS = {
     # name: (emulator fault args, firmware duration [s], stats window [s])
@@ -128,8 +121,7 @@ def main():
         rc, stalled = run(*sys.argv[1:])
         if rc == 0 or not stalled:
             return rc
-        print("attempt %d inconclusive: the firmware or the emulator was stalled %.1f ms (with the fault's own "
-              "longest run of lost replies, past the sensor timeout); again" %
+        print("attempt %d inconclusive: the firmware or the emulator was stalled %.1f ms (> sensor timeout); again" %
               (attempt, stalled * 1e3))
     return 1
 
@@ -236,7 +228,7 @@ def run(name, fw, emu, cmd_tool, canlog_tool):
     gap = gt.get("max_tick_gap_s", 0.0)
     print("emulator worst gap between ticks %.3f ms at t = %.3f s" % (1e3 * gap, gt.get("max_tick_gap_sim_time_s", 0)))
     worst_stall = max(worst, gap)
-    stalled = worst_stall if worst_stall > SENSOR_TIMEOUT - 0.002 - FAULT_RUN_S.get(name, 0.0) else 0
+    stalled = worst_stall if worst_stall > SENSOR_TIMEOUT - 0.002 else 0
 
     # ---- the rule and the 3-tick reaction ----
     fired = None
