@@ -172,6 +172,15 @@ int runEmulator(const EmulatorConfig& cfg, EmulatorSummary& sum) {
     (void)bus[u(b)]->send(f);
   };
 
+  // Worst wall-clock gap between two ticks' replies (the test harness's stall figure).
+  auto noteTickGap = [&] {
+    if (tick <= 1) return;
+    if (const double gap = wallSince(last_tick_end); gap > sum.max_tick_gap) {
+      sum.max_tick_gap = gap;
+      sum.max_tick_gap_sim_time = world->time();
+    }
+  };
+
   for (;;) {
     if (world->time() >= cfg.duration - 1e-9) {
       sum.end_reason = "duration";
@@ -232,6 +241,11 @@ int runEmulator(const EmulatorConfig& cfg, EmulatorSummary& sum) {
     for (int b = 0; b < hc.n_buses; ++b) {
       if (bus[u(b)]->peerDisconnects() > 0) {
         sum.end_reason = "firmware disconnected";
+        // The time since the last tick counts as a gap too: a firmware that leaves normally
+        // sent its last commands a tick ago, while an emulator that stopped serving ticks
+        // until the firmware left (session 8's CI: ~124 ms, every reply missing for the
+        // firmware's last 0.12 s) has no later tick whose gap would show it.
+        noteTickGap();
         goto done;
       }
     }
@@ -354,12 +368,7 @@ int runEmulator(const EmulatorConfig& cfg, EmulatorSummary& sum) {
       for (auto& f : fr) sendTo(hc.imu.bus, f);
       sum.imu_frames += 3;
     }
-    if (tick > 1) {
-      if (const double gap = wallSince(last_tick_end); gap > sum.max_tick_gap) {
-        sum.max_tick_gap = gap;
-        sum.max_tick_gap_sim_time = world->time();
-      }
-    }
+    noteTickGap();
     last_tick_end = Clock::now();
     // ---- ground-truth metrics (never sent to the firmware) ----
     gt = world->groundTruth();
