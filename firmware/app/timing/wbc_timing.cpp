@@ -666,7 +666,7 @@ int runReplay(const Options& o, std::vector<LoadedLog>& logs, const RtState& rts
   // sample's excess over that minimum is time the tick did not use (preemption, interrupts,
   // the hypervisor, cache eviction by others). `all` is in pass, log, tick order.
   std::vector<std::int64_t> own, excess;
-  if (passes >= 2) {
+  if (passes >= 2 && all.size() == per_pass * static_cast<std::size_t>(passes)) {
     own.reserve(per_pass);
     excess.reserve(all.size());
     for (std::size_t li = 0; li < logs.size(); ++li)
