@@ -666,7 +666,8 @@ int runReplay(const Options& o, std::vector<LoadedLog>& logs, const RtState& rts
   // sample's excess over that minimum is time the tick did not use (preemption, interrupts,
   // the hypervisor, cache eviction by others). `all` is in pass, log, tick order.
   std::vector<std::int64_t> own, excess;
-  if (passes >= 2 && all.size() == per_pass * static_cast<std::size_t>(passes)) {
+  const bool have_own = passes >= 2 && all.size() == per_pass * static_cast<std::size_t>(passes);
+  if (have_own) {
     own.reserve(per_pass);
     excess.reserve(all.size());
     for (std::size_t li = 0; li < logs.size(); ++li)
@@ -834,7 +835,7 @@ int runReplay(const Options& o, std::vector<LoadedLog>& logs, const RtState& rts
   text += fmtSummary("all ticks", s_all);
   text += fmtSummary("whole-body", s_wbc);
   text += fmtSummary("internal", s_int);
-  if (passes >= 2) {
+  if (have_own) {
     text += "per tick, the tick's own cost and the platform's share (" + std::to_string(passes) +
             " passes): own cost = each tick's minimum over the passes, excess = each sample minus "
             "its tick's own cost (0 for one sample of each tick, by definition):\n";
@@ -878,7 +879,7 @@ int runReplay(const Options& o, std::vector<LoadedLog>& logs, const RtState& rts
   text += "targets (issue #7, all ticks):\n";
   text += target("median", s_all.median_ns, 25) + target("p99.9", s_all.p999_ns, 60) +
           target("max", s_all.max_ns, 150);
-  if (passes >= 2) {
+  if (have_own) {
     // Not the issue's measure (that is every sample): what the same targets say of the
     // tick's own cost, to tell a slow tick from a slow platform.
     text +=
@@ -902,8 +903,8 @@ int runReplay(const Options& o, std::vector<LoadedLog>& logs, const RtState& rts
        {"tick", jsummary(s_all)},
        {"tick_wbc", jsummary(s_wbc)},
        {"tick_internal", jsummary(s_int)},
-       {"tick_own_cost", passes >= 2 ? jsummary(s_own) : std::string("null")},
-       {"tick_excess", passes >= 2 ? jsummary(s_excess) : std::string("null")},
+       {"tick_own_cost", have_own ? jsummary(s_own) : std::string("null")},
+       {"tick_excess", have_own ? jsummary(s_excess) : std::string("null")},
        {"stages", jobj(stages_j)},
        {"qp_iterations", jobj({{"median", jint(s_iter.median_ns)},
                                {"p999", jint(s_iter.p999_ns)},
