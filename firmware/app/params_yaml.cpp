@@ -251,6 +251,8 @@ ControllerParams read(const Reader& r) {
   p.slope_pitch_relief = r.number("slope.pitch_relief", 0, 1);
   p.slope_timing_pitch_low = r.number("slope.timing_pitch_low", 0, 1);
   p.slope_timing_pitch_high = r.number("slope.timing_pitch_high", 0, 1);
+  p.slope_duty_pitch_low = r.number("slope.duty_pitch_low", 0, 1);
+  p.slope_duty_pitch_high = r.number("slope.duty_pitch_high", 0, 1);
   // step-up adaptation (issue 8 session 6, helper B)
   p.step_up_threshold = r.number("gait.step_up_threshold", 0, 0.5);
   p.step_up_clearance = r.number("gait.step_up_clearance", 0, 0.5);

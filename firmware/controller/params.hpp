@@ -241,12 +241,19 @@ struct ControllerParams {
   /// pitched less than the slope puts the feet under the hips with less HFE.
   Scalar slope_pitch_relief = 0.0;
   /// Slope timing: the share of the rough-terrain gait changes (rough_trot_frequency,
-  /// rough_step_height, rough_trot_duty, rough_stance_tracking_xy) is at least |theta|
-  /// scaled from slope_timing_pitch_low (0) to slope_timing_pitch_high (1) [rad]
+  /// rough_step_height, rough_stance_tracking_xy; not rough_trot_duty, below) is at least
+  /// |theta| scaled from slope_timing_pitch_low (0) to slope_timing_pitch_high (1) [rad]
   /// (high <= low = off). The roughness decays on a uniform slope, and the longer 2 Hz
   /// stride takes a front foot further behind its hip than HyQ's HFE range allows.
   Scalar slope_timing_pitch_low = 0.0;
   Scalar slope_timing_pitch_high = 0.0;
+  /// The four-feet phase of rough_trot_duty is for rough ground, not for slopes: its share
+  /// (the roughness share) is scaled by 1 at |theta| <= slope_duty_pitch_low down to 0 at
+  /// slope_duty_pitch_high [rad] (high <= low = off: the roughness share alone). A slope's
+  /// entry reads as rough (the plane lags its footholds: 25-40 mm on HyQ's 20 deg), and
+  /// HyQ's 20 deg down probe went 9/10 -> 5/10 with the phase there (README).
+  Scalar slope_duty_pitch_low = 0.0;
+  Scalar slope_duty_pitch_high = 0.0;
 
   // ---- step-up adaptation (issue 8, session 6, helper B; a blind robot's memory of a riser
   // from its own touch-downs, leg kinematics only). step_up_threshold 0 = off = the apex and

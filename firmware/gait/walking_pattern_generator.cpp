@@ -94,6 +94,13 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   // Slope timing (params.hpp slope_timing_pitch_*): a steep estimated slope takes the rough
   // share too (the roughness decays on a uniform slope, the plane fits its footholds).
   const Scalar slope_pitch = terrainPitchAlongX(in.H_n_terrain);
+  // The four-feet phase (rough_trot_duty) takes the roughness share, faded out on slopes
+  // (params.hpp slope_duty_pitch_*).
+  Scalar duty_s = rough_s;
+  if (p.slope_duty_pitch_high > p.slope_duty_pitch_low)
+    duty_s *= 1 - clamp((slope_pitch - p.slope_duty_pitch_low) /
+                            (p.slope_duty_pitch_high - p.slope_duty_pitch_low),
+                        0, 1);
   if (p.slope_timing_pitch_high > p.slope_timing_pitch_low)
     rough_s = std::fmax(rough_s, clamp((slope_pitch - p.slope_timing_pitch_low) /
                                            (p.slope_timing_pitch_high - p.slope_timing_pitch_low),
@@ -104,7 +111,7 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
     const Scalar duty = p.rough_trot_duty > 0 ? p.rough_trot_duty : p.trot.duty_factor;
     scheduler_.setTrotTiming(
         p.trot.swing_frequency + s * (p.rough_trot_frequency - p.trot.swing_frequency),
-        p.trot.duty_factor + s * (duty - p.trot.duty_factor));
+        p.trot.duty_factor + duty_s * (duty - p.trot.duty_factor));
   }
   // Trot's next support line (issue 8, gait/trot_support.hpp): the CoM relative to the base
   // origin in H (model constant through the IMU attitude), and the lift-off hold: while the

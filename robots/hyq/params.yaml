@@ -51,7 +51,9 @@ gait:
   step_up_rise: 0.15           # adapted swing rises first for this fraction of T_sw [-]
   step_up_swings: 6           # the same-side hind leg's swings adapted after a front foot climbed [-]
   step_up_across: false       # true: a front foot's slide off an edge also adapts the other front leg's next swing [-]
-  rough_trot_duty: 0.0         # trot duty factor at roughness_high, 0 = keep trot.duty_factor [-]
+  # HyQ: duty 0.6 on rough ground (issue 8 session 9, README "Rough-terrain trot timing"): a
+  # four-feet phase at each diagonal switch; +-6 cm 39 -> 61/100 seeds, faded out on slopes.
+  rough_trot_duty: 0.6         # trot duty factor at roughness_high, 0 = keep trot.duty_factor [-]
   rough_stance_tracking_xy: 0.0  # stance tracking x, y at roughness_high, 0 = keep [1/s]
   roughness_low: 0.0035        # roughness where the trot starts to speed up [m]
   roughness_high: 0.005        # roughness at rough_trot_frequency [m]
@@ -131,3 +133,5 @@ slope:
   pitch_relief: 0.23        # trunk pitch reference closer to level by this x (|pitch| - spread_start) [rad/rad], 0 = off
   timing_pitch_low: 0.2     # rough-terrain gait share from 0 at this |terrain pitch| [rad] ...
   timing_pitch_high: 0.25   # ... to 1 at this one (high <= low = off) [rad]
+  duty_pitch_low: 0.1       # rough_trot_duty's four-feet phase faded out from this |terrain pitch| [rad] ...
+  duty_pitch_high: 0.2      # ... to none at this one (high <= low = off) [rad]

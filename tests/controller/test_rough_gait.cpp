@@ -105,9 +105,9 @@ TEST(GaitScheduler, SetTrotTimingGivesAFourFeetPhaseThatAbsorbsALateTouchDown) {
 /// reports contact as soon as detection is on, and the measured feet of the LF-RH diagonal
 /// are `dz` [m] higher (in H) than those of RF-LH (a terrain with that step between the
 /// diagonals' footholds). Returns the trot frequency after `seconds` and fills the lift-off
-/// count of LF.
+/// count of LF. `terrain_pitch` [rad] tilts the terrain normal the WPG is given about y.
 WpgOutput trotAfter(const char* robot, const ControllerParams& p, double dz, double seconds,
-                    int& lf_liftoffs) {
+                    int& lf_liftoffs, double terrain_pitch = 0) {
   test::NominalWpg rig;
   if (!test::makeNominalWpg(robot, p, rig)) return {};
   WalkingPatternGenerator& wpg = rig.wpg;
@@ -119,6 +119,7 @@ WpgOutput trotAfter(const char* robot, const ControllerParams& p, double dz, dou
   wi.dt = 0.001;
   wi.gait = Gait::kTrot;
   wi.height_des = p.nominal_height;
+  wi.H_n_terrain = Vec3(std::sin(terrain_pitch), 0, std::cos(terrain_pitch));
   WpgOutput out;
   lf_liftoffs = 0;
   LegState lf_prev = LegState::kStance;
@@ -193,6 +194,36 @@ TEST(RoughTrot, AnymalUnevenFootholdsSwitchFrequencyDutyAndTracking) {
   constexpr double kShareTol = std::is_same_v<Scalar, float> ? 1e-6 : 1e-9;  // float: ~1e-7 / 0.15
   EXPECT_NEAR((o2.trot_duty - p.trot.duty_factor) / (p.rough_trot_duty - p.trot.duty_factor), share,
               kShareTol);
+}
+
+TEST(RoughTrot, HyqFourFeetPhaseOnRoughGroundFadesOutOnSlopes) {
+  // HyQ's rough duty (README "Rough-terrain trot timing", session 9) is for rough ground;
+  // slope.duty_pitch_low/high fade it out by the estimated terrain pitch, while the faster
+  // timing stays (the slope timing keeps its share at least |pitch|-scaled).
+  const ControllerParams p = hyqParams();
+  ASSERT_GT(p.rough_trot_duty, p.trot.duty_factor);
+  ASSERT_GT(p.slope_duty_pitch_high, p.slope_duty_pitch_low);
+  int n = 0;
+  WpgOutput out = trotAfter("hyq", p, 0.03, 6.0, n);  // rough, level
+  EXPECT_DOUBLE_EQ(out.trot_frequency, p.rough_trot_frequency);
+  EXPECT_DOUBLE_EQ(out.trot_duty, p.rough_trot_duty);
+  // Past duty_pitch_high: the trot's own duty, the rough frequency (the tilted plane reads
+  // the level feet as rough, and the slope timing share is 1 there as well).
+  const double steep = p.slope_duty_pitch_high + 0.05;
+  out = trotAfter("hyq", p, 0.03, 6.0, n, steep);
+  EXPECT_DOUBLE_EQ(out.trot_frequency, p.rough_trot_frequency);
+  EXPECT_DOUBLE_EQ(out.trot_duty, p.trot.duty_factor);
+  out = trotAfter("hyq", p, 0.03, 6.0, n, -steep);  // downhill alike (|pitch|)
+  EXPECT_DOUBLE_EQ(out.trot_duty, p.trot.duty_factor);
+  // Halfway through the fade: half the four-feet phase.
+  const double mid = 0.5 * (p.slope_duty_pitch_low + p.slope_duty_pitch_high);
+  out = trotAfter("hyq", p, 0.03, 6.0, n, mid);
+  EXPECT_NEAR(out.trot_duty, 0.5 * (p.trot.duty_factor + p.rough_trot_duty), 1e-5);
+  // Off (high <= low): the roughness share alone, on the slope too.
+  ControllerParams off = p;
+  off.slope_duty_pitch_high = off.slope_duty_pitch_low;
+  out = trotAfter("hyq", off, 0.03, 6.0, n, steep);
+  EXPECT_DOUBLE_EQ(out.trot_duty, p.rough_trot_duty);
 }
 
 TEST(RoughTrot, ZeroDutyAndTrackingKeepTheTrotsOwn) {

@@ -138,8 +138,10 @@ Script lfStepsUp() {
 
 TEST(StepUp, AFrontFootThatClimbedAdaptsTheSameSideHindSwings) {
   const ControllerParams p = stepUpOn();
-  const Swings s = trot(p, lfStepsUp(), 3.0);
-  const Swings s_off = trot(off(p), lfStepsUp(), 3.0);
+  // 4 s: the climb makes the ground read rough, and HyQ's rough duty 0.6 (a 0.83 s trot
+  // cycle at 3 Hz) leaves LH 3 swings in 3 s.
+  const Swings s = trot(p, lfStepsUp(), 4.0);
+  const Swings s_off = trot(off(p), lfStepsUp(), 4.0);
   ASSERT_GE(s.apex[kLH].size(), 4u);
   ASSERT_EQ(s.apex[kLH].size(), s_off.apex[kLH].size());
   // LF's climb counts at its next lift-off (where it stood); LH's swings after that clear the

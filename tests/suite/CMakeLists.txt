@@ -4,7 +4,7 @@
 # (30-50 s on the shared dev machine), plus 18 (9 per robot) with the published descriptions.
 # Counts are the measured ones (README table, seeds 1-2); scenarios that miss the issue's
 # targets are left out here (they would only assert a failure). HyQ +-6 cm and cobbles trot
-# run over 30 and 10 seeds in suite_rough_terrain_hyq(_6cm) below: at 2 seeds a 30-40 % cell
+# run over 60 and 10 seeds in suite_rough_terrain_hyq(_6cm) below: at 2 seeds a 60 % cell
 # asserts a coin flip that any change of the controller reshuffles.
 if(TARGET wbc-suite AND TARGET wbc-sim)
   set(_req
@@ -43,11 +43,12 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
 
   # HyQ's rough trot cells. Cobbles over the suite's 10 seeds at 9 (measured 10/10 with the
   # rough-ground trot apex rough_step_height 0.12, also at 0.13 and 0.15, and after every
-  # solver change since). +-6 cm (target 90 %, missed: README says why) over 30 seeds: on
-  # seeds 1-10 it read 7/10 (session 5) and 4/10 after a change that only moved rounding
-  # (session 6: the contact Hessian summed in another order), and 11/30 and 14/30 over
-  # seeds 1-30 with and without a QP step budget of 20, so its rate is ~40 % and 10 seeds
-  # assert a coin flip. Asserted at 6 of 30 (P(<= 5) ~ 0.6 % at a rate of 0.4).
+  # solver change since; 91 -> 95/100 with the rough duty 0.6). +-6 cm (target 90 %, missed:
+  # README says why) over 60 seeds: its outcomes reshuffle per seed with any change (seeds
+  # 1-10 read 7/10, then 4/10 after a change that only moved rounding), so 10 seeds assert a
+  # coin flip. With the rough duty 0.6 (session 9) 37/60 and 61/100, against 26/60 and
+  # 39/100 at duty 0.5. Asserted at 28 of 60: P(<= 27) ~ 1.3 % at a rate of 0.6, while the
+  # duty-0.5 rate of 0.4 would pass it only ~17 % of the time.
   add_test(NAME suite_rough_terrain_hyq
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_hyq
                    --seeds 10 --jobs 2 --robots hyq --gaits trot --only cobbles_8cm
@@ -55,8 +56,8 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   set_tests_properties(suite_rough_terrain_hyq PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
   add_test(NAME suite_rough_terrain_hyq_6cm
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_hyq_6cm
-                   --seeds 30 --jobs 2 --robots hyq --gaits trot --only rough_6cm
-                   --require rough_6cm/hyq/trot>=6)
+                   --seeds 60 --jobs 2 --robots hyq --gaits trot --only rough_6cm
+                   --require rough_6cm/hyq/trot>=28)
   set_tests_properties(suite_rough_terrain_hyq_6cm PROPERTIES LABELS "suite;closed_loop" TIMEOUT 900)
 
   # HyQ's 20 deg slopes (README "Slope posture"): up 0/1 before the slope posture (short,
