@@ -250,8 +250,9 @@ struct ControllerParams {
   /// The four-feet phase of rough_trot_duty is for rough ground, not for slopes: its share
   /// (the roughness share) is scaled by 1 at |theta| <= slope_duty_pitch_low down to 0 at
   /// slope_duty_pitch_high [rad] (high <= low = off: the roughness share alone). A slope's
-  /// entry reads as rough (the plane lags its footholds: 25-40 mm on HyQ's 20 deg), and
-  /// HyQ's 20 deg down probe went 9/10 -> 5/10 with the phase there (README).
+  /// entry reads as rough (the plane lags its footholds: 25-40 mm on HyQ's 20 deg): with no
+  /// fade HyQ lost both 20 deg cells, faded over 0.2-0.25 rad its 20 deg down probe went
+  /// 9/10 -> 5/10 (README "HyQ's rough duty 0.6").
   Scalar slope_duty_pitch_low = 0.0;
   Scalar slope_duty_pitch_high = 0.0;
 

@@ -51,7 +51,7 @@ gait:
   step_up_rise: 0.15           # adapted swing rises first for this fraction of T_sw [-]
   step_up_swings: 6           # the same-side hind leg's swings adapted after a front foot climbed [-]
   step_up_across: false       # true: a front foot's slide off an edge also adapts the other front leg's next swing [-]
-  # HyQ: duty 0.6 on rough ground (issue 8 session 9, README "Rough-terrain trot timing"): a
+  # HyQ: duty 0.6 on rough ground (issue 8 session 9, README "HyQ's rough duty 0.6"): a
   # four-feet phase at each diagonal switch; +-6 cm 39 -> 61/100 seeds, faded out on slopes.
   rough_trot_duty: 0.6         # trot duty factor at roughness_high, 0 = keep trot.duty_factor [-]
   rough_stance_tracking_xy: 0.0  # stance tracking x, y at roughness_high, 0 = keep [1/s]
