@@ -162,6 +162,7 @@ ControllerParams read(const Reader& r) {
   p.crawl = readGait(r, "gait.crawl");
   p.clik_gain = r.number("gait.clik_gain", 0, 1000);
   p.contact_threshold = r.number("gait.contact_threshold", 0, kBig);
+  p.touchdown_hold_time = r.number("gait.touchdown_hold_time", 0, 0.05);
   p.rough_trot_frequency = r.number("gait.rough_trot_frequency", 0, 20);
   if (p.rough_trot_frequency > 0 && p.rough_trot_frequency < 0.1)
     throw ParamError{"gait.rough_trot_frequency", "must be 0 (off) or at least 0.1 Hz"};

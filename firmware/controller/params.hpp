@@ -77,6 +77,12 @@ struct ControllerParams {
   GaitParams crawl{2.0, 0.75, {0.25, 0.75, 0.0, 0.5}, 0.1};  ///< LH, LF, RH, RF sequence
   Scalar clik_gain = 10;                                     ///< P of eq. 30-31 (Table 2) [1/s]
   Scalar contact_threshold = 50;  ///< normal force for haptic touch-down (§4.3) [N]
+  /// Haptic touch-down (§3.3) only once eq. 18's normal force has stayed above
+  /// contact_threshold for this long [s] (0 = the first tick above it, the paper's rule).
+  /// Against one-tick spikes in the air: an ANYmal foot read 44 N for one tick 3.5 cm above
+  /// the ground as the opposite foot slid off a cell edge, and that leg was then taken as
+  /// support (README "Touch-down hold").
+  Scalar touchdown_hold_time = 0;
   /// Rough-terrain trot timing (issue 8; §7 "the posture may need tuning per terrain"): the
   /// trot's swing frequency rises from trot.swing_frequency to rough_trot_frequency [Hz]
   /// (0 = off) as the measured roughness goes from roughness_low to roughness_high [m].

@@ -292,7 +292,11 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       const Scalar reach_time =
           p.max_reach_depth / (Scalar(3.14159265358979) * f_sw * l.step_height);
       const bool give_up = l.t_swing > T_sw + reach_time + T_sw / 2;
-      if ((detect && in.contact[i]) || give_up) {
+      // Touch-down hold (params.hpp touchdown_hold_time): the contact must last, half a
+      // tick of tolerance so that a hold of n ticks is n ticks whatever the rounding of dt.
+      l.t_contact = in.contact[i] ? l.t_contact + in.dt : Scalar(0);
+      const bool touched = in.contact[i] && l.t_contact + in.dt / 2 >= p.touchdown_hold_time;
+      if ((detect && touched) || give_up) {
         out.blind_touchdown[i] = give_up && !in.contact[i];
         // Roughness: this foothold's height off the terrain plane (normal H_n_terrain)
         // through each foot already down (leg kinematics, H axes, same tick).

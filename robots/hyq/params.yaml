@@ -40,6 +40,7 @@ gait:
   crawl: {swing_frequency: 2.5, duty_factor: 0.75, liftoff_phase: [0.25, 0.75, 0.0, 0.5], step_height: 0.1}
   clik_gain: 10             # Table 2 P [1/s]
   contact_threshold: 50     # §4.3 [N]
+  touchdown_hold_time: 0.0   # haptic touch-down once eq. 18 has read contact this long [s], 0 = first tick (§3.3)
   rough_trot_frequency: 3.0    # trot f_sw on rough ground, 0 = off (issue 8, §7) [Hz]
   rough_step_height: 0.12      # trot swing apex on rough ground (same roughness band), 0 = off [m] (README: +-6 cm 3 -> 7/10, 0.13: 4/10, 0.15: 0/10)
   rough_crawl_step_height: 0.12  # crawl swing apex on rough ground (same roughness band), 0 = off [m] (README: 10 cm up crawl 0 -> 1/1, 5/6 step positions)

@@ -226,6 +226,50 @@ TEST(RoughTrot, HyqFourFeetPhaseOnRoughGroundFadesOutOnSlopes) {
   EXPECT_DOUBLE_EQ(out.trot_duty, p.rough_trot_duty);
 }
 
+/// Trots `robot` in place on the nominal rig with params `p`: the feet in stance read
+/// contact, a swinging foot none, except LF, which reads contact for `spike` ticks in a row
+/// once it is in its swing-down (then none). Returns LF's state on the tick after the spike.
+LegState lfAfterContactSpike(const char* robot, const ControllerParams& p, int spike) {
+  test::NominalWpg rig;
+  if (!test::makeNominalWpg(robot, p, rig)) return LegState::kStance;
+  WpgInput wi;
+  wi.dt = 0.001;
+  wi.gait = Gait::kTrot;
+  wi.height_des = p.nominal_height;
+  WpgOutput out;
+  int injected = 0;
+  for (int k = 0; k < 3000; ++k) {
+    for (int i = 0; i < kNFeet; ++i) wi.contact[i] = out.state[i] == LegState::kStance;
+    const bool spiking = injected < spike && out.state[0] == LegState::kSwingDown;
+    if (spiking) {
+      wi.contact[0] = true;
+      ++injected;
+    } else if (injected == spike && spike > 0) {
+      wi.contact[0] = false;
+      rig.wpg.update(wi, rig.base, rig.kin, p.q_nominal, out);
+      return out.state[0];
+    }
+    rig.wpg.update(wi, rig.base, rig.kin, p.q_nominal, out);
+  }
+  ADD_FAILURE() << "LF never reached its swing-down";
+  return LegState::kStance;
+}
+
+TEST(TouchDownHold, AnymalTakesAContactOnlyAfterItLasted) {
+  // ANYmal's 3 ms hold (README "Touch-down hold"): a one- or two-tick reading of eq. 18 in
+  // the swing-down is not a touch-down, three ticks are; at 0 (the paper's rule, HyQ) one is.
+  const ControllerParams p = anymalParams();
+  ASSERT_GT(p.touchdown_hold_time, 0.0025);
+  ASSERT_LT(p.touchdown_hold_time, 0.0035);
+  EXPECT_EQ(lfAfterContactSpike("anymal", p, 1), LegState::kSwingDown);
+  EXPECT_EQ(lfAfterContactSpike("anymal", p, 2), LegState::kSwingDown);
+  EXPECT_EQ(lfAfterContactSpike("anymal", p, 3), LegState::kStance);
+  ControllerParams paper = p;
+  paper.touchdown_hold_time = 0;
+  EXPECT_EQ(lfAfterContactSpike("anymal", paper, 1), LegState::kStance);
+  EXPECT_EQ(hyqParams().touchdown_hold_time, 0);
+}
+
 TEST(RoughTrot, ZeroDutyAndTrackingKeepTheTrotsOwn) {
   ControllerParams p = anymalParams();
   p.rough_trot_duty = 0;
