@@ -69,6 +69,13 @@ inline Scalar terrainPitchAlongX(const Vec3& H_n) {
   return std::atan2(std::abs(H_n.x()), std::fmax(H_n.z(), Scalar(1e-3)));
 }
 
+/// Share in [0, 1] of `x` through the band [low, high] (0 below, 1 above), the form of the
+/// params' *_low / *_high pairs; 0 when the band is off (high <= low).
+inline Scalar bandShare(Scalar x, Scalar low, Scalar high) {
+  return high > low ? std::fmin(Scalar(1), std::fmax(Scalar(0), (x - low) / (high - low)))
+                    : Scalar(0);
+}
+
 /// How far an inclination `abs_pitch` [rad] is past `start` [rad] (0 below it): the slope
 /// posture of issue 8 (params.hpp slope_*) acts on this excess only, so flat ground, rough
 /// ground and 10 deg slopes (estimated |pitch| < start) keep the posture they had.

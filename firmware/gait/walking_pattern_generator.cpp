@@ -96,15 +96,10 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   const Scalar slope_pitch = terrainPitchAlongX(in.H_n_terrain);
   // The four-feet phase (rough_trot_duty) takes the roughness share, faded out on slopes
   // (params.hpp slope_duty_pitch_*).
-  Scalar duty_s = rough_s;
-  if (p.slope_duty_pitch_high > p.slope_duty_pitch_low)
-    duty_s *= 1 - clamp((slope_pitch - p.slope_duty_pitch_low) /
-                            (p.slope_duty_pitch_high - p.slope_duty_pitch_low),
-                        0, 1);
-  if (p.slope_timing_pitch_high > p.slope_timing_pitch_low)
-    rough_s = std::fmax(rough_s, clamp((slope_pitch - p.slope_timing_pitch_low) /
-                                           (p.slope_timing_pitch_high - p.slope_timing_pitch_low),
-                                       0, 1));
+  const Scalar duty_s =
+      rough_s * (1 - bandShare(slope_pitch, p.slope_duty_pitch_low, p.slope_duty_pitch_high));
+  rough_s = std::fmax(rough_s,
+                      bandShare(slope_pitch, p.slope_timing_pitch_low, p.slope_timing_pitch_high));
   if (p.rough_trot_frequency > 0) {
     const Scalar s = rough_s;
     rough_share_ = s;
@@ -218,6 +213,7 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
         if (p.rough_crawl_step_height > gp.step_height && out.schedule.gait == Gait::kCrawl)
           l.step_height += rough_s * (p.rough_crawl_step_height - gp.step_height);
         l.reflexes = 0;
+        l.t_contact = 0;  // the touch-down hold counts this swing's contact only
         // Rough-ground rise (rough_swing_rise): the trot swing rises before it advances.
         l.rise =
             out.schedule.gait == Gait::kTrot && i >= 2 ? rough_s * p.rough_swing_rise : Scalar(0);

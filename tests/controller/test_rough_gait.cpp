@@ -197,7 +197,7 @@ TEST(RoughTrot, AnymalUnevenFootholdsSwitchFrequencyDutyAndTracking) {
 }
 
 TEST(RoughTrot, HyqFourFeetPhaseOnRoughGroundFadesOutOnSlopes) {
-  // HyQ's rough duty (README "Rough-terrain trot timing", session 9) is for rough ground;
+  // HyQ's rough duty (README "HyQ's rough duty 0.6", session 9) is for rough ground;
   // slope.duty_pitch_low/high fade it out by the estimated terrain pitch, while the faster
   // timing stays (the slope timing keeps its share at least |pitch|-scaled).
   const ControllerParams p = hyqParams();
