@@ -61,7 +61,9 @@ gait:
   rough_stance_tracking_xy: 5.0  # stance tracking x, y at roughness_high, 0 = keep [1/s]
   roughness_low: 0.003         # roughness where the rough timing starts [m]
   roughness_high: 0.005        # roughness at the full rough timing [m]
-  rough_step_height: 0       # trot swing apex on rough ground (same roughness band), 0 = off [m]
+  # ANYmal: 0.10 (issue 8 session 10, README "ANYmal's rough trot apex"): the 6 cm apex stubs
+  # 8 cm boxes; seeds 101-300 (suite criterion) cobbles 154 -> 179, +-6 cm 38 -> 87 of 200.
+  rough_step_height: 0.10    # trot swing apex on rough ground (same roughness band), 0 = off [m]
   # ANYmal: crawl apex 8 cm on rough ground (6 cm flat; cobbles are boxes up to 8 cm): with
   # 6 cm the crawl stubbed box sides and walked 0.19 m per step instead of 0.3 ("short" x9 on
   # cobbles; README "Rough terrain", helper A session 5).

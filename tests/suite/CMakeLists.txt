@@ -83,13 +83,23 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
 
   # ANYmal's +-3 cm trot over the suite's 10 seeds, at the issue's 100 % target (measured
   # 10/10 with the rough-terrain trot timing on; 9/10 before it), and its cobbles trot
-  # (README "ANYmal trot: the next support line"): measured 7/10 with the four-feet sway
-  # (4/10 without), asserted at 6 for the reshuffling of the cell.
+  # (README "ANYmal trot: the next support line", "ANYmal's rough trot apex"): measured 7/10
+  # with the four-feet sway (4/10 without), 8/10 with the touch-down hold and with the rough
+  # apex 0.10 (179/200 on seeds 101-300), asserted at 6 (P(<= 5) ~ 0.2 % at 0.9).
   add_test(NAME suite_rough_terrain_anymal
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_anymal
                    --seeds 10 --jobs 2 --robots anymal --gaits trot --only rough_3cm,cobbles_8cm
                    --require rough_3cm/anymal/trot>=10 --require cobbles_8cm/anymal/trot>=6)
   set_tests_properties(suite_rough_terrain_anymal PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
+
+  # ANYmal's +-6 cm trot (target 90 %, missed: README) over 60 seeds: 15/60 before the rough
+  # trot apex 0.10 (session 10, README "ANYmal's rough trot apex"), 26/60 with it (and 38 ->
+  # 87 of 200 on seeds 101-300). Asserted at 17: P(<= 16) ~ 0.6 % at a rate of 0.435.
+  add_test(NAME suite_rough_terrain_anymal_6cm
+           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_anymal_6cm
+                   --seeds 60 --jobs 2 --robots anymal --gaits trot --only rough_6cm
+                   --require rough_6cm/anymal/trot>=17)
+  set_tests_properties(suite_rough_terrain_anymal_6cm PROPERTIES LABELS "suite;closed_loop" TIMEOUT 900)
 
   # ANYmal's crawl on cobbles over the suite's 10 seeds (README "ANYmal's rough-ground crawl
   # apex"): measured 10/10 with rough_crawl_step_height 0.08 and crawl_velocity_gain 0 (0/10
