@@ -89,8 +89,7 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   // Rough-terrain trot timing (issue 8, §7): a shorter stance on rough ground, where the
   // footholds are off and the diagonal's inverted pendulum amplifies the error over it,
   // or (rough_trot_duty > 0.5) a four-feet phase at each diagonal switch.
-  Scalar rough_s =
-      clamp((roughness_ - p.roughness_low) / (p.roughness_high - p.roughness_low), 0, 1);
+  Scalar rough_s = bandShare(roughness_, p.roughness_low, p.roughness_high);
   // Slope timing (params.hpp slope_timing_pitch_*): a steep estimated slope takes the rough
   // share too (the roughness decays on a uniform slope, the plane fits its footholds).
   const Scalar slope_pitch = terrainPitchAlongX(in.H_n_terrain);
