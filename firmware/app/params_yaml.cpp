@@ -163,6 +163,13 @@ ControllerParams read(const Reader& r) {
   p.clik_gain = r.number("gait.clik_gain", 0, 1000);
   p.contact_threshold = r.number("gait.contact_threshold", 0, kBig);
   p.touchdown_hold_time = r.number("gait.touchdown_hold_time", 0, 0.05);
+  {
+    // 8 = MeasuredAcceleration::kMaxWindow (controller.cpp asserts it).
+    const double w = r.number("gait.contact_accel_window", 0, 8);
+    if (w != std::floor(w))
+      throw ParamError{"gait.contact_accel_window", "must be a whole number of ticks"};
+    p.contact_accel_window = static_cast<int>(w);
+  }
   p.rough_trot_frequency = r.number("gait.rough_trot_frequency", 0, 20);
   if (p.rough_trot_frequency > 0 && p.rough_trot_frequency < 0.1)
     throw ParamError{"gait.rough_trot_frequency", "must be 0 (off) or at least 0.1 Hz"};

@@ -88,6 +88,7 @@ void Controller::reset() {
   tel_.mode = Mode::kIdle;
   stack_.reset();
   terrain_.reset();
+  measured_acc_.reset();
   qp_health_.reset();
   ramp_t_ = 0;
   x_.setZero();
@@ -104,6 +105,7 @@ std::uint32_t Controller::checkSensors(const hal::SensorData& s) const {
   std::uint32_t f = 0;
   if (!allFinite(s.q) || !allFinite(s.qd) || !allFinite(s.tau) ||
       !s.imu.W_q_B.coeffs().allFinite() || !s.imu.B_omega.allFinite() ||
+      !s.imu.B_acc.allFinite() ||  // eq. 18's inertial term reads it (contact_accel_window)
       std::abs(s.imu.W_q_B.norm() - 1) > Scalar(0.1))
     f |= fault::kSensorNotFinite;
   bool stale = (s.imu.status &
@@ -194,7 +196,13 @@ void Controller::tick(const hal::SensorData& s, const OperatorCommand& cmd,
   updateKinematicVelocity(kin_, s.qd, stance_for_height, base_);
   // eq. 18's threshold along the terrain normal (the estimate of the last tick).
   const Vec3 W_n_contact = params_.terrain.enabled ? terrain_.estimate().W_n : Vec3::UnitZ();
-  estimateContacts(dyn_, s.tau, W_n_contact, params_.contact_threshold, contacts_);
+  // Eq. 18's inertial term (params.hpp contact_accel_window; 0 = the paper's, neglected).
+  static_assert(MeasuredAcceleration::kMaxWindow == 8, "params_yaml.cpp bounds the window by 8");
+  const Vec3 W_a_B = base_.W_R_B * s.imu.B_acc - Vec3(0, 0, model_->constants->gravity);
+  const bool vdot_valid = measured_acc_.update(s.qd, base_.W_omega_B, W_a_B,
+                                               params_.contact_accel_window, dt_, vdot_measured_);
+  estimateContacts(dyn_, s.tau, W_n_contact, params_.contact_threshold, contacts_,
+                   vdot_valid ? &vdot_measured_ : nullptr);
   tel_.times.estimation = nsSince(t0) - tel_.times.model;
 
   // ---- operator mode requests and the command watchdog ----

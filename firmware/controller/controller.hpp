@@ -134,6 +134,8 @@ class Controller {
   ModelDynamics dyn_{};
   BaseState base_{};
   ContactEstimate contacts_{};
+  MeasuredAcceleration measured_acc_{};  ///< eq. 18's inertial term (contact_accel_window)
+  VecV vdot_measured_ = VecV::Zero();
   TerrainEstimator terrain_{};
   WpgOutput wpg_out_{};
   WbcInput wbc_in_{};

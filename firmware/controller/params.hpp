@@ -83,6 +83,13 @@ struct ControllerParams {
   /// the ground as the opposite foot slid off a cell edge, and that leg was then taken as
   /// support (README "Touch-down hold").
   Scalar touchdown_hold_time = 0;
+  /// Eq. 18 with its inertial term (0 = neglected, the paper's footnote 12): the leg rows of
+  /// M times the measured generalized acceleration, joint rates and gyro differenced over
+  /// this many ticks, the accelerometer averaged over them (MeasuredAcceleration) [ticks].
+  /// Without it a swing leg's own acceleration reads as a ground force: an ANYmal front leg
+  /// reaching down a 20 deg edge, its knee near straight, read 28-30 N in the air and was
+  /// taken as support (README "Eq. 18 with its inertial term").
+  int contact_accel_window = 0;
   /// Rough-terrain trot timing (issue 8; §7 "the posture may need tuning per terrain"): the
   /// trot's swing frequency rises from trot.swing_frequency to rough_trot_frequency [Hz]
   /// (0 = off) as the measured roughness goes from roughness_low to roughness_high [m].

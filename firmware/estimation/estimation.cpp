@@ -46,12 +46,12 @@ void updateKinematicVelocity(const ModelKinematics& kin, const VecJ& qd,
 }
 
 void estimateContacts(const ModelDynamics& dyn, const VecJ& tau_measured, const Vec3& W_n_terrain,
-                      Scalar threshold, ContactEstimate& out) {
+                      Scalar threshold, ContactEstimate& out, const VecV* vdot) {
   for (int i = 0; i < kNFeet; ++i) {
     const int c = 6 + kJointsPerLeg * i;
     const Mat3 J = dyn.W_J_foot[i].template block<3, 3>(0, c);
-    const Vec3 r =
-        tau_measured.template segment<3>(kJointsPerLeg * i) - dyn.h.template segment<3>(c);
+    Vec3 r = tau_measured.template segment<3>(kJointsPerLeg * i) - dyn.h.template segment<3>(c);
+    if (vdot != nullptr) r -= dyn.M.template block<3, kNv>(c, 0) * (*vdot);
     // eq. 18: J^T F = h_i - tau_i  (leg rows of eq. 3 with qdd neglected)
     Eigen::PartialPivLU<Mat3> lu(J.transpose());
     const Scalar det = J.determinant();
@@ -61,6 +61,26 @@ void estimateContacts(const ModelDynamics& dyn, const VecJ& tau_measured, const 
     out.normal_force[i] = F.dot(W_n_terrain);
     out.contact[i] = out.normal_force[i] > threshold;
   }
+}
+
+bool MeasuredAcceleration::update(const VecJ& qd, const Vec3& W_omega_B, const Vec3& W_a_B,
+                                  int window, Scalar dt, VecV& vdot) {
+  head_ = (head_ + 1) % (kMaxWindow + 1);
+  VecV& now = hist_[static_cast<std::size_t>(head_)];
+  now.head<3>() = W_a_B;
+  now.segment<3>(3) = W_omega_B;
+  now.tail<kNj>() = qd;
+  if (count_ < kMaxWindow + 1) ++count_;
+  if (window < 1 || window > kMaxWindow || count_ <= window || dt <= 0) return false;
+  const VecV& old =
+      hist_[static_cast<std::size_t>((head_ + kMaxWindow + 1 - window) % (kMaxWindow + 1))];
+  const Scalar inv_t = Scalar(1) / (Scalar(window) * dt);
+  vdot.tail<kNv - 3>() = (now.tail<kNv - 3>() - old.tail<kNv - 3>()) * inv_t;
+  Vec3 a = Vec3::Zero();
+  for (int k = 0; k < window; ++k)
+    a += hist_[static_cast<std::size_t>((head_ + kMaxWindow + 1 - k) % (kMaxWindow + 1))].head<3>();
+  vdot.head<3>() = a / Scalar(window);
+  return true;
 }
 
 }  // namespace wbc

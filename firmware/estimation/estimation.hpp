@@ -53,9 +53,32 @@ struct ContactEstimate {
 
 /// F_i = -J_i^-T (tau_i - h_i) (eq. 18): J_i is the leg's 3x3 block of the foot
 /// Jacobian in W, h_i the leg's rows of the bias h; acceleration terms are neglected
-/// as the paper does (footnote 12). A leg whose Jacobian is singular reports zero force.
+/// as the paper does (footnote 12), unless `vdot` is given: then the leg's rows of eq. 3
+/// keep their inertial term, F_i = -J_i^-T (tau_i - h_i - M_i vdot) with M_i the leg's rows
+/// of M (MeasuredAcceleration below). A leg whose Jacobian is singular reports zero force.
 /// `W_n_terrain` is the unit terrain normal in W; `threshold` in N.
 void estimateContacts(const ModelDynamics& dyn, const VecJ& tau_measured, const Vec3& W_n_terrain,
-                      Scalar threshold, ContactEstimate& out);
+                      Scalar threshold, ContactEstimate& out, const VecV* vdot = nullptr);
+
+/// Generalized acceleration (W_a_B, W_omegadot_B, qdd) from measurements only, for eq. 18's
+/// inertial term: the joint and base angular accelerations by differencing the joint rates
+/// and the gyro over `window` ticks, the base linear acceleration from the accelerometer
+/// (specific force rotated into W, plus gravity; the IMU's offset from the base origin is
+/// neglected) averaged over the same ticks. Fixed ring, no allocation.
+class MeasuredAcceleration {
+ public:
+  static constexpr int kMaxWindow = 8;  ///< longest differencing window [ticks]
+
+  void reset() { count_ = 0; }
+  /// Pushes this tick's sample; `vdot` [m/s^2, rad/s^2] is valid (returns true) once
+  /// `window` (1..kMaxWindow) earlier samples are held.
+  bool update(const VecJ& qd, const Vec3& W_omega_B, const Vec3& W_a_B, int window, Scalar dt,
+              VecV& vdot);
+
+ private:
+  std::array<VecV, kMaxWindow + 1> hist_ = zeroArray<VecV, kMaxWindow + 1>();
+  int head_ = 0;   ///< index of the newest sample
+  int count_ = 0;  ///< samples held [-]
+};
 
 }  // namespace wbc

@@ -52,6 +52,8 @@ gait:
   # ANYmal: 3 ms (issue 8 session 9, README "Touch-down hold"): +-6 cm 46 -> 68 of 260 seeds,
   # cobbles trot 169 -> 174 of 200; HyQ measured without effect (120 / 117 of 200).
   touchdown_hold_time: 0.003   # haptic touch-down once eq. 18 has read contact this long [s], 0 = first tick (§3.3)
+  # ANYmal: 0 (README "Eq. 18 with its inertial term"): at 2 cobbles trot 360 -> 318 of 400.
+  contact_accel_window: 0    # eq. 18 with its inertial term, measured qdd differenced over this many ticks (1-8), 0 = neglected (footnote 12) [ticks]
   # ANYmal: rough-terrain trot timing on (issue 8, §7; README "Rough terrain"): from 3 to
   # 5 mm of measured roughness (flat 1.2-1.8 mm, 10 deg slopes 7-25 mm, +-3 cm 14 mm) the
   # trot goes from the paper's 2 Hz / duty 0.5 to 2.5 Hz swings with duty 0.65 (a four-feet

@@ -14,6 +14,11 @@ gtest_discover_tests(test_wbc)
 
 # Closed loop in the simulator (issue 5 checks 1-3, 5, 7): needs wbc_sim (MuJoCo).
 if(TARGET wbc_sim AND TARGET wbc_robots)
+  add_executable(test_contact_estimate test_contact_estimate.cpp)
+  target_link_libraries(test_contact_estimate PRIVATE wbc_sim wbc_controller wbc_app_params GTest::gtest_main)
+  target_compile_definitions(test_contact_estimate PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  wbc_warnings(test_contact_estimate)
+  gtest_discover_tests(test_contact_estimate DISCOVERY_TIMEOUT 30 PROPERTIES LABELS closed_loop TIMEOUT 600)
   add_executable(test_closed_loop test_closed_loop.cpp)
   target_link_libraries(test_closed_loop PRIVATE wbc_sim wbc_controller wbc_app_params GTest::gtest_main)
   target_compile_definitions(test_closed_loop PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -106,7 +106,7 @@ double mean(const std::vector<double>& v) {
 }
 
 void BM_ControllerTick(benchmark::State& state, const char* robot, bool qdd_limits,
-                       bool torque_rows, bool step_budget = true) {
+                       bool torque_rows, bool step_budget = true, int accel_window = -1) {
   const Recording& rec = recording(robot);
   if (!rec.error.empty()) {
     state.SkipWithError(rec.error.c_str());
@@ -133,6 +133,8 @@ void BM_ControllerTick(benchmark::State& state, const char* robot, bool qdd_limi
       if (!qdd_limits) params.qdd_limit_horizon = 0;
       if (!torque_rows) params.torque_limit_fraction = 0;
       if (!step_budget) params.qp_step_budget = 0;  // unbounded QP (before issue 7's budget)
+      // Eq. 18 without / with its inertial term (>= 0 overrides contact_accel_window).
+      if (accel_window >= 0) params.contact_accel_window = accel_window;
       if (!ctrl->configure(*rec.model, params, Scalar(0.001))) {
         state.SkipWithError("configure failed");
         return;
@@ -190,6 +192,8 @@ void tickSettings(benchmark::internal::Benchmark* b) {
 
 BENCHMARK_CAPTURE(BM_ControllerTick, hyq, "hyq", true, true)->Apply(tickSettings);
 BENCHMARK_CAPTURE(BM_ControllerTick, hyq_no_qdd_limits, "hyq", false, true)->Apply(tickSettings);
+BENCHMARK_CAPTURE(BM_ControllerTick, hyq_paper_eq18, "hyq", true, true, true, 0)
+    ->Apply(tickSettings);
 BENCHMARK_CAPTURE(BM_ControllerTick, hyq_no_torque_rows, "hyq", true, false)->Apply(tickSettings);
 BENCHMARK_CAPTURE(BM_ControllerTick, hyq_unbounded_qp, "hyq", true, true, false)
     ->Apply(tickSettings);

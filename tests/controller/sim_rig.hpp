@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -52,8 +53,10 @@ inline bool nominalWorldConfig(const std::string& robot, sim::WorldConfig& cfg,
 /// One world + HAL + controller, stepped tick by tick.
 class SimRig {
  public:
-  /// Builds everything; false + `error` on failure. `cfg.robot` names the robot.
-  bool init(const sim::WorldConfig& cfg, std::string& error) {
+  /// Builds everything; false + `error` on failure. `cfg.robot` names the robot; `tweak`, if
+  /// given, changes the loaded params.yaml values before the controller is configured.
+  bool init(const sim::WorldConfig& cfg, std::string& error,
+            const std::function<void(ControllerParams&)>& tweak = {}) {
     model_ = findRobotModel(cfg.robot.c_str());
     if (model_ == nullptr) {
       error = "unknown robot " + cfg.robot;
@@ -64,6 +67,7 @@ class SimRig {
       error = r.error;
       return false;
     }
+    if (tweak) tweak(params_);
     world_ = sim::World::create(cfg, error);
     if (!world_) return false;
     hal_ = std::make_unique<sim::SimHal>(*world_, sim::SimHalConfig{});

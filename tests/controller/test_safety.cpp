@@ -77,6 +77,15 @@ TEST_F(Safety, NanInSensorsDampsAndLatches) {
   EXPECT_EQ(ctrl_.faults(), 0u);
 }
 
+TEST_F(Safety, NanAccelerometerDamps) {
+  standUp();
+  s_.imu.B_acc.y() = std::numeric_limits<double>::infinity();
+  tick(t_);
+  EXPECT_EQ(ctrl_.mode(), Mode::kDamping);
+  EXPECT_TRUE(ctrl_.faults() & fault::kSensorNotFinite);
+  EXPECT_TRUE(allDamping());
+}
+
 TEST_F(Safety, StaleJointDataDamps) {
   standUp();
   s_.stamp = t_;

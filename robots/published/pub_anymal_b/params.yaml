@@ -59,6 +59,7 @@ gait:
   clik_gain: 10             # Table 2 P [1/s]
   contact_threshold: 30     # ANYmal: 30 N (a third of the HyQ load per leg)
   touchdown_hold_time: 0.0   # haptic touch-down once eq. 18 has read contact this long [s], 0 = first tick (§3.3)
+  contact_accel_window: 0    # eq. 18 with its inertial term, measured qdd differenced over this many ticks (1-8), 0 = neglected (footnote 12) [ticks]
   # ANYmal: rough-terrain trot timing on (issue 8, §7; README "Rough terrain"): from 3 to
   # 5 mm of measured roughness (flat 1.2-1.8 mm, 10 deg slopes 7-25 mm, +-3 cm 14 mm) the
   # trot goes from the paper's 2 Hz / duty 0.5 to 2.5 Hz swings with duty 0.65 (a four-feet

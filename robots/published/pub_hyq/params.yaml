@@ -54,6 +54,7 @@ gait:
   clik_gain: 10             # Table 2 P [1/s]
   contact_threshold: 50     # §4.3 [N]
   touchdown_hold_time: 0.0   # haptic touch-down once eq. 18 has read contact this long [s], 0 = first tick (§3.3)
+  contact_accel_window: 0    # eq. 18 with its inertial term, measured qdd differenced over this many ticks (1-8), 0 = neglected (footnote 12) [ticks]
   rough_trot_frequency: 3.0    # trot f_sw on rough ground, 0 = off (issue 8, §7) [Hz]
   rough_step_height: 0       # trot swing apex on rough ground (same roughness band), 0 = off [m]
   rough_crawl_step_height: 0  # crawl swing apex on rough ground (same roughness band), 0 = off [m]

@@ -43,6 +43,9 @@ gait:
   clik_gain: 10             # Table 2 P [1/s]
   contact_threshold: 50     # §4.3 [N]
   touchdown_hold_time: 0.0   # haptic touch-down once eq. 18 has read contact this long [s], 0 = first tick (§3.3)
+  # HyQ: 2 (issue 8 session 11, README "Eq. 18 with its inertial term"): +-6 cm 329 -> 393 of
+  # 600 seeds (101-700), cobbles trot 93 -> 96/100, every suite cell at least as before.
+  contact_accel_window: 2    # eq. 18 with its inertial term, measured qdd differenced over this many ticks (1-8), 0 = neglected (footnote 12) [ticks]
   rough_trot_frequency: 3.0    # trot f_sw on rough ground, 0 = off (issue 8, §7) [Hz]
   rough_step_height: 0.12      # trot swing apex on rough ground (same roughness band), 0 = off [m] (README: +-6 cm 3 -> 7/10, 0.13: 4/10, 0.15: 0/10)
   rough_crawl_step_height: 0.12  # crawl swing apex on rough ground (same roughness band), 0 = off [m] (README: 10 cm up crawl 0 -> 1/1, 5/6 step positions)
