@@ -118,6 +118,20 @@ TEST(Params, TorqueLimitFractionIsChecked) {
               "wbc.torque_limit_fraction");
 }
 
+TEST(Params, ContactAccelWindowIsChecked) {
+  // Eq. 18's inertial term: a whole number of ticks within MeasuredAcceleration's ring
+  // (1..8, 0 = off); a fraction, a window past the ring and a missing key are named.
+  expectError(replaceLine(readFile(kHyq), "  contact_accel_window:", "  contact_accel_window: 1.5"),
+              "gait.contact_accel_window");
+  expectError(replaceLine(readFile(kHyq), "  contact_accel_window:", "  contact_accel_window: 9"),
+              "gait.contact_accel_window");
+  expectError(replaceLine(readFile(kHyq), "  contact_accel_window:", ""),
+              "gait.contact_accel_window");
+  ControllerParams p;
+  ASSERT_TRUE(loadParams(kHyq, p).ok);
+  EXPECT_EQ(p.contact_accel_window, 2);  // HyQ: README "Eq. 18 with its inertial term"
+}
+
 TEST(Params, MalformedYaml) { expectError("wbc: [1, 2", "malformed YAML"); }
 
 }  // namespace
