@@ -179,6 +179,7 @@ void Controller::tick(const hal::SensorData& s, const OperatorCommand& cmd,
   if (sensor_faults != 0) {
     tel_.faults |= sensor_faults;
     tel_.mode = Mode::kDamping;
+    measured_acc_.reset();  // no differencing across the gap of rejected samples
     damping(out);
     tel_.times.total = nsSince(t_start);
     return;
@@ -198,6 +199,8 @@ void Controller::tick(const hal::SensorData& s, const OperatorCommand& cmd,
   const Vec3 W_n_contact = params_.terrain.enabled ? terrain_.estimate().W_n : Vec3::UnitZ();
   // Eq. 18's inertial term (params.hpp contact_accel_window; 0 = the paper's, neglected).
   static_assert(MeasuredAcceleration::kMaxWindow == 8, "params_yaml.cpp bounds the window by 8");
+  // The IMU point's acceleration, taken for the base origin's (the lever arm to imu_link,
+  // 5-9 cm, is neglected); the differencing assumes the fixed control period dt_.
   const Vec3 W_a_B = base_.W_R_B * s.imu.B_acc - Vec3(0, 0, model_->constants->gravity);
   const bool vdot_valid = measured_acc_.update(s.qd, base_.W_omega_B, W_a_B,
                                                params_.contact_accel_window, dt_, vdot_measured_);

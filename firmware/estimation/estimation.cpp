@@ -51,8 +51,9 @@ void estimateContacts(const ModelDynamics& dyn, const VecJ& tau_measured, const 
     const int c = 6 + kJointsPerLeg * i;
     const Mat3 J = dyn.W_J_foot[i].template block<3, 3>(0, c);
     Vec3 r = tau_measured.template segment<3>(kJointsPerLeg * i) - dyn.h.template segment<3>(c);
+    // eq. 18: J^T F = h_i - tau_i, the leg rows of eq. 3 (M vdot + h = S^T tau + J^T F) with
+    // vdot neglected (footnote 12), or with M_i vdot kept when the measured vdot is given.
     if (vdot != nullptr) r -= dyn.M.template block<3, kNv>(c, 0) * (*vdot);
-    // eq. 18: J^T F = h_i - tau_i  (leg rows of eq. 3 with qdd neglected)
     Eigen::PartialPivLU<Mat3> lu(J.transpose());
     const Scalar det = J.determinant();
     Vec3 F = Vec3::Zero();

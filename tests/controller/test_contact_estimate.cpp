@@ -20,6 +20,8 @@ namespace wbc::test {
 namespace {
 
 TEST(MeasuredAcceleration, DifferencesRatesAndAveragesTheAccelerometer) {
+  // Differences of rates near 1 over 3 ms: float (WBC_USE_FLOAT) keeps about 1e-5 of qdd.
+  const double kRelTol = sizeof(Scalar) == 4 ? 1e-4 : 1e-6;
   MeasuredAcceleration m;
   const Scalar dt = Scalar(0.001);
   const int window = 3;
@@ -38,8 +40,8 @@ TEST(MeasuredAcceleration, DifferencesRatesAndAveragesTheAccelerometer) {
     // Needs `window` earlier samples: valid from the (window + 1)-th update on.
     EXPECT_EQ(valid, k >= window) << k;
     if (!valid) continue;
-    for (int j = 0; j < kNj; ++j) EXPECT_NEAR(vdot[6 + j], qdd[j], 1e-6 * qdd[j]);
-    EXPECT_NEAR((vdot.segment<3>(3) - omegadot).norm(), 0, 1e-6);
+    for (int j = 0; j < kNj; ++j) EXPECT_NEAR(vdot[6 + j], qdd[j], kRelTol * qdd[j]);
+    EXPECT_NEAR((vdot.segment<3>(3) - omegadot).norm(), 0, kRelTol * 10);
     // Mean of the last three accelerometer samples: (2 - 1 + 2) / 3 or (-1 + 2 - 1) / 3.
     EXPECT_NEAR(vdot[2], (k % 2 == 0) ? Scalar(1) : Scalar(0), 1e-6) << k;
     EXPECT_EQ(vdot[0], 0);
@@ -52,6 +54,14 @@ TEST(MeasuredAcceleration, DifferencesRatesAndAveragesTheAccelerometer) {
   m.reset();
   EXPECT_FALSE(m.update(VecJ::Zero(), Vec3::Zero(), Vec3::Zero(), 1, dt, vdot));
   EXPECT_TRUE(m.update(VecJ::Zero(), Vec3::Zero(), Vec3::Zero(), 1, dt, vdot));
+  // The longest window: the whole ring; a rate ramp of 1 per tick reads 1 / dt.
+  constexpr int kW = MeasuredAcceleration::kMaxWindow;
+  m.reset();
+  for (int k = 0; k <= kW; ++k) {
+    const bool ok = m.update(VecJ::Constant(Scalar(k)), Vec3::Zero(), Vec3::Zero(), kW, dt, vdot);
+    EXPECT_EQ(ok, k == kW) << k;
+  }
+  EXPECT_NEAR(vdot[6], 1 / dt, kRelTol / dt);
 }
 
 /// Eq. 18's error against MuJoCo over a flat HyQ trot: the estimated normal force of
