@@ -13,7 +13,7 @@ wbc:
   w_orientation: 1.0e3      # eq. 8 weight
   w_posture: 1.0            # eq. 9 weight
   regularization: 1.0e-6    # Table 2 Hessian regularisation
-  qp_step_budget: 40        # GI steps per S1 solve [steps], 0 = unbounded; 40 bounds 4 ticks of the timing fall log, none of the others (worst counted tick 0.39 M instructions, 0.30 M with WBC_MARCH=x86-64-v3); ±6 cm 26/60 as unbounded, 15 costs rough-ground runs (README timing)
+  qp_step_budget: 40        # GI steps per S1 solve [steps], 0 = unbounded; 40 bounds 4 ticks of the timing fall log, none of the others (worst counted tick 0.47 M instructions, 0.36 M with WBC_MARCH=x86-64-v3, with the torque rows; 0.38 / 0.29 M without); ±6 cm 26/60 as unbounded, 15 costs rough-ground runs (README timing)
   kp_orientation: [1000, 1000, 1000]   # §5 [1/s^2]
   kd_orientation: [100, 100, 100]      # §5 [1/s]
   posture_swing:  {kp: [300, 300, 300], kd: [8, 12, 5]}     # §5
@@ -30,10 +30,12 @@ wbc:
   qdd_limit_margin: 0.02    # m, inside the URDF limits [rad]
   qdd_limit_horizon: 0.05   # T [s] (0 = off)
   # Addition to eq. 4/10-12 (issue 8; the paper's QP has no torque rows): the actuated rows
-  # of eq. 3 bounded by +-fraction x tau_max (URDF effort) inside the QP (0 = off). Off for
-  # HyQ: 0.95 gains on the suite (+-6 cm 3 -> 7/10) but the omnidirectional rough trot
-  # (sim_host/scenarios/rough_trot.txt) falls on seeds 1-2 with it, not without (README).
-  torque_limit_fraction: 0.0
+  # of eq. 3 bounded by +-fraction x tau_max (URDF effort) inside the QP (0 = off). HyQ: 1.0
+  # (issue 8 session 12, README "HyQ's torque rows"): +-6 cm 136 -> 160/200 (seeds 101-300),
+  # cobbles crawl 43 -> 50/50, omnidirectional rough trot 35 -> 37/40 seeds; 0.95 the same
+  # within a seed or two but its suite cells 10 cm up 0/1. A bound-active tick at 1.0 counts
+  # toward torque_limit_time as the drive's clipping did with the rows off.
+  torque_limit_fraction: 1.0
   load_ramp_time: 0.05      # smooth (un)loading of F_z bounds (§4.2, §6) [s]
 gait:
   trot:  {swing_frequency: 2.0, duty_factor: 0.5,  liftoff_phase: [0.0, 0.5, 0.5, 0.0],   step_height: 0.1}
@@ -42,7 +44,8 @@ gait:
   contact_threshold: 50     # §4.3 [N]
   touchdown_hold_time: 0.0   # haptic touch-down once eq. 18 has read contact this long [s], 0 = first tick (§3.3)
   # HyQ: 2 (issue 8 session 11, README "Eq. 18 with its inertial term"): +-6 cm 329 -> 393 of
-  # 600 seeds (101-700), cobbles trot 93 -> 96/100, every suite cell at least as before.
+  # 600 seeds (101-700), cobbles trot 93 -> 96/100, cobbles crawl 41 -> 43/50 (seeds 11-60;
+  # 9 -> 8/10 on the suite's 1-10), every other suite cell as before.
   contact_accel_window: 2    # eq. 18 with its inertial term, measured qdd differenced over this many ticks (1-8), 0 = neglected (footnote 12) [ticks]
   rough_trot_frequency: 3.0    # trot f_sw on rough ground, 0 = off (issue 8, §7) [Hz]
   rough_step_height: 0.12      # trot swing apex on rough ground (same roughness band), 0 = off [m] (README: +-6 cm 3 -> 7/10, 0.13: 4/10, 0.15: 0/10)

@@ -50,7 +50,9 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   # 39/100 at duty 0.5. Asserted at 28 of 60: P(<= 27) ~ 1.3 % at a rate of 0.6, while the
   # duty-0.5 rate of 0.4 would pass it only ~17 % of the time. Session 11, with eq. 18's
   # inertial term (README "Eq. 18 with its inertial term"): 37 -> 44/60, 329 -> 393 of 600 on
-  # seeds 101-700; asserted at 32: P(<= 31) ~ 1.3 % at a rate of 0.66.
+  # seeds 101-700; asserted at 32: P(<= 31) ~ 1.3 % at a rate of 0.66. Session 12, with
+  # HyQ's torque rows (README "HyQ's torque rows"): 44 -> 49/60, 136 -> 160/200 on seeds
+  # 101-300; asserted at 40: P(<= 39) ~ 0.3 % at a rate of 0.8.
   add_test(NAME suite_rough_terrain_hyq
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_hyq
                    --seeds 10 --jobs 2 --robots hyq --gaits trot --only cobbles_8cm
@@ -59,7 +61,7 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   add_test(NAME suite_rough_terrain_hyq_6cm
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_hyq_6cm
                    --seeds 60 --jobs 2 --robots hyq --gaits trot --only rough_6cm
-                   --require rough_6cm/hyq/trot>=32)
+                   --require rough_6cm/hyq/trot>=40)
   set_tests_properties(suite_rough_terrain_hyq_6cm PROPERTIES LABELS "suite;closed_loop" TIMEOUT 900)
 
   # HyQ's 20 deg slopes (README "Slope posture"): up 0/1 before the slope posture (short,
