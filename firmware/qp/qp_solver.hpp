@@ -1205,22 +1205,17 @@ class Engine {
       }
       const Real lo = w_.clo(i), hi = w_.chi(i);
       if (!(ax < lo) && !(ax > hi)) continue;
+      const bool below = ax < lo;
+      const Real v = below ? lo - ax : ax - hi;
+      // Not more violated than the best so far: the row cannot win, whatever its scale.
+      // Tested before the scale sum (a gather over the row), the same choice either way.
+      if (!(v / w_.c_norm(i) > worst)) continue;
       Real sc = 0;
       for (int c = 0; c < cnt; ++c) sc += absr(w_.CrT(nz[c], i) * w_.x(nz[c]));
-      if (ax < lo) {
-        const Real v = lo - ax;
-        if (v > tol * maxr(1.0, maxr(sc, absr(lo))) && v / w_.c_norm(i) > worst) {
-          worst = v / w_.c_norm(i);
-          id_out = id;
-          side_out = kLower;
-        }
-      } else if (ax > hi) {
-        const Real v = ax - hi;
-        if (v > tol * maxr(1.0, maxr(sc, absr(hi))) && v / w_.c_norm(i) > worst) {
-          worst = v / w_.c_norm(i);
-          id_out = id;
-          side_out = kUpper;
-        }
+      if (v > tol * maxr(1.0, maxr(sc, absr(below ? lo : hi)))) {
+        worst = v / w_.c_norm(i);
+        id_out = id;
+        side_out = below ? kLower : kUpper;
       }
     }
     for (int k = 0; k < n; ++k) {

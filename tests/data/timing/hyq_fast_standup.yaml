@@ -15,7 +15,7 @@ wbc:
   w_orientation: 1.0e3      # eq. 8 weight
   w_posture: 1.0            # eq. 9 weight
   regularization: 1.0e-6    # Table 2 Hessian regularisation
-  qp_step_budget: 40        # GI steps per S1 solve [steps], 0 = unbounded; 40 bounds 4 ticks of the timing fall log, none of the others (worst counted tick 0.47 M instructions, 0.36 M with WBC_MARCH=x86-64-v3, with the torque rows; 0.38 / 0.29 M without); ±6 cm 26/60 as unbounded, 15 costs rough-ground runs (README timing)
+  qp_step_budget: 40        # GI steps per S1 solve [steps], 0 = unbounded; 40 bounds 4 ticks of the timing fall log, none of the others (worst counted tick 0.44 M instructions, 0.33 M with WBC_MARCH=x86-64-v3, with the torque rows; 0.38 / 0.29 M without); ±6 cm 26/60 as unbounded, 15 costs rough-ground runs (README timing)
   kp_orientation: [1000, 1000, 1000]   # §5 [1/s^2]
   kd_orientation: [100, 100, 100]      # §5 [1/s]
   posture_swing:  {kp: [300, 300, 300], kd: [8, 12, 5]}     # §5
