@@ -13,7 +13,7 @@ wbc:
   w_orientation: 1.0e3      # eq. 8 weight
   w_posture: 1.0            # eq. 9 weight
   regularization: 1.0e-6    # Table 2 Hessian regularisation
-  qp_step_budget: 40        # GI steps per S1 solve [steps], 0 = unbounded; 40 bounds 4 ticks of the timing fall log, none of the others (worst counted tick 0.44 M instructions, 0.33 M with WBC_MARCH=x86-64-v3, with the torque rows; 0.38 / 0.29 M without); ±6 cm 26/60 as unbounded, 15 costs rough-ground runs (README timing)
+  qp_step_budget: 28        # GI steps per S1 solve [steps], 0 = unbounded; 28 keeps the worst counted tick of the timing logs at 0.29 M instructions with WBC_MARCH=x86-64-v3 with the torque rows (40: 0.33 M; issue 7's target 0.30 M); +-6 cm with the suite's noise 172 / 168 / 159 of 200 at 40 / 28 / 25, without 176 at 28 (README timing, session 13)
   kp_orientation: [1000, 1000, 1000]   # §5 [1/s^2]
   kd_orientation: [100, 100, 100]      # §5 [1/s]
   posture_swing:  {kp: [300, 300, 300], kd: [8, 12, 5]}     # §5
@@ -58,9 +58,10 @@ gait:
   step_up_rise: 0.15           # adapted swing rises first for this fraction of T_sw [-]
   step_up_swings: 6           # the same-side hind leg's swings adapted after a front foot climbed [-]
   step_up_across: false       # true: a front foot's slide off an edge also adapts the other front leg's next swing [-]
-  # HyQ: duty 0.6 on rough ground (issue 8 session 9, README "HyQ's rough duty 0.6"): a
-  # four-feet phase at each diagonal switch; +-6 cm 39 -> 61/100 seeds, faded out on slopes.
-  rough_trot_duty: 0.6         # trot duty factor at roughness_high, 0 = keep trot.duty_factor [-]
+  # HyQ: a four-feet phase at each diagonal switch on rough ground, faded out on slopes
+  # (issue 8 session 9, README "HyQ's rough duty 0.6": 0.6, +-6 cm 39 -> 61/100 seeds);
+  # 0.55 with the torque rows (session 13, "HyQ's torque rows"): +-6 cm 535 -> 567/660.
+  rough_trot_duty: 0.55        # trot duty factor at roughness_high, 0 = keep trot.duty_factor [-]
   rough_stance_tracking_xy: 0.0  # stance tracking x, y at roughness_high, 0 = keep [1/s]
   roughness_low: 0.0035        # roughness where the trot starts to speed up [m]
   roughness_high: 0.005        # roughness at rough_trot_frequency [m]
