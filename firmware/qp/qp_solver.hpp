@@ -1207,13 +1207,14 @@ class Engine {
       if (!(ax < lo) && !(ax > hi)) continue;
       const bool below = ax < lo;
       const Real v = below ? lo - ax : ax - hi;
+      const Real v_scaled = v / w_.c_norm(i);
       // Not more violated than the best so far: the row cannot win, whatever its scale.
       // Tested before the scale sum (a gather over the row), the same choice either way.
-      if (!(v / w_.c_norm(i) > worst)) continue;
+      if (!(v_scaled > worst)) continue;
       Real sc = 0;
       for (int c = 0; c < cnt; ++c) sc += absr(w_.CrT(nz[c], i) * w_.x(nz[c]));
       if (v > tol * maxr(1.0, maxr(sc, absr(below ? lo : hi)))) {
-        worst = v / w_.c_norm(i);
+        worst = v_scaled;
         id_out = id;
         side_out = below ? kLower : kUpper;
       }

@@ -60,7 +60,8 @@ gait:
   step_up_across: false       # true: a front foot's slide off an edge also adapts the other front leg's next swing [-]
   # HyQ: a four-feet phase at each diagonal switch on rough ground, faded out on slopes
   # (issue 8 session 9, README "HyQ's rough duty 0.6": 0.6, +-6 cm 39 -> 61/100 seeds);
-  # 0.55 with the torque rows (session 13, "HyQ's torque rows"): +-6 cm 535 -> 567/660.
+  # 0.55 with the torque rows (session 13, "HyQ's rough duty 0.55 and step budget 28"):
+  # +-6 cm 535 -> 567/660.
   rough_trot_duty: 0.55        # trot duty factor at roughness_high, 0 = keep trot.duty_factor [-]
   rough_stance_tracking_xy: 0.0  # stance tracking x, y at roughness_high, 0 = keep [1/s]
   roughness_low: 0.0035        # roughness where the trot starts to speed up [m]
