@@ -162,11 +162,13 @@ class WbcSimController final : public SimController {
     }
     i -= 8;
     if (i < 4) return double(t.swing_height[leg(i)]);
+    i -= 4;
+    if (i == 0) return double(t.v_scale);  // trailing-leg governor
     return 0.0;
   }
 
  private:
-  static constexpr int kCount = 2 + 2 + 4 + 4 + 4 + 4 + 3 + 2 + 12 + 3 + 8 + 3 + 4 + 4 + 8 + 4;
+  static constexpr int kCount = 2 + 2 + 4 + 4 + 4 + 4 + 3 + 2 + 12 + 3 + 8 + 3 + 4 + 4 + 8 + 4 + 1;
   static constexpr std::array<const char*, kCount> kNames = {
       "wbc_mode",        "wbc_faults",     "wbc_gait",
       "wbc_phase",       "leg_state_LF",   "leg_state_RF",
@@ -191,7 +193,7 @@ class WbcSimController final : public SimController {
       "qp_viol_fric_N",  "qp_viol_tau_Nm", "qp_viol_qdd",
       "qp_viol_force_N", "wpg_support_dx", "wpg_support_dy",
       "wpg_trot_hold",   "swing_h_LF",     "swing_h_RF",
-      "swing_h_LH",      "swing_h_RH"};
+      "swing_h_LH",      "swing_h_RH",     "wpg_v_scale"};
 
   ControllerParams params_{};
   Controller ctrl_{};

@@ -86,6 +86,7 @@ struct ControllerTelemetry {
   Scalar trot_frequency = 0;           ///< trot swing frequency in use (rough-terrain timing) [Hz]
   Vec2 support_offset = Vec2::Zero();  ///< trot: CoM to the next support line, H xy [m]
   bool trot_hold = false;              ///< trot: a lift-off waits for that offset
+  Scalar v_scale = 1;                  ///< trailing-leg governor's share of v_d [-]
   /// Swing reflex: eq. 18's force against the travel direction of each leg's current or
   /// last swing [N], and the reflexes of that swing.
   std::array<Scalar, kNFeet> swing_back_force{};

@@ -233,6 +233,13 @@ struct ControllerParams {
   /// foothold x_f^0, in H [m] (bounds the push correction; eq. 24's max_step_length bounds
   /// the step itself).
   Scalar foothold_workspace_radius = 0.3;
+  /// Trailing-leg governor (issue 8): a stance foot measured more than trail_slow_start
+  /// behind its virtual foothold x_f^0 along the commanded velocity (a blocked swing that
+  /// touched down short) scales the WPG's velocity command down, to zero at
+  /// trail_slow_stop, so the base waits for that leg's next swing instead of leaving it
+  /// behind at its workspace (and torque) limit [m] (stop <= start = off).
+  Scalar trail_slow_start = 0.0;
+  Scalar trail_slow_stop = 0.0;
   /// The postural reference stays this far inside the URDF joint limits [rad] (0 = at them).
   Scalar joint_reference_margin = 0.0;
 

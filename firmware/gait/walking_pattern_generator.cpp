@@ -62,6 +62,7 @@ void WalkingPatternGenerator::reset(const VecJ& q_measured) {
   rough_share_ = 0;
   ttl_prev_.fill(Scalar(-1));
   trot_hold_time_ = 0;
+  v_scale_ = 1;
   p_prev_valid_ = false;
   scheduler_.setTrotTiming(params_->trot.swing_frequency, params_->trot.duty_factor);
 }
@@ -325,7 +326,7 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   // Standing still: a velocity command moves nothing until the gait steps (otherwise the
   // stance references would slide under a robot that does not step).
   const bool stepping = out.schedule.gait != Gait::kStand;
-  const Vec2 v_des = stepping ? in.H_v_des : Vec2::Zero();
+  const Vec2 v_cmd = stepping ? in.H_v_des : Vec2::Zero();
   const Scalar yaw_rate_des = stepping ? in.yaw_rate_des : Scalar(0);
   // Three-legged gaits (crawl): every support triangle has the nominal CoM on its edge (a
   // diagonal), so the stance references sway the base towards the centroid of the feet
@@ -370,6 +371,25 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       uphill ? p.slope_stance_spread * slopeExcess(slope_pitch, p.slope_spread_start) : Scalar(0);
   std::array<Vec2, kNFeet> H_p_vf = H_p_vf_;
   for (int i = 0; i < kNFeet; ++i) H_p_vf[i].x() += i < 2 ? spread : -spread;  // LF RF | LH RH
+  // Trailing-leg governor (params.hpp trail_slow_*), in the trot: the stance foot furthest
+  // behind its virtual foothold along the command (leg kinematics only) scales the velocity
+  // the stance references sweep at and the footholds plan for; rate-limited so that neither
+  // jumps. Not in the crawl: three feet carry the base there, and its long stance trails
+  // past the band by design (README: 10 cm up, crawl, more runs short of 3 m).
+  Scalar v_scale_target = 1;
+  const Scalar v_cmd_norm = v_cmd.norm();
+  if (p.trail_slow_stop > p.trail_slow_start && v_cmd_norm > Scalar(1e-3) && !three_legged &&
+      out.schedule.gait == Gait::kTrot) {
+    Scalar trail = 0;
+    for (int i = 0; i < kNFeet; ++i)
+      if (in_stance[i])
+        trail = std::fmax(trail, (H_p_vf[i] - base.H_p_foot[i].head<2>()).dot(v_cmd) / v_cmd_norm);
+    v_scale_target = 1 - bandShare(trail, p.trail_slow_start, p.trail_slow_stop);
+  }
+  constexpr Scalar kVScaleTime = Scalar(0.1);  // full range in this time [s]
+  v_scale_ += clamp(v_scale_target - v_scale_, -in.dt / kVScaleTime, in.dt / kVScaleTime);
+  const Vec2 v_des = v_scale_ * v_cmd;
+  out.v_scale = v_scale_;
   // Trot four-feet phase (issue 8, gait/trot_support.hpp): the stance references move the
   // base towards the line of the diagonal that carries the next swing (a trot version of
   // the crawl's sway; the feet's references move the opposite way in H).

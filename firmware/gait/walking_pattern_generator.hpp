@@ -73,6 +73,8 @@ struct WpgOutput {
   /// (gait/trot_support.hpp; zero outside it), and whether a lift-off waits for it.
   Vec2 support_offset = Vec2::Zero();
   bool trot_hold = false;
+  /// Trailing-leg governor: share of the velocity command the WPG plans with [-].
+  Scalar v_scale = 1;
 };
 
 class WalkingPatternGenerator {
@@ -122,6 +124,7 @@ class WalkingPatternGenerator {
   Vec2 B_c_ = Vec2::Zero();        ///< CoM xy in B at the nominal posture (model constant) [m]
   std::array<Scalar, kNFeet> ttl_prev_{};  ///< last tick's time_to_liftoff (trot hold) [s]
   Scalar trot_hold_time_ = 0;              ///< time the current trot lift-off has been held [s]
+  Scalar v_scale_ = 1;                     ///< trailing-leg governor's velocity share [-]
   bool p_prev_valid_ = false;              ///< Leg::H_p_prev holds last tick's feet [-]
   VecJ q_des_ = VecJ::Zero();
   ModelInput ref_in_{};

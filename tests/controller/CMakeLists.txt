@@ -134,3 +134,9 @@ target_link_libraries(test_step_up PRIVATE wbc_gait wbc_robots wbc_app_params GT
 target_compile_definitions(test_step_up PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 wbc_warnings(test_step_up)
 gtest_discover_tests(test_step_up TEST_PREFIX "gait." PROPERTIES LABELS gait)
+
+add_executable(test_trail_governor test_trail_governor.cpp)
+target_link_libraries(test_trail_governor PRIVATE wbc_gait wbc_robots wbc_app_params GTest::gtest_main)
+target_compile_definitions(test_trail_governor PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+wbc_warnings(test_trail_governor)
+gtest_discover_tests(test_trail_governor TEST_PREFIX "gait." PROPERTIES LABELS gait)

@@ -113,6 +113,8 @@ class SimRig {
   const ControllerParams& params() const { return params_; }
   const RobotModel& model() const { return *model_; }
   const hal::SensorData& sensors() const { return sensors_; }
+  /// The sensors prepare() read, for a test that stages a measurement before tick().
+  hal::SensorData& mutableSensors() { return sensors_; }
   const OperatorCommand& command() const { return command_; }
   const hal::ActuatorCommand& actuation() const { return act_; }
 

@@ -11,8 +11,9 @@
 //     (MuJoCo recomputes all of B's derived quantities and sensors from that
 //     state). Controller B, configured identically, reads B through its own
 //     SimHal. Joint data, IMU orientation and gyro are then bit-identical, the
-//     ground truth is not (and the accelerometer, which sees the changed contact
-//     dynamics, need not be) -> the ActuatorCommands must be bit-identical,
+//     ground truth is not. The accelerometer, which sees the changed contact
+//     dynamics, is not either: it is a measurement (eq. 18's inertial term reads it),
+//     so B's controller gets A's reading -> the ActuatorCommands must be bit-identical,
 //     every tick, through stand-up and an omnidirectional trot. (A is re-set to
 //     its own state the same way each tick, so that both worlds' sensors come
 //     out of the same MuJoCo computation.)
@@ -49,7 +50,7 @@ bool bitsEqual(const A& a, const A& b, int n) {
   return std::memcmp(a.data(), b.data(), sizeof(a.data()[0]) * static_cast<std::size_t>(n)) == 0;
 }
 
-/// What the controller is given, except the accelerometer: bit for bit.
+/// What the controller is given, except the accelerometer (B is given A's below): bit for bit.
 bool sameMeasurements(const hal::SensorData& a, const hal::SensorData& b, std::string& what) {
   what.clear();
   if (a.stamp != b.stamp || a.seq != b.seq || a.imu.stamp != b.imu.stamp) what += " stamps";
@@ -153,6 +154,11 @@ TEST_P(NoGroundTruth, MirroredWorldBitIdenticalCommands) {
     ASSERT_TRUE(sameMeasurements(a_.sensors(), b_.sensors(), what))
         << "tick " << k << ": the mirror differs in" << what << " (test set-up broken)";
     if (!bitsEqual(a_.sensors().imu.B_acc, b_.sensors().imu.B_acc, 3)) ++acc_differs;
+    // The accelerometer is a measurement, read by eq. 18's inertial term
+    // (contact_accel_window): B's reading differs because B's physics do (its feet slide at
+    // the velocity offset), so B is given A's, and the two controllers see the same
+    // measurements exactly while the ground truth stays apart.
+    b_.mutableSensors().imu.B_acc = a_.sensors().imu.B_acc;
     a_.tick();
     b_.tick();
     ASSERT_TRUE(sameCommand(a_.actuation(), b_.actuation()))

@@ -52,7 +52,10 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   # inertial term (README "Eq. 18 with its inertial term"): 37 -> 44/60, 329 -> 393 of 600 on
   # seeds 101-700; asserted at 32: P(<= 31) ~ 1.3 % at a rate of 0.66. Session 12, with
   # HyQ's torque rows (README "HyQ's torque rows"): 44 -> 49/60, 136 -> 160/200 on seeds
-  # 101-300; asserted at 40: P(<= 39) ~ 0.3 % at a rate of 0.8.
+  # 101-300; asserted at 40: P(<= 39) ~ 0.3 % at a rate of 0.8. Session 14, with HyQ's
+  # trailing-leg governor (README "HyQ's trailing-leg governor"): 44 -> 56/60, 567 -> 620 of
+  # 660 seeds; asserted at 50: P(<= 49) ~ 0.3 % at a rate of 0.93, while the rate of 0.86
+  # before it would pass ~79 % of the time (a ~7 % regression shows only in the README sweep).
   add_test(NAME suite_rough_terrain_hyq
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_hyq
                    --seeds 10 --jobs 2 --robots hyq --gaits trot --only cobbles_8cm
@@ -61,7 +64,7 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   add_test(NAME suite_rough_terrain_hyq_6cm
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_hyq_6cm
                    --seeds 60 --jobs 2 --robots hyq --gaits trot --only rough_6cm
-                   --require rough_6cm/hyq/trot>=40)
+                   --require rough_6cm/hyq/trot>=50)
   set_tests_properties(suite_rough_terrain_hyq_6cm PROPERTIES LABELS "suite;closed_loop" TIMEOUT 900)
 
   # HyQ's 20 deg slopes (README "Slope posture"): up 0/1 before the slope posture (short,
