@@ -233,9 +233,10 @@ struct ControllerParams {
   /// foothold x_f^0, in H [m] (bounds the push correction; eq. 24's max_step_length bounds
   /// the step itself).
   Scalar foothold_workspace_radius = 0.3;
-  /// Trailing-leg governor (issue 8): a stance foot measured more than trail_slow_start
-  /// behind its virtual foothold x_f^0 along the commanded velocity (a blocked swing that
-  /// touched down short) scales the WPG's velocity command down, to zero at
+  /// Trailing-leg governor (issue 8), in the trot: a stance foot measured more than
+  /// trail_slow_start behind where the plan has it along the commanded velocity (touch-down
+  /// at the neutral point ahead of x_f^0, then the sweep at -v_d; a blocked swing that
+  /// touched down short is behind it) scales the WPG's velocity command down, to zero at
   /// trail_slow_stop, so the base waits for that leg's next swing instead of leaving it
   /// behind at its workspace (and torque) limit [m] (stop <= start = off).
   Scalar trail_slow_start = 0.0;

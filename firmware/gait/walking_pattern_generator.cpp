@@ -371,20 +371,27 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       uphill ? p.slope_stance_spread * slopeExcess(slope_pitch, p.slope_spread_start) : Scalar(0);
   std::array<Vec2, kNFeet> H_p_vf = H_p_vf_;
   for (int i = 0; i < kNFeet; ++i) H_p_vf[i].x() += i < 2 ? spread : -spread;  // LF RF | LH RH
-  // Trailing-leg governor (params.hpp trail_slow_*), in the trot: the stance foot furthest
-  // behind its virtual foothold along the command (leg kinematics only) scales the velocity
-  // the stance references sweep at and the footholds plan for; rate-limited so that neither
-  // jumps. Not in the crawl: three feet carry the base there, and its long stance trails
-  // past the band by design (README: 10 cm up, crawl, more runs short of 3 m).
+  // Trailing-leg governor (params.hpp trail_slow_*), in the trot: how far a stance foot is
+  // behind where the plan has it by now, along the command (leg kinematics only), scales the
+  // velocity the stance references sweep at and the footholds plan for; rate-limited so
+  // that neither jumps. The plan: touch-down at the neutral point v_d tau tanh(T_st / 2 tau)
+  // ahead of x_f^0 (eq. 19 with the foothold correction below), then the sweep at -v_d for
+  // t_stance (at most T_st; the four-feet phase holds a leg down longer). Not in the crawl:
+  // three feet carry the base there (README: 10 cm up, crawl, more runs short of 3 m).
   Scalar v_scale_target = 1;
   const Scalar v_cmd_norm = v_cmd.norm();
   if (p.trail_slow_stop > p.trail_slow_start && v_cmd_norm > Scalar(1e-3) && !three_legged &&
       out.schedule.gait == Gait::kTrot) {
-    Scalar trail = 0;
-    for (int i = 0; i < kNFeet; ++i)
-      if (in_stance[i])
-        trail = std::fmax(trail, (H_p_vf[i] - base.H_p_foot[i].head<2>()).dot(v_cmd) / v_cmd_norm);
-    v_scale_target = 1 - bandShare(trail, p.trail_slow_start, p.trail_slow_stop);
+    const Scalar T_st = gp.duty_factor / (gp.swing_frequency * (1 - gp.duty_factor));
+    const Scalar neutral = tau_lip_ * std::tanh(T_st / (2 * tau_lip_));
+    Scalar behind_plan = 0;
+    for (int i = 0; i < kNFeet; ++i) {
+      if (!in_stance[i]) continue;
+      const Scalar trail = (H_p_vf[i] - base.H_p_foot[i].head<2>()).dot(v_cmd) / v_cmd_norm;
+      const Scalar planned = v_cmd_norm * (std::fmin(legs_[i].t_stance, T_st) - neutral);
+      behind_plan = std::fmax(behind_plan, trail - planned);
+    }
+    v_scale_target = 1 - bandShare(behind_plan, p.trail_slow_start, p.trail_slow_stop);
   }
   constexpr Scalar kVScaleTime = Scalar(0.1);  // full range in this time [s]
   v_scale_ += clamp(v_scale_target - v_scale_, -in.dt / kVScaleTime, in.dt / kVScaleTime);

@@ -147,8 +147,11 @@ stability:
   trot_hold_max: 0.1      # ... at most this long per lift-off [s]
   foothold_workspace_radius: 0.2  # planned foothold within this of x_f^0 in H (leg workspace) [m]
   joint_reference_margin: 0.1     # postural reference kept this far inside the joint limits [rad]
-  trail_slow_start: 0.0       # a stance foot this far behind x_f^0 along v_d slows the WPG's v_d ... [m]
-  trail_slow_stop: 0.0        # ... to zero this far (<= start = off) [m]
+  # Trailing-leg governor (issue 8 session 14, README "The trailing-leg governor"): +-6 cm
+  # 113 -> 138 of 260 seeds (falls 121 -> 66, runs short of 3 m 26 -> 56), cobbles trot
+  # 88 -> 90/100 (falls 6 -> 0).
+  trail_slow_start: 0.08      # trot: a stance foot this far behind its planned place along v_d slows the WPG's v_d ... [m]
+  trail_slow_stop: 0.20       # ... to zero this far (<= start = off) [m]
 slope:
   # Slope posture (issue 8 round 6; §7 "the posture may need to be tuned per terrain"): acts
   # on the estimated terrain pitch past spread_start only; 0 = off (README "Slope posture").

@@ -134,11 +134,12 @@ stability:
   trot_hold_max: 0.1      # ... at most this long per lift-off [s]
   foothold_workspace_radius: 0.25 # planned foothold within this of x_f^0 in H (leg workspace) [m]
   joint_reference_margin: 0.1     # postural reference kept this far inside the joint limits [rad]
-  # Trailing-leg governor (issue 8 session 14, README "HyQ's trailing-leg governor"): +-6 cm
-  # 567 -> 620 of 660 seeds (85.9 -> 93.9 %); a blocked front swing that touched down short
-  # no longer leaves its leg behind at the HFE torque limit.
-  trail_slow_start: 0.10      # a stance foot this far behind x_f^0 along v_d slows the WPG's v_d ... [m]
-  trail_slow_stop: 0.25       # ... to zero this far (<= start = off) [m]
+  # Trailing-leg governor (issue 8 session 14, README "The trailing-leg governor"): +-6 cm
+  # 567 -> 622 of 660 seeds (85.9 -> 94.2 %), 168 -> 196/200 with the suite's noise; a
+  # blocked front swing that touched down short no longer leaves its leg behind at the HFE
+  # torque limit.
+  trail_slow_start: 0.05      # trot: a stance foot this far behind its planned place along v_d slows the WPG's v_d ... [m]
+  trail_slow_stop: 0.20       # ... to zero this far (<= start = off) [m]
 slope:
   # Slope posture (issue 8 round 6; §7 "the posture may need to be tuned per terrain"): acts
   # on the estimated terrain pitch past spread_start only; 0 = off (README "Slope posture").

@@ -1,8 +1,12 @@
 // Trailing-leg governor (issue 8, params.hpp trail_slow_*): a stance foot measured far behind
-// its virtual foothold along the command (a blocked swing that touched down short) scales
+// where the plan has it along the command (a blocked swing that touched down short) scales
 // the velocity the walking pattern generator plans with, rate-limited, and gives it back
-// once the foot is no longer behind. WPG only (no simulator), HyQ's generated model and
-// robots/hyq/params.yaml with the governor's band set here.
+// once the foot is no longer behind. WPG only (no simulator), the generated models and
+// robots/{hyq,anymal}/params.yaml, some with the governor's band set here.
+//
+// The legs start long in stance (no touch-down in these runs), so the plan has a stance
+// foot at the end of its sweep: v_d (T_st - tau tanh(T_st / 2 tau)) behind x_f^0, 0.08 m
+// for HyQ's trot at 2 Hz, duty 0.5, 0.25 m/s.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -58,21 +62,22 @@ ControllerParams governed(double start, double stop) {
 }
 
 TEST(TrailGovernor, NominalFeetKeepTheCommand) {
-  const ControllerParams p = test::hyqParams();  // committed: on, 0.10-0.25 m
+  const ControllerParams p = test::hyqParams();  // committed: on
   ASSERT_GT(p.trail_slow_stop, p.trail_slow_start);
   EXPECT_DOUBLE_EQ(run(p, 0.0, 0.3).v_scale_min, 1.0);
 }
 
 TEST(TrailGovernor, AFootFarBehindStopsThePlanRateLimited) {
-  // 0.4 m behind: past trail_slow_stop whatever the CoM shift of x_f^0 (a few cm).
-  const Trace tr = run(governed(0.10, 0.25), -0.4, 0.3);
+  // 0.4 m behind: 0.32 m behind the plan, past trail_slow_stop whatever the CoM shift of
+  // x_f^0 (a few cm).
+  const Trace tr = run(governed(0.05, 0.20), -0.4, 0.3);
   // Full range in 0.1 s: half way after 50 ticks, zero well before 0.3 s.
   EXPECT_NEAR(tr.v_scale_50ms, 0.5, 0.011);
   EXPECT_DOUBLE_EQ(tr.v_scale_end, 0.0);
   // The stance references sweep at the scaled command: with the pulls towards x_f^0 and
   // towards the measured feet off, LH's (nominal, inside the workspace) reference moves at
   // -v_scale v_d, here 0 against -0.25 m/s with the governor off.
-  ControllerParams bare = governed(0.10, 0.25);
+  ControllerParams bare = governed(0.05, 0.20);
   bare.stance_centering_gain = 0;
   bare.stance_tracking_gain.setZero();
   EXPECT_NEAR(run(bare, -0.4, 0.3).lh_sweep_end, 0.0, 1e-9);
@@ -81,21 +86,29 @@ TEST(TrailGovernor, AFootFarBehindStopsThePlanRateLimited) {
 }
 
 TEST(TrailGovernor, PartWayThroughTheBandScalesPartWay) {
-  // 0.175 m behind nominal: inside (0.10, 0.25) by a margin larger than the CoM shift.
-  const Trace tr = run(governed(0.10, 0.25), -0.175, 0.3);
+  // 0.205 m behind nominal: 0.125 m behind the plan, inside (0.05, 0.20) by a margin larger
+  // than the CoM shift.
+  const Trace tr = run(governed(0.05, 0.20), -0.205, 0.3);
   EXPECT_GT(tr.v_scale_end, 0.2);
   EXPECT_LT(tr.v_scale_end, 0.8);
 }
 
+TEST(TrailGovernor, TheSweepThePlanHasIsNoTrail) {
+  // 0.10 m behind nominal is 0.02 m behind the plan at the end of a stance (plus HyQ's CoM
+  // shift of x_f^0, 1.4 cm): not slowed, where 0.10 m past x_f^0 alone would be.
+  EXPECT_DOUBLE_EQ(run(governed(0.05, 0.20), -0.10, 0.3).v_scale_min, 1.0);
+}
+
 TEST(TrailGovernor, AFootAheadDoesNotSlow) {
-  const Trace tr = run(governed(0.10, 0.25), +0.4, 0.3);
+  const Trace tr = run(governed(0.05, 0.20), +0.4, 0.3);
   EXPECT_DOUBLE_EQ(tr.v_scale_min, 1.0);
 }
 
-TEST(TrailGovernor, AnymalKeepsItOff) {
+TEST(TrailGovernor, AnymalsCommittedBandStopsAFootFarBehind) {
   const ControllerParams p = test::robotParams("anymal");
-  ASSERT_LE(p.trail_slow_stop, p.trail_slow_start);
-  EXPECT_DOUBLE_EQ(run(p, -0.4, 0.2, "anymal").v_scale_min, 1.0);
+  ASSERT_GT(p.trail_slow_stop, p.trail_slow_start);
+  EXPECT_DOUBLE_EQ(run(p, 0.0, 0.3, "anymal").v_scale_min, 1.0);
+  EXPECT_DOUBLE_EQ(run(p, -0.4, 0.3, "anymal").v_scale_end, 0.0);
 }
 
 }  // namespace

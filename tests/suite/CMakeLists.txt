@@ -53,9 +53,9 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   # seeds 101-700; asserted at 32: P(<= 31) ~ 1.3 % at a rate of 0.66. Session 12, with
   # HyQ's torque rows (README "HyQ's torque rows"): 44 -> 49/60, 136 -> 160/200 on seeds
   # 101-300; asserted at 40: P(<= 39) ~ 0.3 % at a rate of 0.8. Session 14, with HyQ's
-  # trailing-leg governor (README "HyQ's trailing-leg governor"): 44 -> 56/60, 567 -> 620 of
-  # 660 seeds; asserted at 50: P(<= 49) ~ 0.3 % at a rate of 0.93, while the rate of 0.86
-  # before it would pass ~79 % of the time (a ~7 % regression shows only in the README sweep).
+  # trailing-leg governor (README "The trailing-leg governor"): 44 -> 55/60, 567 -> 622 of
+  # 660 seeds; asserted at 50: P(<= 49) ~ 0.1 % at a rate of 0.94, while the rate of 0.86
+  # before it would pass ~79 % of the time (a ~8 % regression shows only in the README sweep).
   add_test(NAME suite_rough_terrain_hyq
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_hyq
                    --seeds 10 --jobs 2 --robots hyq --gaits trot --only cobbles_8cm
@@ -102,10 +102,12 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   # ANYmal's +-6 cm trot (target 90 %, missed: README) over 60 seeds: 15/60 before the rough
   # trot apex 0.10 (session 10, README "ANYmal's rough trot apex"), 26/60 with it (and 38 ->
   # 87 of 200 on seeds 101-300). Asserted at 17: P(<= 16) ~ 0.6 % at a rate of 0.435.
+  # Session 14, with the trailing-leg governor (README "The trailing-leg governor"): 26 ->
+  # 28/60, 113 -> 138 of 260 seeds; asserted at 21: P(<= 20) ~ 0.2 % at a rate of 0.53.
   add_test(NAME suite_rough_terrain_anymal_6cm
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_anymal_6cm
                    --seeds 60 --jobs 2 --robots anymal --gaits trot --only rough_6cm
-                   --require rough_6cm/anymal/trot>=17)
+                   --require rough_6cm/anymal/trot>=21)
   set_tests_properties(suite_rough_terrain_anymal_6cm PROPERTIES LABELS "suite;closed_loop" TIMEOUT 900)
 
   # ANYmal's crawl on cobbles over the suite's 10 seeds (README "ANYmal's rough-ground crawl

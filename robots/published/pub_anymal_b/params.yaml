@@ -145,7 +145,7 @@ stability:
   trot_hold_max: 0.1      # ... at most this long per lift-off [s]
   foothold_workspace_radius: 0.2  # planned foothold within this of x_f^0 in H (leg workspace) [m]
   joint_reference_margin: 0.1     # postural reference kept this far inside the joint limits [rad]
-  trail_slow_start: 0.0       # a stance foot this far behind x_f^0 along v_d slows the WPG's v_d ... [m]
+  trail_slow_start: 0.0       # trot: a stance foot this far behind its planned place along v_d slows the WPG's v_d ... [m]
   trail_slow_stop: 0.0        # ... to zero this far (<= start = off) [m]
 slope:
   # Slope posture (issue 8 round 6; §7 "the posture may need to be tuned per terrain"): acts
