@@ -240,7 +240,7 @@ struct ControllerParams {
   /// trail_slow_stop, so the base waits for that leg's next swing instead of leaving it
   /// behind at its workspace (and torque) limit [m] (stop <= start = off).
   Scalar trail_slow_start = 0.0;
-  Scalar trail_slow_stop = 0.0;
+  Scalar trail_slow_stop = 0.0;  ///< behind the plan where the scale reaches 0 [m]
   /// The postural reference stays this far inside the URDF joint limits [rad] (0 = at them).
   Scalar joint_reference_margin = 0.0;
 

@@ -13,7 +13,8 @@
 //     SimHal. Joint data, IMU orientation and gyro are then bit-identical, the
 //     ground truth is not. The accelerometer, which sees the changed contact
 //     dynamics, is not either: it is a measurement (eq. 18's inertial term reads it),
-//     so B's controller gets A's reading -> the ActuatorCommands must be bit-identical,
+//     so where the robot's params read it (contact_accel_window > 0) B's controller
+//     gets A's reading -> the ActuatorCommands must be bit-identical,
 //     every tick, through stand-up and an omnidirectional trot. (A is re-set to
 //     its own state the same way each tick, so that both worlds' sensors come
 //     out of the same MuJoCo computation.)
@@ -158,7 +159,10 @@ TEST_P(NoGroundTruth, MirroredWorldBitIdenticalCommands) {
     // (contact_accel_window): B's reading differs because B's physics do (its feet slide at
     // the velocity offset), so B is given A's, and the two controllers see the same
     // measurements exactly while the ground truth stays apart.
-    b_.mutableSensors().imu.B_acc = a_.sensors().imu.B_acc;
+    // Only where the controller reads it (a window of 0 leaves B's own reading: ANYmal's
+    // run then shows that the accelerometer is not read).
+    if (a_.params().contact_accel_window > 0)
+      b_.mutableSensors().imu.B_acc = a_.sensors().imu.B_acc;
     a_.tick();
     b_.tick();
     ASSERT_TRUE(sameCommand(a_.actuation(), b_.actuation()))
@@ -172,9 +176,11 @@ TEST_P(NoGroundTruth, MirroredWorldBitIdenticalCommands) {
     b_.advance();  // keeps B's clock and HAL in step; its state is overwritten next tick
   }
   EXPECT_EQ(identical, kTicks);
-  // The ground truth did differ (so the comparison means something)...
+  // The ground truth did differ (so the comparison means something), and so did B's own
+  // accelerometer (so the copy above matters)...
   EXPECT_GT(min_dp, 5.8);
   EXPECT_GT(min_dv, 1.7);
+  EXPECT_GT(acc_differs, 0);
   // ...and the run covered the active trot, not just the stand-up ramp.
   EXPECT_GT(trot_ticks, 3000);
   EXPECT_EQ(a_.controller().mode(), Mode::kActive);

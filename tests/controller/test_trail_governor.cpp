@@ -30,19 +30,23 @@ struct Trace {
 /// HyQ trotting at 0.25 m/s (no touch-downs: every swing keeps swinging, the base moving at
 /// the governed command), RF measured `dx`
 /// along x from its nominal foot [m] for `seconds`.
-Trace run(const ControllerParams& p, double dx, double seconds, const char* robot = "hyq") {
+/// From `t_back` [s] on (if >= 0) RF is measured at its nominal foot again; `gait` is the
+/// one requested.
+Trace run(const ControllerParams& p, double dx, double seconds, const char* robot = "hyq",
+          double t_back = -1, Gait gait = Gait::kTrot) {
   test::NominalWpg rig;
   Trace tr;
   if (!test::makeNominalWpg(robot, p, rig)) return tr;
   rig.base.H_p_foot[kRF].x() += dx;
   WpgInput wi;
   wi.dt = 0.001;
-  wi.gait = Gait::kTrot;
+  wi.gait = gait;
   wi.H_v_des = Vec2(0.25, 0);
   wi.height_des = p.nominal_height;
   WpgOutput out;
   const int n = static_cast<int>(seconds / wi.dt);
   for (int k = 0; k < n; ++k) {
+    if (t_back >= 0 && k == static_cast<int>(t_back / wi.dt)) rig.base.H_p_foot[kRF].x() -= dx;
     wi.H_v_kin = out.v_scale * wi.H_v_des;  // a base that follows the plan
     rig.wpg.update(wi, rig.base, rig.kin, p.q_nominal, out);
     if (k == 49) tr.v_scale_50ms = out.v_scale;
@@ -97,6 +101,18 @@ TEST(TrailGovernor, TheSweepThePlanHasIsNoTrail) {
   // 0.10 m behind nominal is 0.02 m behind the plan at the end of a stance (plus HyQ's CoM
   // shift of x_f^0, 1.4 cm): not slowed, where 0.10 m past x_f^0 alone would be.
   EXPECT_DOUBLE_EQ(run(governed(0.05, 0.20), -0.10, 0.3).v_scale_min, 1.0);
+}
+
+TEST(TrailGovernor, TheCommandComesBackOnceTheFootIsNoLongerBehind) {
+  // Stopped by 0.15 s, RF back at its nominal foot at 0.2 s: full speed again 0.1 s later.
+  const Trace tr = run(governed(0.05, 0.20), -0.4, 0.35, "hyq", 0.2);
+  EXPECT_DOUBLE_EQ(tr.v_scale_min, 0.0);
+  EXPECT_DOUBLE_EQ(tr.v_scale_end, 1.0);
+}
+
+TEST(TrailGovernor, TheCrawlKeepsItsPlan) {
+  // Three feet carry the base in the crawl: the same foot far behind slows nothing.
+  EXPECT_DOUBLE_EQ(run(governed(0.05, 0.20), -0.4, 0.3, "hyq", -1, Gait::kCrawl).v_scale_min, 1.0);
 }
 
 TEST(TrailGovernor, AFootAheadDoesNotSlow) {
