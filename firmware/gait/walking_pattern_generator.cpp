@@ -20,6 +20,13 @@ Vec3 legInverse(const Mat3& J, const Vec3& xd) {
 
 Scalar clamp(Scalar x, Scalar lo, Scalar hi) { return std::fmin(hi, std::fmax(lo, x)); }
 
+/// Stance duration T_st of a gait with duty factor `duty` at swing frequency `f_sw` [Hz] [s].
+Scalar stanceTime(Scalar duty, Scalar f_sw) { return duty / (f_sw * (1 - duty)); }
+
+/// Touch-down ahead of x_f^0 per unit v_d of a trot's symmetric inverted-pendulum orbit over
+/// a stance `T_st` [s]: tau tanh(T_st / (2 tau)) [s], tau = sqrt(h/g) given as `tau` [s].
+Scalar trotNeutralTime(Scalar T_st, Scalar tau) { return tau * std::tanh(T_st / (2 * tau)); }
+
 /// Vertical height gained by a displacement `H_d` above the terrain plane of unit normal `H_n`
 /// (both in H) [m]: H_d.z() less the plane's own rise along H_d's xy (H_d.z() on flat ground).
 Scalar heightOffPlane(const Vec3& H_d, const Vec3& H_n) {
@@ -382,8 +389,8 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   const Scalar v_cmd_norm = v_cmd.norm();
   if (p.trail_slow_stop > p.trail_slow_start && v_cmd_norm > Scalar(1e-3) && !three_legged &&
       out.schedule.gait == Gait::kTrot) {
-    const Scalar T_st = gp.duty_factor / (gp.swing_frequency * (1 - gp.duty_factor));
-    const Scalar neutral = tau_lip_ * std::tanh(T_st / (2 * tau_lip_));
+    const Scalar T_st = stanceTime(gp.duty_factor, gp.swing_frequency);
+    const Scalar neutral = trotNeutralTime(T_st, tau_lip_);
     Scalar behind_plan = 0;
     for (int i = 0; i < kNFeet; ++i) {
       if (!in_stance[i]) continue;
@@ -465,13 +472,12 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       //    its line and only foot placement can catch it.
       const Scalar f_sw = l.f_sw;
       const Scalar T_sw = Scalar(1) / f_sw;
-      const Scalar T_st = gp.duty_factor / (f_sw * (1 - gp.duty_factor));
+      const Scalar T_st = stanceTime(gp.duty_factor, f_sw);
       // Three feet down (crawl): the support is a polygon, not a pendulum, and the stance
       // symmetric about x_f^0 needs the kinematic neutral point v_d T_st / 2
       // (crawl_neutral_fraction 0.5 in both robots' params).
-      const Scalar neutral = gp.duty_factor > Scalar(0.7)
-                                 ? T_st * p.crawl_neutral_fraction
-                                 : tau_lip_ * std::tanh(T_st / (2 * tau_lip_));
+      const Scalar neutral = gp.duty_factor > Scalar(0.7) ? T_st * p.crawl_neutral_fraction
+                                                          : trotNeutralTime(T_st, tau_lip_);
       const Vec2 dv = in.H_v_kin - v_des;
       const Scalar k_v =
           gp.duty_factor > Scalar(0.7) ? p.crawl_velocity_gain : p.foothold_velocity_gain;

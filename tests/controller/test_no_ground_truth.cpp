@@ -51,7 +51,7 @@ bool bitsEqual(const A& a, const A& b, int n) {
   return std::memcmp(a.data(), b.data(), sizeof(a.data()[0]) * static_cast<std::size_t>(n)) == 0;
 }
 
-/// What the controller is given, except the accelerometer (B is given A's below): bit for bit.
+/// What the controller is given, except the accelerometer (see the test): bit for bit.
 bool sameMeasurements(const hal::SensorData& a, const hal::SensorData& b, std::string& what) {
   what.clear();
   if (a.stamp != b.stamp || a.seq != b.seq || a.imu.stamp != b.imu.stamp) what += " stamps";
@@ -157,10 +157,9 @@ TEST_P(NoGroundTruth, MirroredWorldBitIdenticalCommands) {
     if (!bitsEqual(a_.sensors().imu.B_acc, b_.sensors().imu.B_acc, 3)) ++acc_differs;
     // The accelerometer is a measurement, read by eq. 18's inertial term
     // (contact_accel_window): B's reading differs because B's physics do (its feet slide at
-    // the velocity offset), so B is given A's, and the two controllers see the same
-    // measurements exactly while the ground truth stays apart.
-    // Only where the controller reads it (a window of 0 leaves B's own reading: ANYmal's
-    // run then shows that the accelerometer is not read).
+    // the velocity offset), so where the params read it B is given A's, and the two
+    // controllers see the same measurements exactly while the ground truth stays apart. A
+    // window of 0 keeps B's own reading (ANYmal: the run shows the accelerometer unread).
     if (a_.params().contact_accel_window > 0)
       b_.mutableSensors().imu.B_acc = a_.sensors().imu.B_acc;
     a_.tick();

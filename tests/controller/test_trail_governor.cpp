@@ -27,11 +27,9 @@ struct Trace {
   double lh_sweep_end = 0;  ///< LH's stance reference velocity along x at the end, W [m/s]
 };
 
-/// HyQ trotting at 0.25 m/s (no touch-downs: every swing keeps swinging, the base moving at
-/// the governed command), RF measured `dx`
-/// along x from its nominal foot [m] for `seconds`.
-/// From `t_back` [s] on (if >= 0) RF is measured at its nominal foot again; `gait` is the
-/// one requested.
+/// `robot` walking `gait` at 0.25 m/s for `seconds` (no touch-downs: every swing keeps
+/// swinging; the base moves at the governed command), RF measured `dx` along x from its
+/// nominal foot [m], and from `t_back` [s] on (if >= 0) at its nominal foot again.
 Trace run(const ControllerParams& p, double dx, double seconds, const char* robot = "hyq",
           double t_back = -1, Gait gait = Gait::kTrot) {
   test::NominalWpg rig;
