@@ -191,7 +191,10 @@ RunSummary runSim(const RunConfig& cfg, std::ostream& out, std::ostream& err) {
                           "gt_height",
                           "gt_height_feet",
                           "gt_tilt",
-                          "gt_trunk_contact"})
+                          "gt_trunk_contact",
+                          "gt_com_x",
+                          "gt_com_y",
+                          "gt_com_z"})
       log.name(n);
     for (const char* leg : kLegs)
       for (const char* f : {"_x", "_y", "_z", "_fx", "_fy", "_fz", "_contact"})
@@ -242,6 +245,7 @@ RunSummary runSim(const RunConfig& cfg, std::ostream& out, std::ostream& err) {
       log.value(gt.height_feet);
       log.value(gt.tilt);
       log.value(gt.trunk_contact ? 1 : 0);
+      for (double v : gt.W_p_com) log.value(v);
       for (int f = 0; f < kSimFeet; ++f) {
         for (double v : gt.W_p_foot[static_cast<std::size_t>(f)]) log.value(v);
         for (double v : gt.W_f_foot[static_cast<std::size_t>(f)]) log.value(v);

@@ -540,6 +540,9 @@ GroundTruth World::groundTruth() const {
   g.W_f_foot = foot_force_;
   g.contact = foot_contact_;
   g.trunk_contact = trunk_contact_;
+  // subtree_com of the base body: the free-floating robot's whole CoM (mj_comPos).
+  const double* c = d_->subtree_com + 3 * base_body_;
+  for (int i = 0; i < 3; ++i) g.W_p_com[static_cast<std::size_t>(i)] = c[i];
   return g;
 }
 

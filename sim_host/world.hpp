@@ -94,6 +94,7 @@ struct GroundTruth {
   std::array<std::array<double, 3>, kSimFeet> W_f_foot{};  ///< contact force on each foot in W [N]
   std::array<bool, kSimFeet> contact{};                    ///< foot touching the terrain
   bool trunk_contact = false;                              ///< trunk box touching the terrain
+  std::array<double, 3> W_p_com{};  ///< whole-robot centre of mass in W (log only) [m]
 };
 
 /// A compiled MuJoCo world with the robot. Not copyable. Errors are reported by create().
