@@ -161,6 +161,7 @@ ControllerParams read(const Reader& r) {
   p.trot = readGait(r, "gait.trot");
   p.crawl = readGait(r, "gait.crawl");
   p.clik_gain = r.number("gait.clik_gain", 0, 1000);
+  p.height_rise_rate_max = r.number("gait.height_rise_rate_max", 0, 10);
   p.contact_threshold = r.number("gait.contact_threshold", 0, kBig);
   p.touchdown_hold_time = r.number("gait.touchdown_hold_time", 0, 0.05);
   {
@@ -263,6 +264,8 @@ ControllerParams read(const Reader& r) {
   p.slope_timing_pitch_high = r.number("slope.timing_pitch_high", 0, 1);
   p.slope_duty_pitch_low = r.number("slope.duty_pitch_low", 0, 1);
   p.slope_duty_pitch_high = r.number("slope.duty_pitch_high", 0, 1);
+  p.slope_lean = r.number("slope.lean", 0, 1);
+  p.slope_lean_start = r.number("slope.lean_start", 0, 1);
   // step-up adaptation (issue 8 session 6, helper B)
   p.step_up_threshold = r.number("gait.step_up_threshold", 0, 0.5);
   p.step_up_clearance = r.number("gait.step_up_clearance", 0, 0.5);

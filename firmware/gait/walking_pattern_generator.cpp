@@ -330,6 +330,17 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   ref_in_.q = q_des_;
   model_->kinematics(ref_in_, ref_kin_);
   const Scalar dH_z = in.height_des - base.height;  // eq. 32
+  // Eq. 32's height correction as a vertical rate of the stance references; raising the
+  // base, it is bounded by height_rise_rate_max (params.hpp; 0 = unbounded, the paper's P
+  // term). Eq. 17's height is the mean depth of the stance feet, so it steps whenever the
+  // stance set changes over uneven ground (3.6 cm at each touch-down on ANYmal's 20 deg
+  // up). Unbounded, the P term turns a step down of h into a jump of the base, and the
+  // stance feet can stop a rising base only by pushing less than its weight: they unload
+  // to f_min_z and carry no friction. A sinking base is stopped by pushing more, which
+  // adds friction, so the lowering is left unbounded.
+  const Scalar v_height_raw = p.clik_gain * dH_z;  // > 0 raises the base [m/s]
+  const Scalar v_height =
+      p.height_rise_rate_max > 0 ? std::fmin(v_height_raw, p.height_rise_rate_max) : v_height_raw;
   // Standing still: a velocity command moves nothing until the gait steps (otherwise the
   // stance references would slide under a robot that does not step).
   const bool stepping = out.schedule.gait != Gait::kStand;
@@ -376,8 +387,14 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   const bool uphill = in.H_n_terrain.x() < 0;  // the terrain rises along x of H
   const Scalar spread =
       uphill ? p.slope_stance_spread * slopeExcess(slope_pitch, p.slope_spread_start) : Scalar(0);
+  // Slope lean (params.hpp slope_lean; the paper's footnote 9, "make the robot lean forward
+  // when climbing up a ramp"): on a steep estimated pitch all four virtual footholds move
+  // downhill along x of H, so the trunk leans into the slope over its feet.
+  const Scalar lean = p.slope_lean * slopeExcess(slope_pitch, p.slope_lean_start);
+  const Scalar lean_x = uphill ? -lean : lean;
   std::array<Vec2, kNFeet> H_p_vf = H_p_vf_;
-  for (int i = 0; i < kNFeet; ++i) H_p_vf[i].x() += i < 2 ? spread : -spread;  // LF RF | LH RH
+  for (int i = 0; i < kNFeet; ++i)
+    H_p_vf[i].x() += (i < 2 ? spread : -spread) + lean_x;  // LF RF | LH RH
   // Trailing-leg governor (params.hpp trail_slow_*), in the trot: how far a stance foot is
   // behind where the plan has it by now, along the command (leg kinematics only), scales the
   // velocity the stance references sweep at and the footholds plan for; rate-limited so
@@ -457,7 +474,7 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       const Vec3 H_track = k_track.cwiseProduct(base.H_p_foot[i] - H_p_ref);
       const Vec3 H_xd(H_v_sweep.x() + centre.x() + H_track.x() + H_v_support.x(),
                       H_v_sweep.y() + centre.y() + H_track.y() + H_v_support.y(),
-                      H_v_turn.z() + H_track.z() - p.clik_gain * dH_z);  // eq. 31-32
+                      H_v_turn.z() + H_track.z() - v_height);  // eq. 31-32
       W_xd = base.W_R_H * H_xd;
       W_pd = W_p_ref;  // the stance reference is the posture reference itself
     } else {

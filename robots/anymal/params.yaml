@@ -48,6 +48,9 @@ gait:
   # four-feet phase to sway in, the CoM sits on the diagonal edge and falls (~3 s).
   crawl: {swing_frequency: 2.5, duty_factor: 0.8,  liftoff_phase: [0.25, 0.75, 0.0, 0.5], step_height: 0.06}
   clik_gain: 10             # Table 2 P [1/s]
+  # ANYmal: 0.1 m/s (issue 8 session 15, README "ANYmal's bounded height rise"): at least
+  # v_d tan(20 deg); the +-6 cm falls and the 20 deg climb's stall came from the jumps.
+  height_rise_rate_max: 0.1        # bound on eq. 32's correction clik_gain (h_d - h) raising the base [m/s], 0 = unbounded (the paper)
   contact_threshold: 30     # ANYmal: 30 N (a third of the HyQ load per leg)
   # ANYmal: 3 ms (issue 8 session 9, README "Touch-down hold"): +-6 cm 46 -> 68 of 260 seeds,
   # cobbles trot 169 -> 174 of 200; HyQ measured without effect (120 / 117 of 200).
@@ -162,3 +165,5 @@ slope:
   timing_pitch_high: 0.0    # ... to 1 at this one (high <= low = off) [rad]
   duty_pitch_low: 0.0       # rough_trot_duty's four-feet phase faded out from this |terrain pitch| [rad] ...
   duty_pitch_high: 0.0      # ... to none at this one (high <= low = off) [rad]
+  lean: 0.2                 # all four footholds downhill along x by this x (|pitch| - lean_start) [m/rad], 0 = off (paper footnote 9)
+  lean_start: 0.1           # [rad]

@@ -140,3 +140,9 @@ target_link_libraries(test_trail_governor PRIVATE wbc_gait wbc_robots wbc_app_pa
 target_compile_definitions(test_trail_governor PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 wbc_warnings(test_trail_governor)
 gtest_discover_tests(test_trail_governor TEST_PREFIX "gait." PROPERTIES LABELS gait)
+
+add_executable(test_height_rise test_height_rise.cpp)
+target_link_libraries(test_height_rise PRIVATE wbc_gait wbc_robots wbc_app_params GTest::gtest_main)
+target_compile_definitions(test_height_rise PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+wbc_warnings(test_height_rise)
+gtest_discover_tests(test_height_rise TEST_PREFIX "gait." PROPERTIES LABELS gait)

@@ -149,6 +149,41 @@ TEST(SlopePosture, UphillSpreadMovesFrontFootholdsForwardAndHindOnesBack) {
                   .isApprox(trotOn(off, normalOfPitch(0.175), 2.0).W_p_touchdown[0]));
 }
 
+TEST(SlopeLean, EveryFootholdMovesDownhillByTheExcess) {
+  // slope.lean (paper footnote 9; on in robots/anymal/params.yaml, off in HyQ's): all four
+  // virtual footholds move downhill along x of H, uphill and downhill alike, so the trunk
+  // leans into the slope; nothing changes below lean_start.
+  EXPECT_EQ(hyqParams().slope_lean, 0);
+  const ControllerParams anymal = test::robotParams("anymal");
+  EXPECT_GT(anymal.slope_lean, 0);
+  EXPECT_LT(anymal.slope_lean_start, 0.175);  // 10 deg slopes get some of it
+  ControllerParams p = hyqParams();
+  p.slope_timing_pitch_high = p.slope_timing_pitch_low;  // the same timing in all runs
+  p.slope_stance_spread = 0;
+  ControllerParams on = p;
+  on.slope_lean = 0.2;
+  on.slope_lean_start = 0.1;
+  for (const double pitch : {0.35, -0.35}) {  // 20 deg up, 20 deg down
+    const TrotResult r_on = trotOn(on, normalOfPitch(pitch), 2.0);
+    const TrotResult r_off = trotOn(p, normalOfPitch(pitch), 2.0);
+    const double lean = 0.2 * (0.35 - 0.1);
+    const double downhill = pitch > 0 ? -1.0 : 1.0;  // along x of H
+    for (int i = 0; i < kNFeet; ++i) {
+      ASSERT_TRUE(r_on.seen[i] && r_off.seen[i]) << i;
+      const Vec3 d = r_on.W_p_touchdown[i] - r_off.W_p_touchdown[i];
+      // Along the 20 deg plane (the swing frame of eq. 27): within cos(20 deg) in x of H.
+      EXPECT_GT(downhill * d.x(), 0.9 * lean) << pitch << " " << i;
+      EXPECT_LT(downhill * d.x(), 1.001 * lean) << pitch << " " << i;
+      EXPECT_NEAR(d.y(), 0.0, 1e-3) << pitch << " " << i;
+    }
+  }
+  // 3 deg (below the start): the same footholds.
+  const TrotResult r_on = trotOn(on, normalOfPitch(0.05), 2.0);
+  const TrotResult r_off = trotOn(p, normalOfPitch(0.05), 2.0);
+  for (int i = 0; i < kNFeet; ++i)
+    EXPECT_TRUE(r_on.W_p_touchdown[i].isApprox(r_off.W_p_touchdown[i])) << i;
+}
+
 TEST(RoughSwingRise, HindTrotSwingsRiseBeforeTheyAdvanceOnRoughGround) {
   // gait.rough_swing_rise (off in robots/hyq/params.yaml; README "Slope posture": HyQ's
   // 10 cm step, a hind foot against the riser face): with the rough share at 1 (here from

@@ -76,6 +76,18 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
                    --require slope_up_20deg/hyq/trot>=1 --require slope_down_20deg/hyq/trot>=1)
   set_tests_properties(suite_slopes_hyq PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
 
+  # ANYmal's slopes (README "ANYmal's slope lean and bounded height rise"): 20 deg up 0/1
+  # before both (a fall at 0.08 m), 1/1 with them (3.69 m; 8/10 with the suite's sensor
+  # noise); the 10 deg cells 1/1 before and after (10 deg up 3.02 -> 3.25 m). 20 deg down
+  # still fails and is not asserted.
+  add_test(NAME suite_slopes_anymal
+           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_slopes_anymal
+                   --jobs 2 --robots anymal --gaits trot
+                   --only slope_up_10deg,slope_down_10deg,slope_up_20deg
+                   --require slope_up_10deg/anymal/trot>=1 --require slope_down_10deg/anymal/trot>=1
+                   --require slope_up_20deg/anymal/trot>=1)
+  set_tests_properties(suite_slopes_anymal PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
+
   # HyQ's crawl on rough ground (10 seeds of cobbles, the 10 cm steps; README "Rough-ground
   # crawl apex"): measured cobbles 9/10 (6/10 before the crawl apex and crawl_velocity_gain
   # 0.05), asserted at 8 for the reshuffling of a 90 % cell (20 seeds: 18/20); 10 cm up and
@@ -104,10 +116,13 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   # 87 of 200 on seeds 101-300). Asserted at 17: P(<= 16) ~ 0.6 % at a rate of 0.435.
   # Session 14, with the trailing-leg governor (README "The trailing-leg governor"): 26 ->
   # 28/60, 113 -> 138 of 260 seeds; asserted at 21: P(<= 20) ~ 0.2 % at a rate of 0.53.
+  # Session 15, with the bounded height rise and the slope lean (README "ANYmal's slope lean
+  # and bounded height rise"): 28 -> 41/60, 138 -> 171 of 260 seeds; asserted at 30:
+  # P(<= 29) ~ 0.4 % at a rate of 0.658.
   add_test(NAME suite_rough_terrain_anymal_6cm
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_anymal_6cm
                    --seeds 60 --jobs 2 --robots anymal --gaits trot --only rough_6cm
-                   --require rough_6cm/anymal/trot>=21)
+                   --require rough_6cm/anymal/trot>=30)
   set_tests_properties(suite_rough_terrain_anymal_6cm PROPERTIES LABELS "suite;closed_loop" TIMEOUT 900)
 
   # ANYmal's crawl on cobbles over the suite's 10 seeds (README "ANYmal's rough-ground crawl

@@ -57,6 +57,7 @@ gait:
   # four-feet phase to sway in, the CoM sits on the diagonal edge and falls (~3 s).
   crawl: {swing_frequency: 2.5, duty_factor: 0.8,  liftoff_phase: [0.25, 0.75, 0.0, 0.5], step_height: 0.06}
   clik_gain: 10             # Table 2 P [1/s]
+  height_rise_rate_max: 0.0        # bound on eq. 32's correction clik_gain (h_d - h) raising the base [m/s], 0 = unbounded (the paper)
   contact_threshold: 30     # ANYmal: 30 N (a third of the HyQ load per leg)
   touchdown_hold_time: 0.0   # haptic touch-down once eq. 18 has read contact this long [s], 0 = first tick (§3.3)
   contact_accel_window: 0    # eq. 18 with its inertial term, measured qdd differenced over this many ticks (1-8), 0 = neglected (footnote 12) [ticks]
@@ -157,3 +158,5 @@ slope:
   timing_pitch_high: 0.0    # ... to 1 at this one (high <= low = off) [rad]
   duty_pitch_low: 0.0       # rough_trot_duty's four-feet phase faded out from this |terrain pitch| [rad] ...
   duty_pitch_high: 0.0      # ... to none at this one (high <= low = off) [rad]
+  lean: 0.0                 # all four footholds downhill along x by this x (|pitch| - lean_start) [m/rad], 0 = off (paper footnote 9)
+  lean_start: 0.1           # [rad]

@@ -43,6 +43,7 @@ gait:
   trot:  {swing_frequency: 2.0, duty_factor: 0.5,  liftoff_phase: [0.0, 0.5, 0.5, 0.0],   step_height: 0.1}
   crawl: {swing_frequency: 2.5, duty_factor: 0.75, liftoff_phase: [0.25, 0.75, 0.0, 0.5], step_height: 0.1}
   clik_gain: 10             # Table 2 P [1/s]
+  height_rise_rate_max: 0.0        # bound on eq. 32's correction clik_gain (h_d - h) raising the base [m/s], 0 = unbounded (the paper)
   contact_threshold: 50     # §4.3 [N]
   touchdown_hold_time: 0.0   # haptic touch-down once eq. 18 has read contact this long [s], 0 = first tick (§3.3)
   # HyQ: 2 (issue 8 session 11, README "Eq. 18 with its inertial term"): +-6 cm 329 -> 393 of
@@ -152,3 +153,5 @@ slope:
   timing_pitch_high: 0.25   # ... to 1 at this one (high <= low = off) [rad]
   duty_pitch_low: 0.1       # rough_trot_duty's four-feet phase faded out from this |terrain pitch| [rad] ...
   duty_pitch_high: 0.2      # ... to none at this one (high <= low = off) [rad]
+  lean: 0.0                 # all four footholds downhill along x by this x (|pitch| - lean_start) [m/rad], 0 = off (paper footnote 9)
+  lean_start: 0.1           # [rad]
