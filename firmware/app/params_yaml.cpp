@@ -264,7 +264,7 @@ ControllerParams read(const Reader& r) {
   p.slope_timing_pitch_high = r.number("slope.timing_pitch_high", 0, 1);
   p.slope_duty_pitch_low = r.number("slope.duty_pitch_low", 0, 1);
   p.slope_duty_pitch_high = r.number("slope.duty_pitch_high", 0, 1);
-  p.slope_lean = r.number("slope.lean", 0, 1);
+  p.slope_lean = r.number("slope.lean", 0, 0.5);
   p.slope_lean_start = r.number("slope.lean_start", 0, 1);
   // step-up adaptation (issue 8 session 6, helper B)
   p.step_up_threshold = r.number("gait.step_up_threshold", 0, 0.5);

@@ -76,12 +76,15 @@ struct ControllerParams {
   GaitParams trot{};
   GaitParams crawl{2.0, 0.75, {0.25, 0.75, 0.0, 0.5}, 0.1};  ///< LH, LF, RH, RF sequence
   Scalar clik_gain = 10;                                     ///< P of eq. 30-31 (Table 2) [1/s]
-  /// Bound on eq. 32's height correction clik_gain * (h_d - h) where it raises the base, the
-  /// vertical rate of the stance references [m/s] (0 = unbounded, the paper). Eq. 17's h
-  /// steps when the stance set changes over uneven ground; unbounded, each step down of h
-  /// becomes a jump of the base that the stance feet stop by unloading (README "ANYmal's
-  /// bounded height rise"). Must exceed the climb rate v_d tan(slope) of the slopes the
-  /// robot is to walk up (0.09 m/s at 0.25 m/s on 20 deg). Lowering stays unbounded.
+  /// Bound on eq. 32's P term clik_gain * (h_d - h) where it raises the base, as a vertical
+  /// rate of the stance references [m/s] (0 = unbounded, the paper; the other terms of the
+  /// stance z rate are not bounded). Eq. 17's h steps when the stance set changes over uneven
+  /// ground; unbounded, each step down of h becomes a jump of the base that the stance feet
+  /// stop by unloading (README "ANYmal's slope lean and bounded height rise"). It must be
+  /// about the climb rate v_d tan(slope) or more: 0.09 m/s was the smallest to pass the
+  /// suite's 20 deg up at 0.25 m/s. Faster uphill (ANYmal's vx_max 0.6 m/s is 0.22 m/s of
+  /// climb on 20 deg, 0.11 on 10 deg) the base sinks until eq. 32 is at the bound.
+  /// Lowering stays unbounded.
   Scalar height_rise_rate_max = 0;
   Scalar contact_threshold = 50;  ///< normal force for haptic touch-down (§4.3) [N]
   /// Haptic touch-down (§3.3) only once eq. 18's normal force has stayed above
@@ -287,7 +290,7 @@ struct ControllerParams {
   /// virtual footholds x_f^0 move downhill along x of H by slope_lean * (|theta| -
   /// slope_lean_start) [m/rad] (0 = off), uphill and downhill alike. On ANYmal's 20 deg up
   /// each trot diagonal took over with the CoM 3 cm behind its line (README "ANYmal's slope
-  /// lean"): the two-feet phase slowed the climb until it stopped.
+  /// lean and bounded height rise"): the two-feet phase slowed the climb until it stopped.
   Scalar slope_lean = 0.0;
   Scalar slope_lean_start = 0.1;  ///< [rad]
 

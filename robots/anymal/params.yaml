@@ -48,7 +48,7 @@ gait:
   # four-feet phase to sway in, the CoM sits on the diagonal edge and falls (~3 s).
   crawl: {swing_frequency: 2.5, duty_factor: 0.8,  liftoff_phase: [0.25, 0.75, 0.0, 0.5], step_height: 0.06}
   clik_gain: 10             # Table 2 P [1/s]
-  # ANYmal: 0.1 m/s (issue 8 session 15, README "ANYmal's bounded height rise"): at least
+  # ANYmal: 0.1 m/s (issue 8 session 15, README "ANYmal's slope lean and bounded height rise"): at least
   # v_d tan(20 deg); the +-6 cm falls and the 20 deg climb's stall came from the jumps.
   height_rise_rate_max: 0.1        # bound on eq. 32's correction clik_gain (h_d - h) raising the base [m/s], 0 = unbounded (the paper)
   contact_threshold: 30     # ANYmal: 30 N (a third of the HyQ load per leg)

@@ -4,7 +4,7 @@
 // generated HyQ model and robots/{hyq,anymal}/params.yaml.
 #include <gtest/gtest.h>
 
-#include <cmath>
+#include <type_traits>
 
 #include "gait/walking_pattern_generator.hpp"
 #include "wpg_rig.hpp"
@@ -35,8 +35,9 @@ std::array<double, kNFeet> stanceRateZ(const ControllerParams& p, double dh) {
 TEST(HeightRise, CommittedOnForAnymalOnlyAndAboveItsClimbRate) {
   EXPECT_EQ(test::hyqParams().height_rise_rate_max, 0);
   const ControllerParams a = test::robotParams("anymal");
-  // At least the climb rate v_d tan(20 deg) of the suite's 0.25 m/s (README).
-  EXPECT_GE(a.height_rise_rate_max, 0.25 * std::tan(20.0 * 3.14159265358979 / 180.0));
+  // At least 0.09 m/s, the smallest bound that passed the suite's 20 deg up at 0.25 m/s
+  // (climb rate v_d tan(20 deg) = 0.091 m/s; README).
+  EXPECT_GE(a.height_rise_rate_max, 0.09);
 }
 
 TEST(HeightRise, RaisingIsCappedLoweringIsNot) {
@@ -46,15 +47,16 @@ TEST(HeightRise, RaisingIsCappedLoweringIsNot) {
   on.height_rise_rate_max = 0.1;
   const double k = off.clik_gain;
   ASSERT_GT(k * 0.05, 0.1);  // a 5 cm error asks for more than the cap
+  constexpr double kTol = std::is_same_v<Scalar, float> ? 1e-6 : 1e-9;
   for (int i = 0; i < kNFeet; ++i) {
     // 5 cm too low: unbounded, eq. 32's P term (the feet move down at k * 5 cm); on, capped.
-    EXPECT_NEAR(stanceRateZ(off, -0.05)[i], -k * 0.05, 1e-9) << i;
-    EXPECT_NEAR(stanceRateZ(on, -0.05)[i], -0.1, 1e-9) << i;
+    EXPECT_NEAR(stanceRateZ(off, -0.05)[i], -k * 0.05, kTol) << i;
+    EXPECT_NEAR(stanceRateZ(on, -0.05)[i], -0.1, kTol) << i;
     // 5 cm too high: the same unbounded lowering either way.
-    EXPECT_NEAR(stanceRateZ(on, 0.05)[i], k * 0.05, 1e-9) << i;
-    EXPECT_NEAR(stanceRateZ(off, 0.05)[i], k * 0.05, 1e-9) << i;
+    EXPECT_NEAR(stanceRateZ(on, 0.05)[i], k * 0.05, kTol) << i;
+    EXPECT_NEAR(stanceRateZ(off, 0.05)[i], k * 0.05, kTol) << i;
     // Inside the cap: untouched.
-    EXPECT_NEAR(stanceRateZ(on, -0.005)[i], -k * 0.005, 1e-9) << i;
+    EXPECT_NEAR(stanceRateZ(on, -0.005)[i], -k * 0.005, kTol) << i;
   }
 }
 
