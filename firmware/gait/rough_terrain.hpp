@@ -78,8 +78,7 @@ inline Scalar bandShare(Scalar x, Scalar low, Scalar high) {
 
 /// How far an inclination `abs_pitch` [rad] is past `start` [rad] (0 below it): the slope
 /// posture of issue 8 (params.hpp slope_*) acts on this excess only, so flat ground and
-/// inclinations below each key's start keep the posture they had (HyQ's spread and relief
-/// start at 0.2 rad, past 10 deg slopes; ANYmal's lean at 0.1 rad, before them).
+/// inclinations below each key's start keep the posture they had.
 inline Scalar slopeExcess(Scalar abs_pitch, Scalar start) {
   return std::fmax(Scalar(0), abs_pitch - start);
 }

@@ -330,14 +330,11 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   ref_in_.q = q_des_;
   model_->kinematics(ref_in_, ref_kin_);
   const Scalar dH_z = in.height_des - base.height;  // eq. 32
-  // Eq. 32's height correction as a vertical rate of the stance references; raising the
-  // base, it is bounded by height_rise_rate_max (params.hpp; 0 = unbounded, the paper's P
-  // term). Eq. 17's height is the mean depth of the stance feet, so it steps whenever the
-  // stance set changes over uneven ground (3.6 cm at each touch-down on ANYmal's 20 deg
-  // up). Unbounded, the P term turns a step down of h into a jump of the base, and the
-  // stance feet can stop a rising base only by pushing less than its weight: they unload
-  // to f_min_z and carry no friction. A sinking base is stopped by pushing more, which
-  // adds friction, so the lowering is left unbounded.
+  // Eq. 32's height correction as a vertical rate of the stance references, bounded where
+  // it raises the base (params.hpp height_rise_rate_max: eq. 17's height steps when the
+  // stance set changes). The stance feet stop a rising base only by pushing less than its
+  // weight, losing friction; a sinking base they stop by pushing more, so lowering is
+  // left unbounded.
   const Scalar v_height_raw = p.clik_gain * dH_z;  // > 0 raises the base [m/s]
   const Scalar v_height =
       p.height_rise_rate_max > 0 ? std::fmin(v_height_raw, p.height_rise_rate_max) : v_height_raw;

@@ -48,15 +48,18 @@ TEST(HeightRise, RaisingIsCappedLoweringIsNot) {
   const double k = off.clik_gain;
   ASSERT_GT(k * 0.05, 0.1);  // a 5 cm error asks for more than the cap
   constexpr double kTol = std::is_same_v<Scalar, float> ? 1e-6 : 1e-9;
+  const auto low_off = stanceRateZ(off, -0.05), low_on = stanceRateZ(on, -0.05);
+  const auto high_off = stanceRateZ(off, 0.05), high_on = stanceRateZ(on, 0.05);
+  const auto near_on = stanceRateZ(on, -0.005);
   for (int i = 0; i < kNFeet; ++i) {
     // 5 cm too low: unbounded, eq. 32's P term (the feet move down at k * 5 cm); on, capped.
-    EXPECT_NEAR(stanceRateZ(off, -0.05)[i], -k * 0.05, kTol) << i;
-    EXPECT_NEAR(stanceRateZ(on, -0.05)[i], -0.1, kTol) << i;
+    EXPECT_NEAR(low_off[i], -k * 0.05, kTol) << i;
+    EXPECT_NEAR(low_on[i], -0.1, kTol) << i;
     // 5 cm too high: the same unbounded lowering either way.
-    EXPECT_NEAR(stanceRateZ(on, 0.05)[i], k * 0.05, kTol) << i;
-    EXPECT_NEAR(stanceRateZ(off, 0.05)[i], k * 0.05, kTol) << i;
+    EXPECT_NEAR(high_on[i], k * 0.05, kTol) << i;
+    EXPECT_NEAR(high_off[i], k * 0.05, kTol) << i;
     // Inside the cap: untouched.
-    EXPECT_NEAR(stanceRateZ(on, -0.005)[i], -k * 0.005, kTol) << i;
+    EXPECT_NEAR(near_on[i], -k * 0.005, kTol) << i;
   }
 }
 
