@@ -200,6 +200,8 @@ ControllerParams read(const Reader& r) {
   p.swing_reflex_rise = r.number("gait.swing_reflex_rise", 0, 0.9);
   p.max_step_length = r.number("gait.max_step_length", 0, 2);
   p.foothold_velocity_gain = r.number("gait.foothold_velocity_gain", 0, 2);
+  p.foothold_mean_velocity_gain = r.number("gait.foothold_mean_velocity_gain", 0, 2);
+  p.foothold_mean_velocity_time = r.number("gait.foothold_mean_velocity_time", 0.01, 10);
   p.crawl_velocity_gain = r.number("gait.crawl_velocity_gain", 0, 2);
   p.crawl_neutral_fraction = r.number("gait.crawl_neutral_fraction", 0, 1);
   p.stance_centering_gain = r.number("gait.stance_centering_gain", 0, 100);

@@ -164,6 +164,14 @@ struct ControllerParams {
   /// paper's planner alone. v_kin comes from the stance legs (encoders + gyro), never from
   /// a base state estimator. sqrt(h/g) is the capture-point value.
   Scalar foothold_velocity_gain = 0.2;
+  /// The same correction on the low-passed error, k_mean (mean(v_kin) - v_des), in the
+  /// trot [s] (0 = off; issue 8, not in the paper): the stride's mean speed error, the
+  /// steady-state part a small instantaneous gain leaves (a proportional correction of the
+  /// touch-down point). Over rough ground v_kin jumps at every touch-down, and a large
+  /// instantaneous gain turns those jumps into foothold errors (README "ANYmal's foothold
+  /// gains").
+  Scalar foothold_mean_velocity_gain = 0;
+  Scalar foothold_mean_velocity_time = 1;  ///< its first-order low-pass time constant [s]
   /// The same gain in gaits with three feet down (crawl) [s].
   Scalar crawl_velocity_gain = 0.1;
   /// Crawl neutral point: touch-down v_d * crawl_neutral_fraction * T_st ahead of x_f^0 [-].

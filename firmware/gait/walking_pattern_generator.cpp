@@ -70,6 +70,7 @@ void WalkingPatternGenerator::reset(const VecJ& q_measured) {
   ttl_prev_.fill(Scalar(-1));
   trot_hold_time_ = 0;
   v_scale_ = 1;
+  dv_mean_.setZero();
   p_prev_valid_ = false;
   scheduler_.setTrotTiming(params_->trot.swing_frequency, params_->trot.duty_factor);
 }
@@ -418,6 +419,13 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   v_scale_ += clamp(v_scale_target - v_scale_, -in.dt / kVScaleTime, in.dt / kVScaleTime);
   const Vec2 v_des = v_scale_ * v_cmd;
   out.v_scale = v_scale_;
+  // Mean speed error of the trot (params.hpp foothold_mean_velocity_gain): low-passed
+  // v_kin - v_d, held at zero outside the trot.
+  if (stepping && !three_legged && p.foothold_mean_velocity_gain > 0)
+    dv_mean_ +=
+        (in.dt / std::fmax(p.foothold_mean_velocity_time, in.dt)) * (in.H_v_kin - v_des - dv_mean_);
+  else
+    dv_mean_.setZero();
   // Trot four-feet phase (issue 8, gait/trot_support.hpp): the stance references move the
   // base towards the line of the diagonal that carries the next swing (a trot version of
   // the crawl's sway; the feet's references move the opposite way in H).
@@ -499,8 +507,10 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       // the capture-point gain; the corrected foothold stays inside the leg workspace.
       const Scalar k_eff =
           pushFootholdGain(k_v, p.push_gain_scale * tau_lip_, dv.norm(), p.push_velocity_threshold);
-      const Vec2 H_vf = boundToWorkspace(H_p_vf[i] + k_eff * dv + (neutral - T_sw) * v_des,
-                                         H_p_vf[i], p.foothold_workspace_radius);
+      const Vec2 H_vf =
+          boundToWorkspace(H_p_vf[i] + k_eff * dv + p.foothold_mean_velocity_gain * dv_mean_ +
+                               (neutral - T_sw) * v_des,
+                           H_p_vf[i], p.foothold_workspace_radius);
       const Foothold fh =
           planFoothold(v_des, yaw_rate_des, f_sw, base.W_R_H.transpose() * kin.W_p_hip[i], H_vf,
                        l.H_p_liftoff.head<2>(), p.max_step_length);

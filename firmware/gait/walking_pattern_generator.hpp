@@ -125,6 +125,7 @@ class WalkingPatternGenerator {
   std::array<Scalar, kNFeet> ttl_prev_{};  ///< last tick's time_to_liftoff (trot hold) [s]
   Scalar trot_hold_time_ = 0;              ///< time the current trot lift-off has been held [s]
   Scalar v_scale_ = 1;                     ///< trailing-leg governor's velocity share [-]
+  Vec2 dv_mean_ = Vec2::Zero();            ///< low-passed v_kin - v_des (trot) [m/s]
   bool p_prev_valid_ = false;              ///< Leg::H_p_prev holds last tick's feet [-]
   VecJ q_des_ = VecJ::Zero();
   ModelInput ref_in_{};

@@ -94,7 +94,9 @@ gait:
   swing_reflex_duration: 0.6  # re-planned swing lasts this fraction of the swing's T_sw [-]
   swing_reflex_rise: 0.3    # re-planned swing rises this fraction of its time before advancing [-]
   max_step_length: 0.3      # ANYmal: 0.3 m (was 0.22) so the crawl step v_d 0.9 T_st is not clipped [m]
-  foothold_velocity_gain: 0.3   # ANYmal: 0.3 (was 0.25): catches the crawl->trot switch at 0.1->0.2 m/s [s]
+  foothold_velocity_gain: 0.1   # ANYmal: 0.1 with the mean gain below (0.3 alone before issue 8 session 16, README "ANYmal's foothold gains"): +-6 cm 210 -> 272 of 320 seeds [s]
+  foothold_mean_velocity_gain: 0.3  # trot: k_mean (low-passed v_kin - v_des) on the virtual foothold [s], 0 = off (issue 8); ANYmal 0.3: the flat trot's speed with k 0.1
+  foothold_mean_velocity_time: 1.0  # ... its low-pass time constant [s]
   crawl_velocity_gain: 0.0      # ANYmal: 0 (HyQ 0.05; 0.1 before issue 8 session 5): v_kin in the crawl is sway, not progress; on cobbles 0.1 placed the feet short [s]
   crawl_neutral_fraction: 0.5  # crawl touch-down v_d * 0.5 T_st ahead of x_f^0 (kinematic neutral point) [-]
   stance_centering_gain: 0.2   # ANYmal: 0.2 (was 0.5): less pull-back of stance feet that land behind x_f^0 [1/s]

@@ -146,3 +146,9 @@ target_link_libraries(test_height_rise PRIVATE wbc_gait wbc_robots wbc_app_param
 target_compile_definitions(test_height_rise PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 wbc_warnings(test_height_rise)
 gtest_discover_tests(test_height_rise TEST_PREFIX "gait." PROPERTIES LABELS gait)
+
+add_executable(test_foothold_mean_velocity test_foothold_mean_velocity.cpp)
+target_link_libraries(test_foothold_mean_velocity PRIVATE wbc_gait wbc_robots wbc_app_params GTest::gtest_main)
+target_compile_definitions(test_foothold_mean_velocity PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+wbc_warnings(test_foothold_mean_velocity)
+gtest_discover_tests(test_foothold_mean_velocity TEST_PREFIX "gait." PROPERTIES LABELS gait)

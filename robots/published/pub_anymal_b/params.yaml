@@ -91,6 +91,8 @@ gait:
   swing_reflex_rise: 0.3    # re-planned swing rises this fraction of its time before advancing [-]
   max_step_length: 0.3      # ANYmal: 0.3 m (was 0.22) so the crawl step v_d 0.9 T_st is not clipped [m]
   foothold_velocity_gain: 0.3   # ANYmal: 0.3 (was 0.25): catches the crawl->trot switch at 0.1->0.2 m/s [s]
+  foothold_mean_velocity_gain: 0.0  # trot: k_mean (low-passed v_kin - v_des) on the virtual foothold [s], 0 = off (issue 8)
+  foothold_mean_velocity_time: 1.0  # ... its low-pass time constant [s]
   crawl_velocity_gain: 0.1      # ANYmal: 0.1 (was 0.25): v_kin in the crawl is mostly sway, not progress [s]
   crawl_neutral_fraction: 0.5  # crawl touch-down v_d * 0.5 T_st ahead of x_f^0 (kinematic neutral point) [-]
   stance_centering_gain: 0.2   # ANYmal: 0.2 (was 0.5): less pull-back of stance feet that land behind x_f^0 [1/s]

@@ -82,6 +82,8 @@ gait:
   swing_reflex_rise: 0.3    # re-planned swing rises this fraction of its time before advancing [-]
   max_step_length: 0.3      # leg workspace bound on L_s [m]
   foothold_velocity_gain: 0.25  # k (v_kin - v_des) on the virtual foothold [s] (0 = paper only)
+  foothold_mean_velocity_gain: 0.0  # trot: k_mean (low-passed v_kin - v_des) on the virtual foothold [s], 0 = off (issue 8)
+  foothold_mean_velocity_time: 1.0  # ... its low-pass time constant [s]
   crawl_velocity_gain: 0.05     # the same in the crawl (three feet down) [s] (README: 0.25 drove a sideways limit cycle after the 5 cm step down)
   crawl_neutral_fraction: 0.5  # crawl touch-down v_d * 0.5 T_st ahead of x_f^0 (kinematic neutral point) [-]
   stance_centering_gain: 0.5   # pull of stance references to the virtual footholds [1/s]
