@@ -164,14 +164,18 @@ struct ControllerParams {
   /// paper's planner alone. v_kin comes from the stance legs (encoders + gyro), never from
   /// a base state estimator. sqrt(h/g) is the capture-point value.
   Scalar foothold_velocity_gain = 0.2;
-  /// The same correction on the low-passed error, k_mean (mean(v_kin) - v_des), in the
-  /// trot [s] (0 = off; issue 8, not in the paper): the stride's mean speed error, the
-  /// steady-state part a small instantaneous gain leaves (a proportional correction of the
-  /// touch-down point). Over rough ground v_kin jumps at every touch-down, and a large
-  /// instantaneous gain turns those jumps into foothold errors (README "ANYmal's foothold
-  /// gains").
+  /// k_mean [s]: in the trot (duty <= 0.7) x_f^0 also moves by k_mean times a first-order
+  /// low-pass of (v_kin - v_des) [m/s] (0 = off; issue 8, not in the paper). Over rough
+  /// ground v_kin jumps at every touch-down and a large instantaneous gain turns those jumps
+  /// into foothold errors; a small one leaves the robot walking slower than v_des (the
+  /// correction is proportional, so some speed error remains). The low-passed error is the
+  /// stride's mean speed error: it corrects the walking speed without the jumps. It starts
+  /// from 0 at each trot start (zero while standing and in the crawl). README "ANYmal's
+  /// foothold gains".
   Scalar foothold_mean_velocity_gain = 0;
-  Scalar foothold_mean_velocity_time = 1;  ///< its first-order low-pass time constant [s]
+  /// Its time constant [s]: ANYmal's 1 s is one trot cycle, the 2 Hz touch-down jumps pass
+  /// at about 8 % of their size.
+  Scalar foothold_mean_velocity_time = 1;
   /// The same gain in gaits with three feet down (crawl) [s].
   Scalar crawl_velocity_gain = 0.1;
   /// Crawl neutral point: touch-down v_d * crawl_neutral_fraction * T_st ahead of x_f^0 [-].

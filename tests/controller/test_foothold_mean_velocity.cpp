@@ -26,8 +26,11 @@ struct Walk {
 };
 
 /// ANYmal walking `gait` at v_d = (0.25, 0) m/s for `seconds`, the stance legs' kinematics
-/// reading v_d + `dv` throughout [m/s]; the governor off (its v_scale would move v_d).
-Walk walk(ControllerParams p, const Vec2& dv, double seconds, Gait gait = Gait::kTrot) {
+/// reading v_d + `dv` throughout [m/s]; the governor off (its v_scale would move v_d). With
+/// `before` > 0 [s] the same WPG first walks that long and is reset (WalkingPatternGenerator::
+/// reset), as the controller does at each stand-up.
+Walk walk(ControllerParams p, const Vec2& dv, double seconds, Gait gait = Gait::kTrot,
+          double before = 0) {
   p.trail_slow_stop = 0;
   test::NominalWpg rig;
   Walk r;
@@ -39,6 +42,9 @@ Walk walk(ControllerParams p, const Vec2& dv, double seconds, Gait gait = Gait::
   wi.H_v_kin = wi.H_v_des + dv;
   wi.height_des = p.nominal_height;
   WpgOutput out;
+  for (int k = 0; k < static_cast<int>(std::lround(before / wi.dt)); ++k)
+    rig.wpg.update(wi, rig.base, rig.kin, p.q_nominal, out);
+  if (before > 0) rig.wpg.reset(p.q_nominal);
   const int n = static_cast<int>(std::lround(seconds / wi.dt));
   for (int k = 0; k < n; ++k) rig.wpg.update(wi, rig.base, rig.kin, p.q_nominal, out);
   r.LF_ref = out.W_p_foot_des[kLF];
@@ -72,8 +78,10 @@ TEST(FootholdMeanVelocity, TrotFootholdMovesByGainTimesLowPassedError) {
   // The filter runs from the first walking tick; the trot starts at once (the scheduler's
   // clock starts 0.1 s before LF's lift-off).
   const double share = 1 - std::exp(-t / T);
-  // [m]: the filter is a first-order Euler step per tick, within 0.2 % of the exponential
-  // at dt / T = 0.002 over these times.
+  // [m]: the filter is a first-order Euler step per tick, (1 - dt/T)^n against exp(-t/T):
+  // about 8e-6 m apart here, 5x under the tolerance; an unfiltered term (the whole k_mean dv)
+  // is 4.8 mm off. Float: the feet's positions round at about 1e-7 of their 0.4 m, and the
+  // shift is the difference of two re-planned swings over 800 ticks (2e-4 m is 1 % of it).
   constexpr double kTol = std::is_same_v<Scalar, float> ? 2e-4 : 4e-5;
   const Vec3 shift = on.LF_ref - off.LF_ref;
   EXPECT_NEAR(shift.x(), k_mean * dv.x() * share, kTol);
@@ -94,6 +102,15 @@ TEST(FootholdMeanVelocity, NoErrorNoShiftAndTheCrawlIsUntouched) {
   const Walk crawl_on = walk(anymalWith(0.3, 1), dv, 1.5, Gait::kCrawl);
   EXPECT_NE(crawl_on.LF_state, LegState::kStance);  // LF is swinging: a planned foothold
   EXPECT_EQ(crawl_on.LF_ref, crawl_off.LF_ref);
+}
+
+TEST(FootholdMeanVelocity, ResetStartsTheMeanFromZero) {
+  // A WPG that walked 2 s with a speed error and was reset plans exactly as a fresh one.
+  const Vec2 dv(-0.08, 0.05);
+  const Walk fresh = walk(anymalWith(0.3, 1), dv, 0.8);
+  const Walk after = walk(anymalWith(0.3, 1), dv, 0.8, Gait::kTrot, 2.0);
+  EXPECT_EQ(after.LF_state, fresh.LF_state);
+  EXPECT_EQ(after.LF_ref, fresh.LF_ref);
 }
 
 }  // namespace

@@ -78,8 +78,9 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
 
   # ANYmal's slopes (README "ANYmal's slope lean and bounded height rise"): 20 deg up 0/1
   # before both (a fall at 0.08 m), 1/1 with them (3.69 m; 8/10 with the suite's sensor
-  # noise); the 10 deg cells 1/1 before and after (10 deg up 3.02 -> 3.25 m). 20 deg down
-  # still fails and is not asserted.
+  # noise; 10/10 since session 16); the 10 deg cells 1/1 before and after (10 deg up 3.02 ->
+  # 3.25 m). 20 deg down passes its cell since session 16 (README "ANYmal's foothold gains": 3.27 m) but 6/10
+  # with the suite's sensor noise, a cell near its rate: not asserted.
   add_test(NAME suite_slopes_anymal
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_slopes_anymal
                    --jobs 2 --robots anymal --gaits trot
@@ -104,11 +105,13 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   # 10/10 with the rough-terrain trot timing on; 9/10 before it), and its cobbles trot
   # (README "ANYmal trot: the next support line", "ANYmal's rough trot apex"): measured 7/10
   # with the four-feet sway (4/10 without), 8/10 with the touch-down hold and with the rough
-  # apex 0.10 (179/200 on seeds 101-300), asserted at 6 (P(<= 5) ~ 0.2 % at 0.9).
+  # apex 0.10 (179/200 on seeds 101-300), asserted at 6 (P(<= 5) ~ 0.2 % at 0.9). Session
+  # 16, with ANYmal's foothold gains: 9/10, 99/100 on seeds 101-200; asserted at 7 (P(<= 6)
+  # ~ 0.1 % at 0.95).
   add_test(NAME suite_rough_terrain_anymal
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_anymal
                    --seeds 10 --jobs 2 --robots anymal --gaits trot --only rough_3cm,cobbles_8cm
-                   --require rough_3cm/anymal/trot>=10 --require cobbles_8cm/anymal/trot>=6)
+                   --require rough_3cm/anymal/trot>=10 --require cobbles_8cm/anymal/trot>=7)
   set_tests_properties(suite_rough_terrain_anymal PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
 
   # ANYmal's +-6 cm trot (target 90 %, missed: README) over 60 seeds: 15/60 before the rough
@@ -119,10 +122,12 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   # Session 15, with the bounded height rise and the slope lean (README "ANYmal's slope lean
   # and bounded height rise"): 28 -> 41/60, 138 -> 171 of 260 seeds; asserted at 30:
   # P(<= 29) ~ 0.4 % at a rate of 0.658.
+  # Session 16, with ANYmal's foothold gains (README "ANYmal's foothold gains"): 41 -> 54/60,
+  # 171 -> 223 of 260 seeds; asserted at 44: P(<= 43) ~ 0.6 % at a rate of 0.85.
   add_test(NAME suite_rough_terrain_anymal_6cm
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_anymal_6cm
                    --seeds 60 --jobs 2 --robots anymal --gaits trot --only rough_6cm
-                   --require rough_6cm/anymal/trot>=30)
+                   --require rough_6cm/anymal/trot>=44)
   set_tests_properties(suite_rough_terrain_anymal_6cm PROPERTIES LABELS "suite;closed_loop" TIMEOUT 900)
 
   # ANYmal's crawl on cobbles over the suite's 10 seeds (README "ANYmal's rough-ground crawl
