@@ -419,11 +419,12 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   v_scale_ += clamp(v_scale_target - v_scale_, -in.dt / kVScaleTime, in.dt / kVScaleTime);
   const Vec2 v_des = v_scale_ * v_cmd;
   out.v_scale = v_scale_;
+  // Speed error from the stance legs' kinematics (the foothold corrections below).
+  const Vec2 dv = in.H_v_kin - v_des;
   // Mean speed error of the trot (params.hpp foothold_mean_velocity_gain): low-passed
   // v_kin - v_d, held at zero outside the trot.
   if (stepping && !three_legged && p.foothold_mean_velocity_gain > 0)
-    dv_mean_ +=
-        (in.dt / std::fmax(p.foothold_mean_velocity_time, in.dt)) * (in.H_v_kin - v_des - dv_mean_);
+    dv_mean_ += (in.dt / std::fmax(p.foothold_mean_velocity_time, in.dt)) * (dv - dv_mean_);
   else
     dv_mean_.setZero();
   // Trot four-feet phase (issue 8, gait/trot_support.hpp): the stance references move the
@@ -500,7 +501,6 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       // (crawl_neutral_fraction 0.5 in both robots' params).
       const Scalar neutral = gp.duty_factor > Scalar(0.7) ? T_st * p.crawl_neutral_fraction
                                                           : trotNeutralTime(T_st, tau_lip_);
-      const Vec2 dv = in.H_v_kin - v_des;
       const Scalar k_v =
           gp.duty_factor > Scalar(0.7) ? p.crawl_velocity_gain : p.foothold_velocity_gain;
       // Push recovery (issue 8): past a velocity-error threshold the correction grows to

@@ -59,12 +59,18 @@ if(TARGET wbc_qp_testutil)
   gtest_discover_tests(test_s3)
 endif()
 
+# A WPG-only test (no simulator): the gait library, the generated models and the committed
+# robots/*/params.yaml (WBC_SOURCE_DIR), listed as "gait.*" under the gait label.
+function(wbc_wpg_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE wbc_gait wbc_robots wbc_app_params GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  wbc_warnings(${name})
+  gtest_discover_tests(${name} TEST_PREFIX "gait." PROPERTIES LABELS gait)
+endfunction()
+
 # Rough-terrain trot timing (issue 8): roughness from the touch-downs, trot frequency.
-add_executable(test_rough_gait test_rough_gait.cpp)
-target_link_libraries(test_rough_gait PRIVATE wbc_gait wbc_robots wbc_app_params GTest::gtest_main)
-target_compile_definitions(test_rough_gait PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-wbc_warnings(test_rough_gait)
-gtest_discover_tests(test_rough_gait TEST_PREFIX "gait." PROPERTIES LABELS gait)
+wbc_wpg_test(test_rough_gait)
 
 # Trot's next support line (issue 8, helper C session 5): gait/trot_support.hpp.
 add_executable(test_trot_support test_trot_support.cpp)
@@ -73,11 +79,7 @@ wbc_warnings(test_trot_support)
 gtest_discover_tests(test_trot_support TEST_PREFIX "gait." PROPERTIES LABELS gait)
 
 # Swing collision reflex and the rough-ground trot apex (issue 8).
-add_executable(test_swing_reflex test_swing_reflex.cpp)
-target_link_libraries(test_swing_reflex PRIVATE wbc_gait wbc_robots wbc_app_params GTest::gtest_main)
-target_compile_definitions(test_swing_reflex PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-wbc_warnings(test_swing_reflex)
-gtest_discover_tests(test_swing_reflex TEST_PREFIX "gait." PROPERTIES LABELS gait)
+wbc_wpg_test(test_swing_reflex)
 
 # Host program (not a test): records S1 instances of a simulated HyQ trot into tests/data/qp
 # (`record_qp tests/data/qp`); the QP tests replay every file there.
@@ -123,32 +125,12 @@ target_link_libraries(test_terrain_estimator PRIVATE wbc_estimation wbc_gait GTe
 wbc_warnings(test_terrain_estimator)
 gtest_discover_tests(test_terrain_estimator)
 
-add_executable(test_slope_posture test_slope_posture.cpp)
-target_link_libraries(test_slope_posture PRIVATE wbc_gait wbc_robots wbc_app_params GTest::gtest_main)
-target_compile_definitions(test_slope_posture PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-wbc_warnings(test_slope_posture)
-gtest_discover_tests(test_slope_posture TEST_PREFIX "gait." PROPERTIES LABELS gait)
+wbc_wpg_test(test_slope_posture)
 
-add_executable(test_step_up test_step_up.cpp)
-target_link_libraries(test_step_up PRIVATE wbc_gait wbc_robots wbc_app_params GTest::gtest_main)
-target_compile_definitions(test_step_up PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-wbc_warnings(test_step_up)
-gtest_discover_tests(test_step_up TEST_PREFIX "gait." PROPERTIES LABELS gait)
+wbc_wpg_test(test_step_up)
 
-add_executable(test_trail_governor test_trail_governor.cpp)
-target_link_libraries(test_trail_governor PRIVATE wbc_gait wbc_robots wbc_app_params GTest::gtest_main)
-target_compile_definitions(test_trail_governor PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-wbc_warnings(test_trail_governor)
-gtest_discover_tests(test_trail_governor TEST_PREFIX "gait." PROPERTIES LABELS gait)
+wbc_wpg_test(test_trail_governor)
 
-add_executable(test_height_rise test_height_rise.cpp)
-target_link_libraries(test_height_rise PRIVATE wbc_gait wbc_robots wbc_app_params GTest::gtest_main)
-target_compile_definitions(test_height_rise PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-wbc_warnings(test_height_rise)
-gtest_discover_tests(test_height_rise TEST_PREFIX "gait." PROPERTIES LABELS gait)
+wbc_wpg_test(test_height_rise)
 
-add_executable(test_foothold_mean_velocity test_foothold_mean_velocity.cpp)
-target_link_libraries(test_foothold_mean_velocity PRIVATE wbc_gait wbc_robots wbc_app_params GTest::gtest_main)
-target_compile_definitions(test_foothold_mean_velocity PRIVATE WBC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-wbc_warnings(test_foothold_mean_velocity)
-gtest_discover_tests(test_foothold_mean_velocity TEST_PREFIX "gait." PROPERTIES LABELS gait)
+wbc_wpg_test(test_foothold_mean_velocity)
