@@ -177,6 +177,7 @@ ControllerParams read(const Reader& r) {
   p.rough_step_height = r.number("gait.rough_step_height", 0, 0.5);
   p.rough_crawl_step_height = r.number("gait.rough_crawl_step_height", 0, 0.5);
   p.rough_swing_rise = r.number("gait.rough_swing_rise", 0, 0.9);
+  p.swing_lead = r.number("gait.swing_lead", 0, 0.5);
   // At most 0.7: above it the WPG treats a gait as three-legged (crawl neutral point and
   // sway), which a trot is not.
   p.rough_trot_duty = r.number("gait.rough_trot_duty", 0, 0.7);
@@ -266,6 +267,8 @@ ControllerParams read(const Reader& r) {
   p.slope_timing_pitch_high = r.number("slope.timing_pitch_high", 0, 1);
   p.slope_duty_pitch_low = r.number("slope.duty_pitch_low", 0, 1);
   p.slope_duty_pitch_high = r.number("slope.duty_pitch_high", 0, 1);
+  p.slope_lead_pitch_low = r.number("slope.lead_pitch_low", 0, 1);
+  p.slope_lead_pitch_high = r.number("slope.lead_pitch_high", 0, 1);
   p.slope_lean = r.number("slope.lean", 0, 0.5);
   p.slope_lean_start = r.number("slope.lean_start", 0, 1);
   // step-up adaptation (issue 8 session 6, helper B)

@@ -120,6 +120,13 @@ struct ControllerParams {
   /// Trot swing on rough ground: x of eq. 26 starts after this fraction of T_sw (rise
   /// first, swingPoint's `rise`) at roughness_high, interpolated like the apex [-] (0 = off).
   Scalar rough_swing_rise = 0;
+  /// Every swing (faded out on slopes, slope_lead_pitch_*): x of eq. 26 completes this
+  /// fraction of T_sw early and the rest of the descent is along z of the swing frame alone
+  /// (swingPoint's `lead`), set at each lift-off [-] (0 = eq. 26). A foot meeting the ground
+  /// before T_sw (a raised patch) then lands at its foothold, not short of it (eq. 26 at
+  /// 0.8 T_sw has covered 0.90 of the step). ANYmal on +-6 cm touches down before 0.85 T_sw
+  /// in a quarter of its swings (flat: at 1.01 T_sw), and those short steps slowed the walk.
+  Scalar swing_lead = 0;
   /// With the rough timing on: the trot's duty factor at roughness_high [-] (0 = keep
   /// trot.duty_factor), interpolated like the frequency. Above 0.5 each diagonal switch
   /// gets a four-feet phase, where the support is a polygon instead of the diagonal's
@@ -298,6 +305,11 @@ struct ControllerParams {
   /// 9/10 -> 5/10 (README "HyQ's rough duty 0.6").
   Scalar slope_duty_pitch_low = 0.0;
   Scalar slope_duty_pitch_high = 0.0;
+  /// swing_lead is for flat and rough ground: scaled by 1 at |theta| <= slope_lead_pitch_low
+  /// down to 0 at slope_lead_pitch_high [rad] (high <= low = off: the lead on slopes too).
+  /// ANYmal's 20 deg probes with a lead of 0.2 on slopes: up 10/10 -> 6/10, down 6/10 -> 3/10.
+  Scalar slope_lead_pitch_low = 0.0;
+  Scalar slope_lead_pitch_high = 0.0;
   /// Slope lean (the paper's footnote 9: lean forward when climbing a ramp): all four
   /// virtual footholds x_f^0 move downhill along x of H by slope_lean * (|theta| -
   /// slope_lean_start) [m/rad] (0 = off), uphill and downhill alike. On ANYmal's 20 deg up

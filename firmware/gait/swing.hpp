@@ -51,18 +51,25 @@ inline Foothold planFoothold(const Vec2& H_v_des, Scalar yaw_rate_des, Scalar f_
 /// `rise` in [0, 1) delays the advance along x (swing collision reflex, issue 8): x follows
 /// eq. 26's profile over the fraction [rise, 1] of the swing and stays at 0 before, so a foot
 /// that ran into a riser first rises (z is eq. 26 unchanged) and only then moves over it.
-/// rise = 0 is eq. 26 itself.
+/// `lead` in [0, 1) ends the advance early (issue 8, params.hpp swing_lead): x follows the
+/// profile over [rise, 1 - lead] and stays at step_length after, so the last part of the
+/// descent is along z of S alone and a foot that meets the ground early (a raised patch)
+/// still lands at its foothold rather than short of it. The span is kept at least 0.1 T_sw
+/// (lead gives way to rise). rise = lead = 0 is eq. 26 itself.
 inline void swingPoint(Scalar step_length, Scalar step_height, Scalar f_sw, Scalar t,
-                       Scalar max_reach, Vec3& S_p, Vec3& S_v, Scalar rise = 0) {
+                       Scalar max_reach, Vec3& S_p, Vec3& S_v, Scalar rise = 0, Scalar lead = 0) {
   constexpr Scalar kPi = Scalar(3.14159265358979323846);
   const Scalar T_sw = Scalar(1) / f_sw;
   if (t <= T_sw) {
     const Scalar a = kPi * f_sw * t;
     S_p = Vec3(0, 0, step_height * std::sin(a));               // eq. 26
     S_v = Vec3(0, 0, kPi * f_sw * step_height * std::cos(a));  // eq. 29
-    const Scalar t_x = t - rise * T_sw;                        // time since x started to advance
-    if (t_x > 0) {
-      const Scalar w = kPi * f_sw / (1 - rise);  // eq. 26's x profile over the shorter span
+    const Scalar span = std::fmax(1 - rise - lead, std::fmin(Scalar(0.1), 1 - rise));
+    const Scalar t_x = t - rise * T_sw;  // time since x started to advance
+    if (t_x >= span * T_sw) {
+      S_p.x() = step_length;
+    } else if (t_x > 0) {
+      const Scalar w = kPi * f_sw / span;  // eq. 26's x profile over the shorter span
       S_p.x() = step_length / 2 * (1 - std::cos(w * t_x));
       S_v.x() = w * step_length / 2 * std::sin(w * t_x);
     }

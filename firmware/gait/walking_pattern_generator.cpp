@@ -225,6 +225,10 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
         // Rough-ground rise (rough_swing_rise): the trot swing rises before it advances.
         l.rise =
             out.schedule.gait == Gait::kTrot && i >= 2 ? rough_s * p.rough_swing_rise : Scalar(0);
+        // Swing lead (swing_lead): the swing reaches its foothold's x early; not on slopes
+        // (slope_lead_pitch_*).
+        l.lead = (1 - bandShare(slope_pitch, p.slope_lead_pitch_low, p.slope_lead_pitch_high)) *
+                 p.swing_lead;
         // Step-up adaptation: a riser read from this foot's own slide off an edge (it sank and
         // slid back against its last travel direction: a foot that sank straight down had
         // touched down on nothing, eq. 18 misreading another foot's impact), or (hind) from
@@ -518,7 +522,7 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       if (fh.step_length > Scalar(1e-6))
         l.H_u_step = Vec2(std::cos(fh.step_heading), std::sin(fh.step_heading));
       swingPoint(fh.step_length, l.step_height, f_sw, l.t_swing, p.max_reach_depth, S_p, S_v,
-                 l.reflexes > 0 ? p.swing_reflex_rise : l.rise);
+                 l.reflexes > 0 ? p.swing_reflex_rise : l.rise, l.lead);
       const Mat3 H_R_S = swingFrameOnTerrain(fh.step_heading, in.H_n_terrain);
       const Vec3 H_pd = l.H_p_liftoff + H_R_S * S_p;
       W_pd = base.W_R_H * H_pd;                            // eq. 27

@@ -101,6 +101,7 @@ class WalkingPatternGenerator {
     Vec2 H_u_step = Vec2::UnitX();    ///< travel direction of the swing (last plan), in H
     int reflexes = 0;                 ///< collision reflexes in this swing
     Scalar rise = 0;                  ///< swingPoint's rise of this swing, set at lift-off [-]
+    Scalar lead = 0;                  ///< swingPoint's lead of this swing, set at lift-off [-]
     Scalar t_contact = 0;             ///< time eq. 18 has read contact without a break [s]
     // Step-up adaptation (params.hpp step_up_*):
     Vec3 H_slip = Vec3::Zero();    ///< stance: moved relative to the other stance feet since

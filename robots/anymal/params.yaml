@@ -74,6 +74,7 @@ gait:
   # cobbles; README "Rough terrain", helper A session 5).
   rough_crawl_step_height: 0.08  # crawl swing apex on rough ground (same roughness band), 0 = off [m]
   rough_swing_rise: 0.0        # trot swing rises first for this fraction of T_sw on rough ground (same band), 0 = off [-]
+  swing_lead: 0.0              # every swing (not on slopes, slope.lead_pitch_*): x of eq. 26 completes this fraction of T_sw early, the rest of the descent along z of S, 0 = eq. 26 [-]
   # Riser memory (issue 8 session 6, README "Step-up adaptation"): 8 cm up trot 0/1 (fall) -> 1/1,
   # crawl 0/1 (short) -> 1/1, six step positions trot 0/6 -> 5/6, crawl 2/6 -> 6/6; cobbles crawl
   # 10 -> 9/10 (README).
@@ -167,5 +168,7 @@ slope:
   timing_pitch_high: 0.0    # ... to 1 at this one (high <= low = off) [rad]
   duty_pitch_low: 0.0       # rough_trot_duty's four-feet phase faded out from this |terrain pitch| [rad] ...
   duty_pitch_high: 0.0      # ... to none at this one (high <= low = off) [rad]
+  lead_pitch_low: 0.0       # gait.swing_lead faded out from this |terrain pitch| [rad] ...
+  lead_pitch_high: 0.0      # ... to none at this one (high <= low = off) [rad]
   lean: 0.2                 # all four footholds downhill along x by this x (|pitch| - lean_start) [m/rad], 0 = off (paper footnote 9)
   lean_start: 0.1           # [rad]

@@ -1,7 +1,8 @@
-// Swing collision reflex and the rough-ground trot and crawl apexes (issue 8; params.hpp
-// swing_reflex_*, rough_step_height, rough_crawl_step_height): the swing profile with a delayed
-// advance (gait/swing.hpp), the reflex's detection gates and its re-planned swing in the walking
-// pattern generator. HyQ's generated model and robots/hyq/params.yaml; no simulator.
+// Swing collision reflex, the rough-ground trot and crawl apexes and the swing lead (issue 8;
+// params.hpp swing_reflex_*, rough_step_height, rough_crawl_step_height, swing_lead): the
+// swing profile with a delayed or an early-ending advance (gait/swing.hpp), the reflex's
+// detection gates and its re-planned swing in the walking pattern generator. HyQ's generated
+// model and robots/hyq/params.yaml; no simulator.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -70,6 +71,62 @@ TEST(SwingPoint, RiseHoldsTheAdvanceThenReachesTheFootholdWithConsistentVelocity
   swingPoint(L, h, f, T, 0.1, p, v, rise);
   EXPECT_NEAR(p.x(), L, kPosTol);  // same foothold at T_sw
   EXPECT_NEAR(v.x(), 0.0, kVelTol);
+}
+
+TEST(SwingPoint, LeadEndsTheAdvanceEarlyAndDescendsAlongZOnly) {
+  const Scalar L = 0.25, h = 0.1, f = 2.5, lead = 0.2, T = 1 / f;
+  Vec3 p, v, p0, v0;
+  double x_prev = -1;
+  for (int k = 0; k <= 300; ++k) {
+    const Scalar t = T * Scalar(k) / 300;
+    swingPoint(L, h, f, t, 0.1, p, v, 0, lead);
+    swingPoint(L, h, f, t, 0.1, p0, v0);  // eq. 26
+    EXPECT_NEAR(p.z(), p0.z(), kPosTol);  // height profile unchanged
+    EXPECT_NEAR(v.z(), v0.z(), kVelTol);
+    EXPECT_GE(p.x(), x_prev - kPosTol);  // monotone advance
+    x_prev = p.x();
+    if (t >= (1 - lead) * T) {
+      EXPECT_EQ(p.x(), L);  // at the foothold: the rest is a descent along z
+      EXPECT_EQ(v.x(), 0.0);
+    } else {
+      // x is eq. 26's profile compressed to [0, 1 - lead] T_sw: ahead of eq. 26 everywhere
+      const double a = kPi * f * t / (1 - lead);
+      EXPECT_NEAR(p.x(), L / 2 * (1 - std::cos(a)), kPosTol);
+      EXPECT_NEAR(v.x(), kPi * f / (1 - lead) * L / 2 * std::sin(a), kVelTol);
+      if (k > 0) {
+        EXPECT_GT(p.x(), p0.x());
+      }
+    }
+  }
+  // A touch-down at 0.8 T_sw (a patch 0.59 h above lift-off) lands at the foothold with the
+  // lead, 0.90 of the step without it.
+  swingPoint(L, h, f, Scalar(0.8) * T, 0.1, p, v, 0, lead);
+  swingPoint(L, h, f, Scalar(0.8) * T, 0.1, p0, v0);
+  EXPECT_NEAR(p.x(), L, kPosTol);
+  EXPECT_NEAR(p0.x() / L, 0.5 * (1 - std::cos(0.8 * kPi)), kPosTol);
+  // Reaching past T_sw is unchanged.
+  swingPoint(L, h, f, Scalar(1.1) * T, 0.1, p, v, 0, lead);
+  swingPoint(L, h, f, Scalar(1.1) * T, 0.1, p0, v0);
+  EXPECT_EQ(p, p0);
+  EXPECT_EQ(v, v0);
+}
+
+TEST(SwingPoint, LeadGivesWayToRiseAndKeepsATenthOfTheSwingToAdvance) {
+  const Scalar L = 0.2, h = 0.1, f = 2.0, T = 1 / f;
+  Vec3 p, v;
+  // rise 0.6 + lead 0.5 leaves no span: the advance takes [0.6, 0.7] T_sw.
+  swingPoint(L, h, f, Scalar(0.6) * T, 0.1, p, v, Scalar(0.6), Scalar(0.5));
+  EXPECT_EQ(p.x(), 0.0);
+  swingPoint(L, h, f, Scalar(0.65) * T, 0.1, p, v, Scalar(0.6), Scalar(0.5));
+  EXPECT_NEAR(p.x(), L / 2, kPosTol);
+  EXPECT_NEAR(v.x(), kPi * f / 0.1 * L / 2, 1e3 * kVelTol);
+  swingPoint(L, h, f, Scalar(0.71) * T, 0.1, p, v, Scalar(0.6), Scalar(0.5));
+  EXPECT_EQ(p.x(), L);
+  // rise 0.95 (past 0.9): the span is what is left, 0.05 T_sw, and the foothold is met at T_sw.
+  swingPoint(L, h, f, T, 0.1, p, v, Scalar(0.95), Scalar(0.3));
+  EXPECT_NEAR(p.x(), L, kPosTol);
+  swingPoint(L, h, f, Scalar(0.975) * T, 0.1, p, v, Scalar(0.95), Scalar(0.3));
+  EXPECT_NEAR(p.x(), L / 2, 1e3 * kPosTol);
 }
 
 using test::hyqParams;
@@ -215,6 +272,71 @@ TEST(RoughStepHeight, FlatKeepsTheTrotApexRoughGroundRaisesIt) {
   EXPECT_NEAR(apexAfter(p, 0.03), p.rough_step_height, 0.01);
   p.rough_step_height = 0;
   EXPECT_NEAR(apexAfter(p, 0.03), p.trot.step_height, 0.01);
+}
+
+TEST(SwingLead, TheSwingIsAtItsFootholdBeforeItsEndExceptOnSlopes) {
+  // gait.swing_lead (off in robots/hyq/params.yaml): LF's swing reference is at its
+  // foothold's x by (1 - lead) T_sw; with the key off eq. 26's profile is 5 % of the step short
+  // of it at 0.85 T_sw. On a slope past slope.lead_pitch_high the key changes nothing. Contact
+  // only past T_sw (kReaching), so each swing runs its whole profile.
+  ControllerParams p = hyqParams();
+  ASSERT_EQ(p.swing_lead, 0);
+  ControllerParams on = p;
+  on.swing_lead = 0.2;
+  on.slope_lead_pitch_low = 0.12;
+  on.slope_lead_pitch_high = 0.17;
+  // LF's reference x (W, relative to the base) at lift-off, 0.85 T_sw and T_sw of its last
+  // swing in 6 s, on a terrain plane of normal H_n (the feet level: only eq. 27's swing frame
+  // and the slope fade see it).
+  struct Swing {
+    double x_liftoff = 0, x_085 = 0, x_end = 0;
+  };
+  const auto lastSwing = [](const ControllerParams& q, const Vec3& H_n) {
+    Rig r(q);
+    r.wi.H_n_terrain = H_n;
+    Swing s, cur;
+    int ticks = -1;
+    for (int k = 0; k < 6000; ++k) {
+      for (int i = 0; i < kNFeet; ++i)
+        r.wi.contact[i] =
+            r.out.state[i] == LegState::kStance || r.out.state[i] == LegState::kReaching;
+      const LegState before = r.out.state[0];
+      r.wpg.update(r.wi, r.base, r.kin, q.q_nominal, r.out);
+      const double x = r.out.W_p_foot_des[0].x();
+      if (before == LegState::kStance && r.out.state[0] == LegState::kSwingUp) {
+        ticks = 0;
+        cur.x_liftoff = x;
+      }
+      if (ticks < 0) continue;
+      ++ticks;  // this tick's swing time is ticks x dt
+      const int T_ticks = static_cast<int>(std::lround(1 / (r.out.trot_frequency * r.wi.dt)));
+      if (ticks == static_cast<int>(std::lround(0.85 * T_ticks))) cur.x_085 = x;
+      if (r.out.state[0] == LegState::kReaching) {
+        cur.x_end = x;
+        s = cur;
+        ticks = -1;
+      }
+    }
+    return s;
+  };
+  const Vec3 flat(0, 0, 1);
+  const Swing s_on = lastSwing(on, flat), s_off = lastSwing(p, flat);
+  const double step = s_off.x_end - s_off.x_liftoff;
+  ASSERT_GT(step, 0.05);
+  EXPECT_NEAR(s_on.x_085, s_on.x_end, 1e-3 * step);   // at the foothold
+  EXPECT_NEAR(s_on.x_end, s_off.x_end, 1e-3 * step);  // the same foothold
+  // eq. 26: 0.5 (1 - cos(0.85 pi)) = 0.945 of the step (a tick of tolerance: 1.3 % at 2 Hz).
+  EXPECT_NEAR((s_off.x_085 - s_off.x_liftoff) / step, 0.945, 0.015);
+  // 20 deg up (0.35 rad, past lead_pitch_high): the key changes nothing; 0.145 rad (mid-fade):
+  // half the lead, between the two.
+  const Vec3 up(-std::sin(0.35), 0, std::cos(0.35));
+  const Swing up_on = lastSwing(on, up), up_off = lastSwing(p, up);
+  EXPECT_EQ(up_on.x_085, up_off.x_085);
+  EXPECT_EQ(up_on.x_end, up_off.x_end);
+  const Vec3 mid(-std::sin(0.145), 0, std::cos(0.145));
+  const Swing mid_on = lastSwing(on, mid), mid_off = lastSwing(p, mid);
+  EXPECT_GT(mid_on.x_085, mid_off.x_085 + 0.01 * step);
+  EXPECT_LT(mid_on.x_085, mid_on.x_end - 0.005 * step);
 }
 
 TEST(RoughCrawlStepHeight, InterpolatedOverTheRoughnessBandAndIndependentOfTheTrotKey) {

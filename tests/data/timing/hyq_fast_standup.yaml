@@ -54,6 +54,7 @@ gait:
   rough_step_height: 0.12      # trot swing apex on rough ground (same roughness band), 0 = off [m] (README: +-6 cm 3 -> 7/10, 0.13: 4/10, 0.15: 0/10)
   rough_crawl_step_height: 0.12  # crawl swing apex on rough ground (same roughness band), 0 = off [m] (README: 10 cm up crawl 0 -> 1/1, 5/6 step positions)
   rough_swing_rise: 0.0        # trot swing rises first for this fraction of T_sw on rough ground (same band), 0 = off [-]
+  swing_lead: 0.0              # every swing (not on slopes, slope.lead_pitch_*): x of eq. 26 completes this fraction of T_sw early, the rest of the descent along z of S, 0 = eq. 26 [-]
   # Riser memory (issue 8 session 6, README "Step-up adaptation"): 10 cm up trot 0/1 (short,
   # RH against the riser face) -> 1/1, six step positions 3/6 -> 5/6, +-6 cm 7/10 as before.
   step_up_threshold: 0.07      # riser memory: a stance foot sinking / a front foot climbing more than this adapts the next swings, 0 = off (issue 8) [m]
@@ -155,5 +156,7 @@ slope:
   timing_pitch_high: 0.25   # ... to 1 at this one (high <= low = off) [rad]
   duty_pitch_low: 0.1       # rough_trot_duty's four-feet phase faded out from this |terrain pitch| [rad] ...
   duty_pitch_high: 0.2      # ... to none at this one (high <= low = off) [rad]
+  lead_pitch_low: 0.0       # gait.swing_lead faded out from this |terrain pitch| [rad] ...
+  lead_pitch_high: 0.0      # ... to none at this one (high <= low = off) [rad]
   lean: 0.0                 # all four footholds downhill along x by this x (|pitch| - lean_start) [m/rad], 0 = off (paper footnote 9)
   lean_start: 0.1           # [rad]
