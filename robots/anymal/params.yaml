@@ -74,7 +74,7 @@ gait:
   # cobbles; README "Rough terrain", helper A session 5).
   rough_crawl_step_height: 0.08  # crawl swing apex on rough ground (same roughness band), 0 = off [m]
   rough_swing_rise: 0.0        # trot swing rises first for this fraction of T_sw on rough ground (same band), 0 = off [-]
-  swing_lead: 0.0              # every swing (not on slopes, slope.lead_pitch_*): x of eq. 26 completes this fraction of T_sw early, the rest of the descent along z of S, 0 = eq. 26 [-]
+  swing_lead: 0.15             # ANYmal: every swing at its foothold x by 0.85 T_sw (README "ANYmal's swing lead": +-6 cm 202 -> 219 of 240 seeds with the mean time 3 s), not on slopes [-]
   # Riser memory (issue 8 session 6, README "Step-up adaptation"): 8 cm up trot 0/1 (fall) -> 1/1,
   # crawl 0/1 (short) -> 1/1, six step positions trot 0/6 -> 5/6, crawl 2/6 -> 6/6; cobbles crawl
   # 10 -> 9/10 (README).
@@ -95,9 +95,9 @@ gait:
   swing_reflex_duration: 0.6  # re-planned swing lasts this fraction of the swing's T_sw [-]
   swing_reflex_rise: 0.3    # re-planned swing rises this fraction of its time before advancing [-]
   max_step_length: 0.3      # ANYmal: 0.3 m (was 0.22) so the crawl step v_d 0.9 T_st is not clipped [m]
-  foothold_velocity_gain: 0.1   # ANYmal: 0.1 with the mean gain below (0.3 alone before issue 8 session 16, README "ANYmal's foothold gains"): +-6 cm 210 -> 272 of 320 seeds [s]
-  foothold_mean_velocity_gain: 0.3  # trot: k_mean (low-passed v_kin - v_des) on the virtual foothold [s], 0 = off (issue 8); ANYmal 0.3: the flat trot's speed with k 0.1
-  foothold_mean_velocity_time: 1.0  # ... its low-pass time constant [s]
+  foothold_velocity_gain: 0.1   # ANYmal: 0.1 (0.3 before issue 8 session 16, README "ANYmal's foothold gains"): +-6 cm 210 -> 272 of 320 seeds [s]
+  foothold_mean_velocity_gain: 0.3  # trot: k_mean (low-passed v_kin - v_des) on the virtual foothold [s], 0 = off (issue 8); ANYmal 0.3: the flat trot's speed with k 0.1, and the trot after a crawl (0: it walks back for 4 s)
+  foothold_mean_velocity_time: 3.0  # ... its low-pass time constant [s]; ANYmal 3 s since session 17 (1 s before): with the swing lead, 1 s costs +-6 cm passes (202 vs 219 of 240)
   crawl_velocity_gain: 0.0      # ANYmal: 0 (HyQ 0.05; 0.1 before issue 8 session 5): v_kin in the crawl is sway, not progress; on cobbles 0.1 placed the feet short [s]
   crawl_neutral_fraction: 0.5  # crawl touch-down v_d * 0.5 T_st ahead of x_f^0 (kinematic neutral point) [-]
   stance_centering_gain: 0.2   # ANYmal: 0.2 (was 0.5): less pull-back of stance feet that land behind x_f^0 [1/s]
@@ -168,7 +168,7 @@ slope:
   timing_pitch_high: 0.0    # ... to 1 at this one (high <= low = off) [rad]
   duty_pitch_low: 0.0       # rough_trot_duty's four-feet phase faded out from this |terrain pitch| [rad] ...
   duty_pitch_high: 0.0      # ... to none at this one (high <= low = off) [rad]
-  lead_pitch_low: 0.0       # gait.swing_lead faded out from this |terrain pitch| [rad] ...
-  lead_pitch_high: 0.0      # ... to none at this one (high <= low = off) [rad]
+  lead_pitch_low: 0.12      # ANYmal: the swing lead faded out from 0.12 rad (+-6 cm: |terrain pitch| < 0.112 in 99.9 % of ticks) ...
+  lead_pitch_high: 0.17     # ... to none at 0.17 rad (10 deg); lead 0.2 on slopes / faded: 20 deg probes up 6 / 10 of 10, down 3 / 8 of 10 [rad]
   lean: 0.2                 # all four footholds downhill along x by this x (|pitch| - lean_start) [m/rad], 0 = off (paper footnote 9)
   lean_start: 0.1           # [rad]

@@ -124,10 +124,12 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   # P(<= 29) ~ 0.4 % at a rate of 0.658.
   # Session 16, with ANYmal's foothold gains (README "ANYmal's foothold gains"): 41 -> 54/60,
   # 171 -> 223 of 260 seeds; asserted at 44: P(<= 43) ~ 0.6 % at a rate of 0.85.
+  # Session 17, with ANYmal's swing lead (README "ANYmal's swing lead"): 54 -> 56/60, 394 ->
+  # 442 of 480 seeds; asserted at 48: P(<= 47) ~ 0.1 % at a rate of 0.92.
   add_test(NAME suite_rough_terrain_anymal_6cm
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_anymal_6cm
                    --seeds 60 --jobs 2 --robots anymal --gaits trot --only rough_6cm
-                   --require rough_6cm/anymal/trot>=44)
+                   --require rough_6cm/anymal/trot>=48)
   set_tests_properties(suite_rough_terrain_anymal_6cm PROPERTIES LABELS "suite;closed_loop" TIMEOUT 900)
 
   # ANYmal's crawl on cobbles over the suite's 10 seeds (README "ANYmal's rough-ground crawl
