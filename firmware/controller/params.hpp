@@ -126,6 +126,7 @@ struct ControllerParams {
   /// before T_sw (a raised patch) then lands at its foothold, not short of it (eq. 26 at
   /// 0.8 T_sw has covered 0.90 of the step). ANYmal on +-6 cm touches down before 0.85 T_sw
   /// in a quarter of its swings (flat: at 1.01 T_sw), and those short steps slowed the walk.
+  /// Re-planned reflex swings and step-up swings keep it after their rise (swingPoint).
   Scalar swing_lead = 0;
   /// With the rough timing on: the trot's duty factor at roughness_high [-] (0 = keep
   /// trot.duty_factor), interpolated like the frequency. Above 0.5 each diagonal switch
@@ -176,12 +177,13 @@ struct ControllerParams {
   /// ground v_kin jumps at every touch-down and a large instantaneous gain turns those jumps
   /// into foothold errors; a small one leaves the robot walking slower than v_des (the
   /// correction is proportional, so some speed error remains). The low-passed error is the
-  /// stride's mean speed error: it corrects the walking speed without the jumps. It starts
-  /// from 0 at each trot start (zero while standing and in the crawl). README "ANYmal's
-  /// foothold gains".
+  /// mean speed error over a few strides: it corrects the walking speed without the jumps. It
+  /// starts from 0 at each trot start (zero while standing and in the crawl). README
+  /// "ANYmal's foothold gains", "ANYmal's swing lead".
   Scalar foothold_mean_velocity_gain = 0;
-  /// Its time constant [s]: ANYmal's 1 s is one trot cycle, the 2 Hz touch-down jumps pass
-  /// at about 8 % of their size.
+  /// Its time constant [s]: ANYmal's 3 s is about three trot cycles, the 2 Hz touch-down
+  /// jumps pass at under 3 % of their size, and the error a crawl-to-trot switch leaves
+  /// (seconds long) is still corrected.
   Scalar foothold_mean_velocity_time = 1;
   /// The same gain in gaits with three feet down (crawl) [s].
   Scalar crawl_velocity_gain = 0.1;

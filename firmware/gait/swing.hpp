@@ -54,8 +54,9 @@ inline Foothold planFoothold(const Vec2& H_v_des, Scalar yaw_rate_des, Scalar f_
 /// `lead` in [0, 1) ends the advance early (issue 8, params.hpp swing_lead): x follows the
 /// profile over [rise, 1 - lead] and stays at step_length after, so the last part of the
 /// descent is along z of S alone and a foot that meets the ground early (a raised patch)
-/// still lands at its foothold rather than short of it. The span is kept at least 0.1 T_sw
-/// (lead gives way to rise). rise = lead = 0 is eq. 26 itself.
+/// still lands at its foothold rather than short of it. The advance keeps at least 0.1 T_sw
+/// (or all that rise leaves, if less): lead gives way to rise, and x's peak speed stays
+/// within 10x eq. 26's. rise = lead = 0 is eq. 26 itself, and lead = 0 its code path.
 inline void swingPoint(Scalar step_length, Scalar step_height, Scalar f_sw, Scalar t,
                        Scalar max_reach, Vec3& S_p, Vec3& S_v, Scalar rise = 0, Scalar lead = 0) {
   constexpr Scalar kPi = Scalar(3.14159265358979323846);
@@ -66,7 +67,7 @@ inline void swingPoint(Scalar step_length, Scalar step_height, Scalar f_sw, Scal
     S_v = Vec3(0, 0, kPi * f_sw * step_height * std::cos(a));  // eq. 29
     const Scalar span = std::fmax(1 - rise - lead, std::fmin(Scalar(0.1), 1 - rise));
     const Scalar t_x = t - rise * T_sw;  // time since x started to advance
-    if (t_x >= span * T_sw) {
+    if (lead > 0 && t_x >= span * T_sw) {
       S_p.x() = step_length;
     } else if (t_x > 0) {
       const Scalar w = kPi * f_sw / span;  // eq. 26's x profile over the shorter span

@@ -74,7 +74,7 @@ gait:
   # cobbles; README "Rough terrain", helper A session 5).
   rough_crawl_step_height: 0.08  # crawl swing apex on rough ground (same roughness band), 0 = off [m]
   rough_swing_rise: 0.0        # trot swing rises first for this fraction of T_sw on rough ground (same band), 0 = off [-]
-  swing_lead: 0.15             # ANYmal: every swing at its foothold x by 0.85 T_sw (README "ANYmal's swing lead": +-6 cm 202 -> 219 of 240 seeds with the mean time 3 s), not on slopes [-]
+  swing_lead: 0.15             # ANYmal: every swing at its foothold x by 0.85 T_sw (README "ANYmal's swing lead": +-6 cm 394 -> 442 of 480 seeds with foothold_mean_velocity_time 3 s; the lead alone at 1 s: 202 -> 202 of 240), not on slopes [-]
   # Riser memory (issue 8 session 6, README "Step-up adaptation"): 8 cm up trot 0/1 (fall) -> 1/1,
   # crawl 0/1 (short) -> 1/1, six step positions trot 0/6 -> 5/6, crawl 2/6 -> 6/6; cobbles crawl
   # 10 -> 9/10 (README).
@@ -169,6 +169,6 @@ slope:
   duty_pitch_low: 0.0       # rough_trot_duty's four-feet phase faded out from this |terrain pitch| [rad] ...
   duty_pitch_high: 0.0      # ... to none at this one (high <= low = off) [rad]
   lead_pitch_low: 0.12      # ANYmal: the swing lead faded out from 0.12 rad (+-6 cm: |terrain pitch| < 0.112 in 99.9 % of ticks) ...
-  lead_pitch_high: 0.17     # ... to none at 0.17 rad (10 deg); lead 0.2 on slopes / faded: 20 deg probes up 6 / 10 of 10, down 3 / 8 of 10 [rad]
+  lead_pitch_high: 0.17     # ... to none at 0.17 rad (just under 10 deg); 20 deg noise probes with the committed keys up 10/10, down 9/10 (lead 0.2 on slopes, T 1 s: up 6/10, down 3/10) [rad]
   lean: 0.2                 # all four footholds downhill along x by this x (|pitch| - lean_start) [m/rad], 0 = off (paper footnote 9)
   lean_start: 0.1           # [rad]

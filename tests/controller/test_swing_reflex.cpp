@@ -97,6 +97,16 @@ TEST(SwingPoint, LeadEndsTheAdvanceEarlyAndDescendsAlongZOnly) {
         EXPECT_GT(p.x(), p0.x());
       }
     }
+    // velocity = derivative of the position (central difference; as the Rise test, a wider
+    // step in float), across the end of the advance too, where x'' jumps but x' is 0 on both
+    // sides
+    if (k > 0 && k < 300) {
+      const Scalar e = T * (std::is_same_v<Scalar, float> ? 1e-3 : 1e-5);
+      Vec3 pa, pb, va, vb;
+      swingPoint(L, h, f, t - e, 0.1, pa, va, 0, lead);
+      swingPoint(L, h, f, t + e, 0.1, pb, vb, 0, lead);
+      EXPECT_NEAR(v.x(), (pb.x() - pa.x()) / (2 * e), kFdTol) << t;
+    }
   }
   // A touch-down at 0.8 T_sw (a patch 0.59 h above lift-off) lands at the foothold with the
   // lead, 0.90 of the step without it.
@@ -119,14 +129,17 @@ TEST(SwingPoint, LeadGivesWayToRiseAndKeepsATenthOfTheSwingToAdvance) {
   EXPECT_EQ(p.x(), 0.0);
   swingPoint(L, h, f, Scalar(0.65) * T, 0.1, p, v, Scalar(0.6), Scalar(0.5));
   EXPECT_NEAR(p.x(), L / 2, kPosTol);
-  EXPECT_NEAR(v.x(), kPi * f / 0.1 * L / 2, 1e3 * kVelTol);
+  // (the phase w t_x runs 10x faster here, 63 rad/s: float's 3e-8 s rounding of t at 0.33 s
+  // makes 2e-6 rad, 2e-7 m and 6e-6 m/s)
+  constexpr double kFastTol = std::is_same_v<Scalar, float> ? 1e-5 : 1e-9;
+  EXPECT_NEAR(v.x(), kPi * f / 0.1 * L / 2, kFastTol);
   swingPoint(L, h, f, Scalar(0.71) * T, 0.1, p, v, Scalar(0.6), Scalar(0.5));
   EXPECT_EQ(p.x(), L);
   // rise 0.95 (past 0.9): the span is what is left, 0.05 T_sw, and the foothold is met at T_sw.
   swingPoint(L, h, f, T, 0.1, p, v, Scalar(0.95), Scalar(0.3));
   EXPECT_NEAR(p.x(), L, kPosTol);
   swingPoint(L, h, f, Scalar(0.975) * T, 0.1, p, v, Scalar(0.95), Scalar(0.3));
-  EXPECT_NEAR(p.x(), L / 2, 1e3 * kPosTol);
+  EXPECT_NEAR(p.x(), L / 2, kFastTol);
 }
 
 using test::hyqParams;
@@ -308,7 +321,7 @@ TEST(SwingLead, TheSwingIsAtItsFootholdBeforeItsEndExceptOnSlopes) {
         cur.x_liftoff = x;
       }
       if (ticks < 0) continue;
-      ++ticks;  // this tick's swing time is ticks x dt
+      ++ticks;  // ticks since the lift-off tick, that one counted as 1
       const int T_ticks = static_cast<int>(std::lround(1 / (r.out.trot_frequency * r.wi.dt)));
       if (ticks == static_cast<int>(std::lround(0.85 * T_ticks))) cur.x_085 = x;
       if (r.out.state[0] == LegState::kReaching) {
@@ -325,8 +338,10 @@ TEST(SwingLead, TheSwingIsAtItsFootholdBeforeItsEndExceptOnSlopes) {
   ASSERT_GT(step, 0.05);
   EXPECT_NEAR(s_on.x_085, s_on.x_end, 1e-3 * step);   // at the foothold
   EXPECT_NEAR(s_on.x_end, s_off.x_end, 1e-3 * step);  // the same foothold
-  // eq. 26: 0.5 (1 - cos(0.85 pi)) = 0.945 of the step (a tick of tolerance: 1.3 % at 2 Hz).
-  EXPECT_NEAR((s_off.x_085 - s_off.x_liftoff) / step, 0.945, 0.015);
+  // eq. 26: 0.5 (1 - cos(0.85 pi)) = 0.945 of the step; the tolerance is the tick at which
+  // 0.85 T_sw is sampled (the count starts on the lift-off tick: 0.14 % of the step per tick
+  // at 2 Hz) and the foothold re-planned every tick.
+  EXPECT_NEAR((s_off.x_085 - s_off.x_liftoff) / step, 0.945, 0.004);
   // 20 deg up (0.35 rad, past lead_pitch_high): the key changes nothing; 0.145 rad (mid-fade):
   // half the lead, between the two.
   const Vec3 up(-std::sin(0.35), 0, std::cos(0.35));
