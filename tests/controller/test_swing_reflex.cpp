@@ -98,10 +98,11 @@ TEST(SwingPoint, LeadEndsTheAdvanceEarlyAndDescendsAlongZOnly) {
       }
     }
     // velocity = derivative of the position (central difference; as the Rise test, a wider
-    // step in float), across the end of the advance too, where x'' jumps but x' is 0 on both
-    // sides
-    if (k > 0 && k < 300) {
-      const Scalar e = T * (std::is_same_v<Scalar, float> ? 1e-3 : 1e-5);
+    // step in float). Not across the end of the advance, where x'' jumps from -12 m/s^2 to 0
+    // and the difference is off by x'' e / 4 (1.2e-3 m/s at float's step); x' is 0 on both
+    // sides there (the EXPECT_EQ above and the profile's sin(pi) before it).
+    const Scalar e = T * (std::is_same_v<Scalar, float> ? 1e-3 : 1e-5);
+    if (k > 0 && k < 300 && std::fabs(t - (1 - lead) * T) > 2 * e) {
       Vec3 pa, pb, va, vb;
       swingPoint(L, h, f, t - e, 0.1, pa, va, 0, lead);
       swingPoint(L, h, f, t + e, 0.1, pb, vb, 0, lead);
