@@ -26,6 +26,19 @@ constexpr double kPosTol = std::is_same_v<Scalar, float> ? 1e-6 : 1e-12;
 constexpr double kVelTol = std::is_same_v<Scalar, float> ? 1e-6 : 1e-10;
 constexpr double kFdTol = std::is_same_v<Scalar, float> ? 5e-4 : 1e-4;  // central difference
 
+/// Step of the central differences below [s]: float takes a wider one against cancellation
+/// (1e-7 x 0.2 m / 2e) and the looser kFdTol.
+Scalar differenceStep(Scalar T_sw) { return T_sw * (std::is_same_v<Scalar, float> ? 1e-3 : 1e-5); }
+
+/// swingPoint's x rate at `t` by a central difference of its x over +-e [m/s].
+double xRateByDifference(Scalar L, Scalar h, Scalar f, Scalar t, Scalar e, Scalar rise,
+                         Scalar lead) {
+  Vec3 pa, pb, va, vb;
+  swingPoint(L, h, f, t - e, 0.1, pa, va, rise, lead);
+  swingPoint(L, h, f, t + e, 0.1, pb, vb, rise, lead);
+  return (pb.x() - pa.x()) / (2 * e);
+}
+
 TEST(SwingPoint, RiseZeroIsEq26) {
   const Scalar L = 0.2, h = 0.1, f = 2.5;
   for (int k = 0; k <= 40; ++k) {
@@ -55,17 +68,11 @@ TEST(SwingPoint, RiseHoldsTheAdvanceThenReachesTheFootholdWithConsistentVelocity
     }
     EXPECT_GE(p.x(), x_prev - kPosTol);  // monotone advance
     x_prev = p.x();
-    // velocity = derivative of the position (central difference)
-    if (k > 0 && k < 300) {
-      // float: a wider step against cancellation (1e-7 x 0.2 m / 2e) and a looser bound
-      const Scalar e = T * (std::is_same_v<Scalar, float> ? 1e-3 : 1e-5);
-      Vec3 pa, pb, va, vb;
-      swingPoint(L, h, f, t - e, 0.1, pa, va, rise);
-      swingPoint(L, h, f, t + e, 0.1, pb, vb, rise);
-      // (not across the start of the advance, where x'' jumps from 0)
-      if (std::fabs(t - rise * T) > 2 * e) {
-        EXPECT_NEAR(v.x(), (pb.x() - pa.x()) / (2 * e), kFdTol);
-      }
+    // velocity = derivative of the position (central difference; not across the start of
+    // the advance, where x'' jumps from 0)
+    const Scalar e = differenceStep(T);
+    if (k > 0 && k < 300 && std::fabs(t - rise * T) > 2 * e) {
+      EXPECT_NEAR(v.x(), xRateByDifference(L, h, f, t, e, rise, 0), kFdTol);
     }
   }
   swingPoint(L, h, f, T, 0.1, p, v, rise);
@@ -97,16 +104,13 @@ TEST(SwingPoint, LeadEndsTheAdvanceEarlyAndDescendsAlongZOnly) {
         EXPECT_GT(p.x(), p0.x());
       }
     }
-    // velocity = derivative of the position (central difference; as the Rise test, a wider
-    // step in float). Not across the end of the advance, where x'' jumps from -12 m/s^2 to 0
-    // and the difference is off by x'' e / 4 (1.2e-3 m/s at float's step); x' is 0 on both
-    // sides there (the EXPECT_EQ above and the profile's sin(pi) before it).
-    const Scalar e = T * (std::is_same_v<Scalar, float> ? 1e-3 : 1e-5);
+    // velocity = derivative of the position (central difference). Not across the end of the
+    // advance, where x'' jumps from -12 m/s^2 to 0 and the difference is off by x'' e / 4
+    // (1.2e-3 m/s at float's step); x' is 0 on both sides there (the EXPECT_EQ above and the
+    // profile's sin(pi) before it).
+    const Scalar e = differenceStep(T);
     if (k > 0 && k < 300 && std::fabs(t - (1 - lead) * T) > 2 * e) {
-      Vec3 pa, pb, va, vb;
-      swingPoint(L, h, f, t - e, 0.1, pa, va, 0, lead);
-      swingPoint(L, h, f, t + e, 0.1, pb, vb, 0, lead);
-      EXPECT_NEAR(v.x(), (pb.x() - pa.x()) / (2 * e), kFdTol) << t;
+      EXPECT_NEAR(v.x(), xRateByDifference(L, h, f, t, e, 0, lead), kFdTol) << t;
     }
   }
   // A touch-down at 0.8 T_sw (a patch 0.59 h above lift-off) lands at the foothold with the
