@@ -210,6 +210,8 @@ ControllerParams read(const Reader& r) {
   p.min_opposite_load = r.number("gait.min_opposite_load", 0, 0.5);
   p.crawl_sway = r.number("gait.crawl_sway", 0, 1);
   p.sway_gain = r.number("gait.sway_gain", 0, 100);
+  p.crawl_lateral_sway = r.number("gait.crawl_lateral_sway", 0, 0.1);
+  p.crawl_lateral_sway_lead = r.number("gait.crawl_lateral_sway_lead", -0.25, 0.25);
 
   p.vx_max = r.number("limits.vx_max", 0, 10);
   p.vy_max = r.number("limits.vy_max", 0, 10);

@@ -202,6 +202,12 @@ struct ControllerParams {
   /// through the stance references [-] (0 = none), and the gain of that pull [1/s].
   Scalar crawl_sway = 0.0;
   Scalar sway_gain = 5.0;
+  /// Crawl: peak lateral sway of the base [m], 0 = off (gait/crawl_sway.hpp): y of H at
+  /// -amplitude x the first harmonic of the swinging legs' sides over the cycle, for a crawl
+  /// with no four-feet phase (the sway above has none to move the CoM in), and its phase
+  /// lead [cycles] (the base lags its stance references).
+  Scalar crawl_lateral_sway = 0.0;
+  Scalar crawl_lateral_sway_lead = 0.0;
 
   // ---- operator command limits ----------------------------------------------------------------
   Scalar vx_max = 0.6;           ///< [m/s]

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "gait/crawl_sway.hpp"
 #include "gait/rough_terrain.hpp"
 #include "gait/trot_support.hpp"
 
@@ -89,7 +90,7 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   Gait request = in.gait;
   const Gait current = scheduler_.gait();
   if (request != current && request != Gait::kStand && current != Gait::kStand &&
-      p.crawl_sway > 0) {
+      (p.crawl_sway > 0 || p.crawl_lateral_sway > 0)) {
     switch_wait_ += in.dt;
     if (switch_wait_ < Scalar(1) / scheduler_.params(current).swing_frequency) request = current;
   } else {
@@ -374,6 +375,26 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       sway = p.crawl_sway * (tri - all);
     }
   }
+  // Lateral sway of a crawl without a four-feet phase (crawl_lateral_sway, gait/crawl_sway.hpp):
+  // the triangle sway above needs a phase with all four feet down to move the CoM, HyQ's
+  // duty 0.75 crawl has none. The stance references carry the sway's rate (feed-forward;
+  // the centring pull alone lags it) and the virtual footholds are planned for the sway at
+  // the touch-down, so the feet's pattern stays centred on the unswayed base.
+  Vec2 lat_sway = Vec2::Zero(), lat_sway_rate = Vec2::Zero();
+  std::array<Scalar, kNFeet> lat_sway_touchdown{};
+  if (three_legged && p.crawl_lateral_sway > 0 && switch_wait_ == 0) {
+    const Scalar f_cycle = gp.swing_frequency * (1 - gp.duty_factor);  // cycles per s [1/s]
+    const Scalar lead = p.crawl_lateral_sway_lead;
+    Scalar y = 0, dy_dphase = 0;
+    if (crawlSway(gp, out.schedule.phase + lead, p.crawl_lateral_sway, y, dy_dphase)) {
+      lat_sway.y() = y;
+      lat_sway_rate.y() = dy_dphase * f_cycle;
+      for (int i = 0; i < kNFeet; ++i) {
+        const Scalar touchdown = gp.liftoff_phase[i] + (1 - gp.duty_factor) + lead;
+        crawlSway(gp, touchdown, p.crawl_lateral_sway, lat_sway_touchdown[i], dy_dphase);
+      }
+    }
+  }
   const Scalar centre_gain =
       three_legged ? std::fmax(p.stance_centering_gain, p.sway_gain) : p.stance_centering_gain;
   const Scalar yaw_rate = base.W_omega_B.z();
@@ -424,7 +445,8 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   const Vec2 v_des = v_scale_ * v_cmd;
   out.v_scale = v_scale_;
   // Speed error from the stance legs' kinematics (the foothold corrections below).
-  const Vec2 dv = in.H_v_kin - v_des;
+  // The lateral sway is commanded motion, not a speed error.
+  const Vec2 dv = in.H_v_kin - v_des - lat_sway_rate;
   // Mean speed error of the trot (params.hpp foothold_mean_velocity_gain): low-passed
   // v_kin - v_d, held at zero outside the trot.
   if (stepping && !three_legged && p.foothold_mean_velocity_gain > 0)
@@ -475,16 +497,17 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       // foothold_workspace_radius from x_f^0 (long stances on rough terrain).
       const Vec2 H_v_sweep = boundStanceSweep(-v_des + H_v_turn.head<2>(), H_p_ref.head<2>(),
                                               H_p_vf[i], p.foothold_workspace_radius);
-      const Vec2 centre = centre_gain * (H_p_vf[i] - sway - H_p_ref.head<2>());
+      const Vec2 centre = centre_gain * (H_p_vf[i] - sway - lat_sway - H_p_ref.head<2>());
       //
       // The reference is also pulled towards the measured foot (stance_tracking_gain): a
       // stance lasts long in a crawl, and an open-loop reference would wander from the foot
       // by the integral of (v_d - v) over it, leaving the posture task to push the legs
       // against the ground instead of carrying the base.
       const Vec3 H_track = k_track.cwiseProduct(base.H_p_foot[i] - H_p_ref);
-      const Vec3 H_xd(H_v_sweep.x() + centre.x() + H_track.x() + H_v_support.x(),
-                      H_v_sweep.y() + centre.y() + H_track.y() + H_v_support.y(),
-                      H_v_turn.z() + H_track.z() - v_height);  // eq. 31-32
+      const Vec3 H_xd(
+          H_v_sweep.x() + centre.x() + H_track.x() + H_v_support.x() - lat_sway_rate.x(),
+          H_v_sweep.y() + centre.y() + H_track.y() + H_v_support.y() - lat_sway_rate.y(),
+          H_v_turn.z() + H_track.z() - v_height);  // eq. 31-32
       W_xd = base.W_R_H * H_xd;
       W_pd = W_p_ref;  // the stance reference is the posture reference itself
     } else {
@@ -512,8 +535,8 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       const Scalar k_eff =
           pushFootholdGain(k_v, p.push_gain_scale * tau_lip_, dv.norm(), p.push_velocity_threshold);
       const Vec2 H_vf =
-          boundToWorkspace(H_p_vf[i] + k_eff * dv + p.foothold_mean_velocity_gain * dv_mean_ +
-                               (neutral - T_sw) * v_des,
+          boundToWorkspace(H_p_vf[i] - Vec2(0, lat_sway_touchdown[i]) + k_eff * dv +
+                               p.foothold_mean_velocity_gain * dv_mean_ + (neutral - T_sw) * v_des,
                            H_p_vf[i], p.foothold_workspace_radius);
       const Foothold fh =
           planFoothold(v_des, yaw_rate_des, f_sw, base.W_R_H.transpose() * kin.W_p_hip[i], H_vf,

@@ -90,6 +90,8 @@ gait:
   min_opposite_load: 0.0      # §6: weight fraction kept on the leg opposite a crawl swing [-]
   crawl_sway: 0.0             # crawl: sway towards the next support triangle [-]
   sway_gain: 5.0              # pull of that sway [1/s]
+  crawl_lateral_sway: 0.0      # crawl without a four-feet phase: peak lateral sway of the base, 0 = off (gait/crawl_sway.hpp) [m]
+  crawl_lateral_sway_lead: 0.0 # ... its phase lead [cycles]
 limits:
   vx_max: 0.6
   vy_max: 0.3

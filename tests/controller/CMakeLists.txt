@@ -81,6 +81,9 @@ gtest_discover_tests(test_trot_support TEST_PREFIX "gait." PROPERTIES LABELS gai
 # Swing collision reflex and the rough-ground trot apex (issue 8).
 wbc_wpg_test(test_swing_reflex)
 
+# The crawl's lateral sway (issue 8): gait/crawl_sway.hpp and its use in the WPG.
+wbc_wpg_test(test_crawl_sway)
+
 # Host program (not a test): records S1 instances of a simulated HyQ trot into tests/data/qp
 # (`record_qp tests/data/qp`); the QP tests replay every file there.
 if(TARGET wbc_sim AND TARGET wbc_qp_testutil)

@@ -1,0 +1,53 @@
+// firmware/gait — the crawl's lateral sway (issue 8, §6; not in the paper).
+//
+// Room: firmware core (tick path). Header-only pure function, no heap, no exceptions.
+// In a crawl every support triangle has the nominal CoM on one of its edges (a diagonal),
+// so the base balances on that diagonal and tips towards the swinging corner (README
+// "Rough-ground crawl apex"). The CoM cannot be moved into the triangle after the lift-off:
+// to accelerate away from the edge the centre of pressure must lie on the far side of the
+// CoM, outside the triangle. A periodic sway can: for a CoM moving as y = -A sin(2 pi phi)
+// the centre of pressure of the linear inverted pendulum is y (1 + (2 pi f)^2 h / g), in
+// phase with it, so it sits on the side of the legs that stay down for the whole swing
+// and crosses a diagonal only when the support switches across it. The sway is the first
+// harmonic, over the cycle, of the swinging legs' sides: for HyQ's and ANYmal's sequence
+// (LH, LF, RH, RF) the base sways right while the left legs swing and left while the right
+// ones do, zero at the switches LF -> RH and RF -> LH. Kinematic only: no CoM estimate.
+#pragma once
+
+#include <cmath>
+
+#include "common/types.hpp"
+#include "controller/params.hpp"
+
+namespace wbc {
+
+/// Lateral base sway of a three-legged gait `g` at cycle phase `phase` [-] (periodic: any real
+/// phase, 1 is a cycle): the offset
+/// `y` [m] of the base from the feet's pattern along y of H (left), and its rate per unit
+/// of phase `dy_dphase` [m] (times the cycle frequency f_sw (1 - duty) for m/s). `amplitude`
+/// [m] is the offset's peak. Legs LF RF LH RH; left legs LF, LH. Returns false (zero) when
+/// the sequence has no left/right first harmonic (both sides swing symmetrically in time).
+inline bool crawlSway(const GaitParams& g, Scalar phase, Scalar amplitude, Scalar& y,
+                      Scalar& dy_dphase) {
+  constexpr Scalar kTwoPi = Scalar(6.283185307179586);
+  y = 0;
+  dy_dphase = 0;
+  // First harmonic of side(t) = +1 while a left leg swings, -1 for a right leg (each swing
+  // window taken at its middle): side ~ C cos(2 pi phi) + S sin(2 pi phi).
+  Scalar C = 0, S = 0;
+  for (int i = 0; i < kNumLegs; ++i) {
+    const Scalar side = (i == 0 || i == 2) ? Scalar(1) : Scalar(-1);
+    const Scalar mid = g.liftoff_phase[i] + (1 - g.duty_factor) / 2;
+    C += side * std::cos(kTwoPi * mid);
+    S += side * std::sin(kTwoPi * mid);
+  }
+  const Scalar norm = std::sqrt(C * C + S * S);
+  if (!(norm > Scalar(1e-3)) || !(amplitude > 0)) return false;
+  const Scalar c = std::cos(kTwoPi * phase), s = std::sin(kTwoPi * phase);
+  // Away from the swinging side: -amplitude x the unit first harmonic.
+  y = -amplitude * (C * c + S * s) / norm;
+  dy_dphase = -amplitude * kTwoPi * (S * c - C * s) / norm;
+  return true;
+}
+
+}  // namespace wbc

@@ -1,0 +1,186 @@
+// tests/controller — the crawl's lateral sway (gait/crawl_sway.hpp, gait.crawl_lateral_sway):
+// the profile against its closed form for HyQ's sequence, its sign for any sequence, its
+// rate against a finite difference, and the WPG's use of it (stance references, footholds).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <type_traits>
+
+#include "gait/crawl_sway.hpp"
+#include "wpg_rig.hpp"
+
+namespace wbc {
+namespace {
+
+using test::hyqParams;
+
+constexpr double kPi = 3.141592653589793;
+// float builds: the profile's trigonometry in single precision.
+constexpr double kTol = std::is_same_v<Scalar, float> ? 1e-5 : 1e-12;  // relative
+
+GaitParams crawl(std::array<Scalar, kNumLegs> liftoff, Scalar duty) {
+  GaitParams g;
+  g.swing_frequency = 2.5;
+  g.duty_factor = duty;
+  g.liftoff_phase = liftoff;
+  return g;
+}
+
+TEST(CrawlSway, HyqSequenceSwaysAsMinusASineOfThePhase) {
+  // LH 0, LF 0.25, RH 0.5, RF 0.75 (robots/hyq/params.yaml), duty 0.75: the left legs swing
+  // in [0, 0.5), the right ones in [0.5, 1), so the first harmonic of the sides is sin(2 pi phi).
+  const GaitParams g = crawl({0.25, 0.75, 0.0, 0.5}, 0.75);
+  const double A = 0.02;
+  for (int k = 0; k <= 64; ++k) {
+    const double phi = k / 64.0;
+    Scalar y = 0, dy = 0;
+    ASSERT_TRUE(crawlSway(g, Scalar(phi), Scalar(A), y, dy));
+    EXPECT_NEAR(y, -A * std::sin(2 * kPi * phi), A * kTol) << phi;
+    EXPECT_NEAR(dy, -2 * kPi * A * std::cos(2 * kPi * phi), 2 * kPi * A * kTol) << phi;
+  }
+}
+
+TEST(CrawlSway, AwayFromTheSwingingSideForAnySequence) {
+  // In the middle of each leg's swing the base is on the other side (y of H is left), for
+  // HyQ's and ANYmal's sequence (duty 0.75 and 0.8) and the reversed one.
+  for (const GaitParams& g :
+       {crawl({0.25, 0.75, 0.0, 0.5}, 0.75), crawl({0.25, 0.75, 0.0, 0.5}, 0.8),
+        crawl({0.0, 0.5, 0.25, 0.75}, 0.75)}) {
+    for (int i = 0; i < kNumLegs; ++i) {
+      const bool left = i == 0 || i == 2;
+      const Scalar mid = g.liftoff_phase[i] + (1 - g.duty_factor) / 2;
+      Scalar y = 0, dy = 0;
+      ASSERT_TRUE(crawlSway(g, mid, Scalar(0.03), y, dy));
+      if (left)
+        EXPECT_LT(y, -0.01) << "leg " << i;
+      else
+        EXPECT_GT(y, 0.01) << "leg " << i;
+    }
+  }
+}
+
+TEST(CrawlSway, RateIsTheDerivativeOfTheOffset) {
+  // An asymmetric sequence (no closed form used): central difference of y against dy/dphi.
+  const GaitParams g = crawl({0.1, 0.6, 0.35, 0.85}, 0.8);
+  const double h = std::is_same_v<Scalar, float> ? 1e-3 : 1e-6;
+  for (int k = 0; k < 20; ++k) {
+    const double phi = 0.05 * k + 0.013;
+    Scalar y0 = 0, y1 = 0, dy = 0, unused = 0;
+    ASSERT_TRUE(crawlSway(g, Scalar(phi - h), Scalar(0.03), y0, unused));
+    ASSERT_TRUE(crawlSway(g, Scalar(phi + h), Scalar(0.03), y1, unused));
+    ASSERT_TRUE(crawlSway(g, Scalar(phi), Scalar(0.03), unused, dy));
+    const double fd = (double(y1) - double(y0)) / (2 * h);
+    // float: y's rounding (6e-8 x 0.03) over 2 h dominates; double: h^2 y''' / 6.
+    const double tol = std::is_same_v<Scalar, float> ? 2e-3 : 1e-7;
+    EXPECT_NEAR(dy, fd, tol) << phi;
+  }
+}
+
+TEST(CrawlSway, NoSwayWithoutASideHarmonicOrAmplitude) {
+  // A pattern where a left and a right leg always swing together has no left/right
+  // harmonic: no sway. Amplitude 0: none either.
+  const GaitParams pairs = crawl({0.0, 0.5, 0.5, 0.0}, 0.5);
+  Scalar y = 1, dy = 1;
+  EXPECT_FALSE(crawlSway(pairs, Scalar(0.3), Scalar(0.03), y, dy));
+  EXPECT_EQ(y, 0);
+  EXPECT_EQ(dy, 0);
+  y = dy = 1;
+  EXPECT_FALSE(crawlSway(crawl({0.25, 0.75, 0.0, 0.5}, 0.75), Scalar(0.3), Scalar(0), y, dy));
+  EXPECT_EQ(y, 0);
+  EXPECT_EQ(dy, 0);
+}
+
+/// HyQ at q_nominal crawling at 0.15 m/s, feet fixed (the WPG alone); contact only past
+/// T_sw (kReaching), so each swing runs its whole profile and ends at its foothold.
+struct CrawlRig {
+  test::NominalWpg r;
+  WpgInput wi;
+  WpgOutput out;
+  ControllerParams p;
+  explicit CrawlRig(const ControllerParams& params) : p(params) {
+    test::makeNominalWpg("hyq", p, r);
+    wi.dt = 0.001;
+    wi.gait = Gait::kCrawl;
+    wi.H_v_des = Vec2(0.15, 0);
+    wi.H_v_kin = wi.H_v_des;
+    wi.height_des = p.nominal_height;
+  }
+  void tick() {
+    for (int i = 0; i < kNFeet; ++i)
+      wi.contact[i] = out.state[i] == LegState::kStance || out.state[i] == LegState::kReaching;
+    r.wpg.update(wi, r.base, r.kin, p.q_nominal, out);
+  }
+};
+
+TEST(CrawlSway, StanceReferencesCarryTheSwayRate) {
+  // First tick of the crawl (the scheduler starts 0.1 s before LH's lift-off, four feet
+  // down; the references still at q_nominal in both runs): the stance feet's reference
+  // velocity differs along y by the sway's rate, -dy/dt (feed-forward), plus the centring
+  // pull towards the swayed footholds, -k_c y, k_c = max(stance_centering_gain, sway_gain)
+  // in a crawl. y = -A sin(2 pi (phi + lead)) in closed form at the scheduler's phase, lead
+  // 0.04 of a cycle; x, z untouched.
+  ControllerParams off = hyqParams();
+  off.crawl_lateral_sway = 0;
+  ControllerParams on = off;
+  const double A = 0.02;
+  on.crawl_lateral_sway = A;
+  on.crawl_lateral_sway_lead = 0.04;
+  CrawlRig a(off), b(on);
+  a.tick();
+  b.tick();
+  const double f_cycle = off.crawl.swing_frequency * (1 - off.crawl.duty_factor);
+  const double phi = b.out.schedule.phase + on.crawl_lateral_sway_lead;
+  const double y = -A * std::sin(2 * kPi * phi);
+  const double y_rate = -2 * kPi * f_cycle * A * std::cos(2 * kPi * phi);
+  const double k_c = std::fmax(off.stance_centering_gain, off.sway_gain);
+  int stance = 0;
+  for (int i = 0; i < kNFeet; ++i) {
+    ASSERT_EQ(a.out.state[i], b.out.state[i]);
+    if (a.out.state[i] != LegState::kStance) continue;
+    ++stance;
+    const Vec3 d = b.out.W_v_foot_des[i] - a.out.W_v_foot_des[i];
+    EXPECT_NEAR(d.y(), -y_rate - k_c * y, 1e-5) << "leg " << i;
+    EXPECT_NEAR(d.x(), 0, 1e-9) << "leg " << i;
+    EXPECT_NEAR(d.z(), 0, 1e-9) << "leg " << i;
+  }
+  EXPECT_EQ(stance, 4);
+  EXPECT_GT(std::fabs(y_rate), 0.05);  // the sway moves here (phi + lead near 0)
+}
+
+TEST(CrawlSway, FootholdsArePlannedForTheSwayAtTouchDown) {
+  // With crawl_velocity_gain 0 (the sway's rate is not in the speed error anyway) each
+  // swing ends at its foothold shifted by -y at its touch-down phase plus the lead, y = -A
+  // sin(2 pi phi) in closed form: without the lead LH lands (phase 0.25) with the base swayed
+  // right by A, so A further left, RH (0.75) A further right, LF and RF (0.5, 1.0), where the
+  // sway crosses zero, where they would without it; a lead of 0.04 cycles moves all four.
+  ControllerParams off = hyqParams();
+  off.crawl_velocity_gain = 0;
+  off.crawl_lateral_sway = 0;
+  ControllerParams on = off;
+  const double A = 0.02;
+  on.crawl_lateral_sway = A;
+  on.crawl_lateral_sway_lead = 0.04;  // LF's shift 0.25 A, not 0: the lead is checked too
+  const auto lastTouchdownY = [](const ControllerParams& q) {
+    CrawlRig r(q);
+    std::array<double, kNFeet> y{};
+    for (int k = 0; k < 8000; ++k) {
+      const auto before = r.out.state;
+      r.tick();
+      for (int i = 0; i < kNFeet; ++i)
+        if (before[i] != LegState::kReaching && r.out.state[i] == LegState::kReaching)
+          y[i] = r.out.W_p_foot_des[i].y();
+    }
+    return y;
+  };
+  const auto y_off = lastTouchdownY(off), y_on = lastTouchdownY(on);
+  for (int i = 0; i < kNFeet; ++i) {
+    const double touchdown = on.crawl.liftoff_phase[i] + (1 - on.crawl.duty_factor);
+    const double shift = A * std::sin(2 * kPi * (touchdown + on.crawl_lateral_sway_lead));
+    ASSERT_NE(y_off[i], 0) << "leg " << i << " never reached its foothold";
+    // Tolerance: the sway's tick of phase over the last swing tick, 2 pi A f dt ~ 1e-4 m.
+    EXPECT_NEAR(y_on[i] - y_off[i], shift, 2e-4) << "leg " << i;
+  }
+}
+
+}  // namespace
+}  // namespace wbc
