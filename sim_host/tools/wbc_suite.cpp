@@ -73,8 +73,10 @@ bool publishedScenario(const std::string& name) {
 /// One scenario of the suite: terrain and command; random ones run --seeds seeds.
 struct Scenario {
   std::string name;
-  std::string group;    ///< target group (README table)
-  std::string terrain;  ///< terrain spec with %H (scaled step height) / %S (seed) slots
+  std::string group;  ///< target group (README table)
+  /// terrain spec with %H (scaled step height), %S (seed) and %X (riser position from the
+  /// seed: x0 = 0.775 + 0.025 seed m, seeds 1-24 span 0.8-1.375 m, a few strides) slots
+  std::string terrain;
   double step_m = 0;    ///< HyQ step height for %H (scaled by leg length for other robots)
   bool random = false;  ///< seeds matter (terrain or sensor noise)
   std::vector<std::string> gaits;
@@ -97,6 +99,10 @@ std::vector<Scenario> suite() {
       {"step_down_5cm", "step 5 cm", "step:-%H,1.0", 0.05, false, TC, 0, 0.8, false, 1.0},
       {"step_up_10cm", "step 10 cm", "step:%H,1.0", 0.10, false, TC, 0, 0.8, false, 0.9},
       {"step_down_10cm", "step 10 cm", "step:-%H,1.0", 0.10, false, TC, 0, 0.8, false, 0.9},
+      // The 10 cm steps with the riser at a position per seed (the cells above: one position,
+      // where a gait's footfalls land is one draw; README "HyQ's crawl sway").
+      {"step_x_up_10cm", "step 10 cm", "step:%H,%X", 0.10, true, TC, 0, 0.8, false, 0.9},
+      {"step_x_down_10cm", "step 10 cm", "step:-%H,%X", 0.10, true, TC, 0, 0.8, false, 0.9},
       {"slope_up_10deg", "slope 10 deg", "ramp:10,0.8,4", 0, false, T, 0, 0.8, false, 1.0},
       {"slope_down_10deg", "slope 10 deg", "ramp:-10,0.8,4", 0, false, T, 0, 0.8, false, 1.0},
       {"slope_up_20deg", "slope 20 deg", "ramp:20,0.8,4", 0, false, T, 0, 0.8, false, 0.9},
@@ -361,6 +367,7 @@ int main(int argc, char** argv) {
           r.seed = seed;
           std::string terrain = replaceAll(sc.terrain, "%S", std::to_string(seed));
           terrain = replaceAll(terrain, "%H", fmt("%.3f", sc.step_m * ri.leg_scale));
+          terrain = replaceAll(terrain, "%X", fmt("%.3f", 0.775 + 0.025 * seed));
           // Walk: stand to 2 s, then the gait at vx; long enough to cover 3 m with 15% to spare
           // (crawl: --crawl-vx, the trot's 0.25 is past its step length).
           const double vx = gait == "crawl" ? o.crawl_vx : o.vx;
