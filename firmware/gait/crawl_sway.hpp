@@ -21,33 +21,49 @@
 
 namespace wbc {
 
-/// Lateral base sway of a three-legged gait `g` at cycle phase `phase` [-] (periodic: any real
-/// phase, 1 is a cycle): the offset
-/// `y` [m] of the base from the feet's pattern along y of H (left), and its rate per unit
-/// of phase `dy_dphase` [m] (times the cycle frequency f_sw (1 - duty) for m/s). `amplitude`
-/// [m] is the offset's peak. Legs LF RF LH RH; left legs LF, LH. Returns false (zero) when
-/// the sequence has no left/right first harmonic (both sides swing symmetrically in time).
-inline bool crawlSway(const GaitParams& g, Scalar phase, Scalar amplitude, Scalar& y,
+/// The sway's shape for a gait: the first harmonic of side(t) = +1 while a left leg (LF, LH)
+/// swings, -1 for a right one (each swing window taken at its middle), side ~ C cos(2 pi phi)
+/// + S sin(2 pi phi), and its norm. Depends on the gait only: computed once per tick.
+struct CrawlSwayShape {
+  Scalar C = 0, S = 0, norm = 0;
+  bool valid() const { return norm > Scalar(1e-3); }  ///< false: no left/right harmonic
+};
+
+inline CrawlSwayShape crawlSwayShape(const GaitParams& g) {
+  constexpr Scalar kTwoPi = Scalar(6.283185307179586);
+  CrawlSwayShape k;
+  for (int i = 0; i < kNumLegs; ++i) {
+    const Scalar side = (i == 0 || i == 2) ? Scalar(1) : Scalar(-1);
+    const Scalar mid = g.liftoff_phase[i] + (1 - g.duty_factor) / 2;
+    k.C += side * std::cos(kTwoPi * mid);
+    k.S += side * std::sin(kTwoPi * mid);
+  }
+  k.norm = std::sqrt(k.C * k.C + k.S * k.S);
+  return k;
+}
+
+/// Lateral base sway of shape `k` at cycle phase `phase` [-] (periodic: any real phase, 1 is
+/// a cycle): the offset `y` [m] of the base from the feet's pattern along y of H (left), and
+/// its rate per unit of phase `dy_dphase` [m] (times the cycle frequency f_sw (1 - duty) for
+/// m/s). `amplitude` [m] is the offset's peak. Returns false (zero) for a shape without a
+/// left/right harmonic (both sides swing symmetrically in time) or amplitude <= 0.
+inline bool crawlSway(const CrawlSwayShape& k, Scalar phase, Scalar amplitude, Scalar& y,
                       Scalar& dy_dphase) {
   constexpr Scalar kTwoPi = Scalar(6.283185307179586);
   y = 0;
   dy_dphase = 0;
-  // First harmonic of side(t) = +1 while a left leg swings, -1 for a right leg (each swing
-  // window taken at its middle): side ~ C cos(2 pi phi) + S sin(2 pi phi).
-  Scalar C = 0, S = 0;
-  for (int i = 0; i < kNumLegs; ++i) {
-    const Scalar side = (i == 0 || i == 2) ? Scalar(1) : Scalar(-1);
-    const Scalar mid = g.liftoff_phase[i] + (1 - g.duty_factor) / 2;
-    C += side * std::cos(kTwoPi * mid);
-    S += side * std::sin(kTwoPi * mid);
-  }
-  const Scalar norm = std::sqrt(C * C + S * S);
-  if (!(norm > Scalar(1e-3)) || !(amplitude > 0)) return false;
+  if (!k.valid() || !(amplitude > 0)) return false;
   const Scalar c = std::cos(kTwoPi * phase), s = std::sin(kTwoPi * phase);
   // Away from the swinging side: -amplitude x the unit first harmonic.
-  y = -amplitude * (C * c + S * s) / norm;
-  dy_dphase = -amplitude * kTwoPi * (S * c - C * s) / norm;
+  y = -amplitude * (k.C * c + k.S * s) / k.norm;
+  dy_dphase = -amplitude * kTwoPi * (k.S * c - k.C * s) / k.norm;
   return true;
+}
+
+/// The same for gait `g` (its shape computed here).
+inline bool crawlSway(const GaitParams& g, Scalar phase, Scalar amplitude, Scalar& y,
+                      Scalar& dy_dphase) {
+  return crawlSway(crawlSwayShape(g), phase, amplitude, y, dy_dphase);
 }
 
 }  // namespace wbc

@@ -85,12 +85,12 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   // ---- gait scheduler (§3.1) ----
   std::array<bool, kNFeet> in_stance{};
   for (int i = 0; i < kNFeet; ++i) in_stance[i] = legs_[i].state == LegState::kStance;
-  // With a crawl sway, a switch between two walking gaits waits one swing period first,
-  // the sway released, so the first trot stance does not inherit the sway velocity.
+  // With the triangle sway (crawl_sway), a switch between two walking gaits waits one swing period
+  // first, the sway released, so the first trot stance does not inherit the sway velocity.
   Gait request = in.gait;
   const Gait current = scheduler_.gait();
   if (request != current && request != Gait::kStand && current != Gait::kStand &&
-      (p.crawl_sway > 0 || p.crawl_lateral_sway > 0)) {
+      p.crawl_sway > 0) {
     switch_wait_ += in.dt;
     if (switch_wait_ < Scalar(1) / scheduler_.params(current).swing_frequency) request = current;
   } else {
@@ -382,16 +382,21 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   // the touch-down, so the feet's pattern stays centred on the unswayed base.
   Vec2 lat_sway = Vec2::Zero(), lat_sway_rate = Vec2::Zero();
   std::array<Scalar, kNFeet> lat_sway_touchdown{};
+  // A gait switch does not wait for it (the wait above is the triangle sway's): HyQ's crawl
+  // -> trot fell with the lateral sway dropped, or faded out, over one swing period before
+  // the switch (the crawl unswayed at the new v_d ran forward and sideways into the trot);
+  // switched at once, the trot starts with the sway's lateral speed (<= 2 pi A f_cycle).
   if (three_legged && p.crawl_lateral_sway > 0 && switch_wait_ == 0) {
     const Scalar f_cycle = gp.swing_frequency * (1 - gp.duty_factor);  // cycles per s [1/s]
     const Scalar lead = p.crawl_lateral_sway_lead;
+    const CrawlSwayShape shape = crawlSwayShape(gp);  // 8 trigonometric calls, then 2 per phase
     Scalar y = 0, dy_dphase = 0;
-    if (crawlSway(gp, out.schedule.phase + lead, p.crawl_lateral_sway, y, dy_dphase)) {
+    if (crawlSway(shape, out.schedule.phase + lead, p.crawl_lateral_sway, y, dy_dphase)) {
       lat_sway.y() = y;
       lat_sway_rate.y() = dy_dphase * f_cycle;
       for (int i = 0; i < kNFeet; ++i) {
         const Scalar touchdown = gp.liftoff_phase[i] + (1 - gp.duty_factor) + lead;
-        crawlSway(gp, touchdown, p.crawl_lateral_sway, lat_sway_touchdown[i], dy_dphase);
+        crawlSway(shape, touchdown, p.crawl_lateral_sway, lat_sway_touchdown[i], dy_dphase);
       }
     }
   }
