@@ -101,6 +101,17 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
                    --require step_down_10cm/hyq/crawl>=1)
   set_tests_properties(suite_rough_terrain_hyq_crawl PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
 
+  # HyQ's 10 cm step up with the riser at 24 positions (x0 = 0.775 + 0.025 seed m; README
+  # "HyQ's crawl sway"): the crawl 13/24 before the lateral crawl sway (session 17), 23/24
+  # with it (45/48 at twice the positions); asserted at 19: P(<= 18) ~ 0.3 % at a rate of
+  # 0.94, and the rate before it would pass ~1 % of the time. The trot 24/24 since the
+  # trailing-leg governor (16/24 before), asserted at 21.
+  add_test(NAME suite_steps_x_hyq
+           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_steps_x_hyq
+                   --seeds 24 --jobs 2 --robots hyq --gaits trot,crawl --only step_x_up_10cm
+                   --require step_x_up_10cm/hyq/crawl>=19 --require step_x_up_10cm/hyq/trot>=21)
+  set_tests_properties(suite_steps_x_hyq PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
+
   # ANYmal's +-3 cm trot over the suite's 10 seeds, at the issue's 100 % target (measured
   # 10/10 with the rough-terrain trot timing on; 9/10 before it), and its cobbles trot
   # (README "ANYmal trot: the next support line", "ANYmal's rough trot apex"): measured 7/10
