@@ -386,14 +386,15 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   // -> trot fell with the lateral sway dropped, or faded out, over one swing period before
   // the switch (the crawl unswayed at the new v_d ran forward and sideways into the trot);
   // switched at once, the trot starts with the sway's lateral speed (<= 2 pi A f_cycle).
-  if (three_legged && p.crawl_lateral_sway > 0 && switch_wait_ == 0) {
+  if (three_legged && p.crawl_lateral_sway > 0) {
     const Scalar f_cycle = gp.swing_frequency * (1 - gp.duty_factor);  // cycles per s [1/s]
     const Scalar lead = p.crawl_lateral_sway_lead;
     const CrawlSwayShape shape = crawlSwayShape(gp);  // 8 trigonometric calls, then 2 per phase
     Scalar y = 0, dy_dphase = 0;
     if (crawlSway(shape, out.schedule.phase + lead, p.crawl_lateral_sway, y, dy_dphase)) {
       lat_sway.y() = y;
-      lat_sway_rate.y() = dy_dphase * f_cycle;
+      // The rate is the phase's: none while the clock waits for a late touch-down.
+      lat_sway_rate.y() = out.schedule.held ? Scalar(0) : dy_dphase * f_cycle;
       for (int i = 0; i < kNFeet; ++i) {
         const Scalar touchdown = gp.liftoff_phase[i] + (1 - gp.duty_factor) + lead;
         crawlSway(shape, touchdown, p.crawl_lateral_sway, lat_sway_touchdown[i], dy_dphase);

@@ -75,7 +75,8 @@ struct Scenario {
   std::string name;
   std::string group;  ///< target group (README table)
   /// terrain spec with %H (scaled step height), %S (seed) and %X (riser position from the
-  /// seed: x0 = 0.775 + 0.025 seed m, seeds 1-24 span 0.8-1.375 m, a few strides) slots
+  /// seed: x0 = 0.775 + 0.025 seed m, seeds 1-24 span 0.8-1.375 m, a few strides; seed 25
+  /// starts over at 0.8, so the riser stays inside the 3 m walk) slots
   std::string terrain;
   double step_m = 0;    ///< HyQ step height for %H (scaled by leg length for other robots)
   bool random = false;  ///< seeds matter (terrain or sensor noise)
@@ -367,7 +368,7 @@ int main(int argc, char** argv) {
           r.seed = seed;
           std::string terrain = replaceAll(sc.terrain, "%S", std::to_string(seed));
           terrain = replaceAll(terrain, "%H", fmt("%.3f", sc.step_m * ri.leg_scale));
-          terrain = replaceAll(terrain, "%X", fmt("%.3f", 0.775 + 0.025 * seed));
+          terrain = replaceAll(terrain, "%X", fmt("%.3f", 0.775 + 0.025 * (1 + (seed - 1) % 24)));
           // Walk: stand to 2 s, then the gait at vx; long enough to cover 3 m with 15% to spare
           // (crawl: --crawl-vx, the trot's 0.25 is past its step length).
           const double vx = gait == "crawl" ? o.crawl_vx : o.vx;
