@@ -21,11 +21,15 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
     --require step_down_5cm/hyq/crawl>=1 --require step_down_5cm/anymal/crawl>=1)
   # The published descriptions (WBC_PUBLISHED_MODELS: wbc-suite adds them to its default
   # robots on flat, +-3 cm, 5 cm steps and the 0.2 BW push; README "Rough terrain"). Asserted
-  # at the measured seed 1-2 counts; pub_hyq's crawl on the steps is left out (it would only
-  # assert a failure). pub_anymal_b's +-3 cm trot: 10/10 with the rough-terrain trot timing
-  # (5/10 before, seeds 1-2 short of 3 m).
+  # at the measured seed 1-2 counts. pub_anymal_b's +-3 cm trot: 10/10 with the rough-terrain
+  # trot timing (5/10 before, seeds 1-2 short of 3 m), 9/10 in session 18 before its file was
+  # re-synced to robots/anymal's (30/30 over seeds 1-30 after). pub_hyq's crawl on the 5 cm
+  # steps: a joint_limit fault and a run short until session 18, 1/1 each with HyQ's
+  # crawl_velocity_gain.
   if(WBC_PUBLISHED_MODELS)
     list(APPEND _req
+      --require flat/pub_hyq/crawl>=1 --require step_up_5cm/pub_hyq/crawl>=1
+      --require step_down_5cm/pub_hyq/crawl>=1
       --require flat/pub_hyq/trot>=1 --require flat/pub_anymal_b/trot>=1
       --require flat/pub_anymal_b/crawl>=1 --require step_up_5cm/pub_anymal_b/crawl>=1
       --require rough_3cm/pub_hyq/trot>=2 --require rough_3cm/pub_anymal_b/trot>=2

@@ -8,6 +8,9 @@
 # models' leg kinematics). Differences the controller sees through the model only:
 # the published joint limits are +-9.42 rad (no mechanical limit given; ours +-0.72, +-1.57,
 # [-2.6, -0.05]), efforts 80 N m (ours 40).
+# Re-synced to robots/anymal/params.yaml in issue 8 session 18 (the copy had kept the
+# values of before sessions 9-17): +-3 cm 29 -> 30/30 seeds, every published cell passes
+# (README "Published descriptions"). Keep the two files equal but for the robot name.
 # Table 2 and §5. Units: SI, angles in rad. Every key is required.
 robot: pub_anymal_b
 posture:
@@ -27,7 +30,7 @@ wbc:
   w_orientation: 1.0e3      # eq. 8 weight
   w_posture: 1.0            # eq. 9 weight
   regularization: 1.0e-6    # Table 2 Hessian regularisation
-  qp_step_budget: 40        # GI steps per S1 solve [steps], 0 = unbounded; as robots/hyq (README timing)
+  qp_step_budget: 40        # GI steps per S1 solve [steps], 0 = unbounded; HyQ's until session 13 (HyQ 28 since, for the timing logs' instruction target; README timing): ANYmal ±6 cm 2/30 vs 3/30, cobbles trot 21/30 vs 21/30 unbounded
   kp_orientation: [1000, 1000, 1000]   # §5 [1/s^2]
   kd_orientation: [100, 100, 100]      # §5 [1/s]
   posture_swing:  {kp: [75, 75, 75], kd: [2, 3, 1.25]}     # ANYmal: HyQ's /4 (legs ~4x lighter; N m/rad with inertia scaling); 300 clips swing joints
@@ -57,9 +60,14 @@ gait:
   # four-feet phase to sway in, the CoM sits on the diagonal edge and falls (~3 s).
   crawl: {swing_frequency: 2.5, duty_factor: 0.8,  liftoff_phase: [0.25, 0.75, 0.0, 0.5], step_height: 0.06}
   clik_gain: 10             # Table 2 P [1/s]
-  height_rise_rate_max: 0.0        # bound on eq. 32's correction clik_gain (h_d - h) raising the base [m/s], 0 = unbounded (the paper)
+  # ANYmal: 0.1 m/s (issue 8 session 15, README "ANYmal's slope lean and bounded height rise"): at least
+  # v_d tan(20 deg); the +-6 cm falls and the 20 deg climb's stall came from the jumps.
+  height_rise_rate_max: 0.1        # bound on eq. 32's correction clik_gain (h_d - h) raising the base [m/s], 0 = unbounded (the paper)
   contact_threshold: 30     # ANYmal: 30 N (a third of the HyQ load per leg)
-  touchdown_hold_time: 0.0   # haptic touch-down once eq. 18 has read contact this long [s], 0 = first tick (§3.3)
+  # ANYmal: 3 ms (issue 8 session 9, README "Touch-down hold"): +-6 cm 46 -> 68 of 260 seeds,
+  # cobbles trot 169 -> 174 of 200; HyQ measured without effect (120 / 117 of 200).
+  touchdown_hold_time: 0.003   # haptic touch-down once eq. 18 has read contact this long [s], 0 = first tick (§3.3)
+  # ANYmal: 0 (README "Eq. 18 with its inertial term"): at 2 cobbles trot 360 -> 318 of 400.
   contact_accel_window: 0    # eq. 18 with its inertial term, measured qdd differenced over this many ticks (1-8), 0 = neglected (footnote 12) [ticks]
   # ANYmal: rough-terrain trot timing on (issue 8, §7; README "Rough terrain"): from 3 to
   # 5 mm of measured roughness (flat 1.2-1.8 mm, 10 deg slopes 7-25 mm, +-3 cm 14 mm) the
@@ -70,15 +78,23 @@ gait:
   rough_stance_tracking_xy: 5.0  # stance tracking x, y at roughness_high, 0 = keep [1/s]
   roughness_low: 0.003         # roughness where the rough timing starts [m]
   roughness_high: 0.005        # roughness at the full rough timing [m]
-  rough_step_height: 0       # trot swing apex on rough ground (same roughness band), 0 = off [m]
-  rough_crawl_step_height: 0  # crawl swing apex on rough ground (same roughness band), 0 = off [m]
+  # ANYmal: 0.10 (issue 8 session 10, README "ANYmal's rough trot apex"): the 6 cm apex stubs
+  # 8 cm boxes; seeds 101-300 (suite criterion) cobbles 154 -> 179, +-6 cm 38 -> 87 of 200.
+  rough_step_height: 0.10    # trot swing apex on rough ground (same roughness band), 0 = off [m]
+  # ANYmal: crawl apex 8 cm on rough ground (6 cm flat; cobbles are boxes up to 8 cm): with
+  # 6 cm the crawl stubbed box sides and walked 0.19 m per step instead of 0.3 ("short" x9 on
+  # cobbles; README "Rough terrain", helper A session 5).
+  rough_crawl_step_height: 0.08  # crawl swing apex on rough ground (same roughness band), 0 = off [m]
   rough_swing_rise: 0.0        # trot swing rises first for this fraction of T_sw on rough ground (same band), 0 = off [-]
-  swing_lead: 0.0              # every swing (not on slopes, slope.lead_pitch_*): x of eq. 26 completes this fraction of T_sw early, the rest of the descent along z of S, 0 = eq. 26 [-]
-  step_up_threshold: 0.0      # riser memory: a stance foot sinking / a front foot climbing more than this adapts the next swings, 0 = off (issue 8) [m]
+  swing_lead: 0.15             # ANYmal: every swing at its foothold x by 0.85 T_sw (README "ANYmal's swing lead": +-6 cm 394 -> 442 of 480 seeds with foothold_mean_velocity_time 3 s; the lead alone at 1 s: 202 -> 202 of 240), not on slopes [-]
+  # Riser memory (issue 8 session 6, README "Step-up adaptation"): 8 cm up trot 0/1 (fall) -> 1/1,
+  # crawl 0/1 (short) -> 1/1, six step positions trot 0/6 -> 5/6, crawl 2/6 -> 6/6; cobbles crawl
+  # 10 -> 9/10 (README).
+  step_up_threshold: 0.04      # riser memory: a stance foot sinking / a front foot climbing more than this adapts the next swings, 0 = off (issue 8) [m]
   step_up_clearance: 0.04     # adapted apex: at least the read height + this above lift-off [m]
-  step_up_rise: 0.0           # adapted swing rises first for this fraction of T_sw [-]
+  step_up_rise: 0.15           # adapted swing rises first for this fraction of T_sw [-]
   step_up_swings: 6           # the same-side hind leg's swings adapted after a front foot climbed [-]
-  step_up_across: false       # true: a front foot's slide off an edge also adapts the other front leg's next swing [-]
+  step_up_across: true       # true: a front foot's slide off an edge also adapts the other front leg's next swing [-]
   roughness_filter: 0.1        # low-pass weight of each touch-down's height error [-]
   max_reach_depth: 0.12     # reaching below lift-off height (§3.3) [m]
   swing_reflex_force: 0     # swing collision reflex: force against the travel direction [N], 0 = off (issue 8)
@@ -91,10 +107,10 @@ gait:
   swing_reflex_duration: 0.6  # re-planned swing lasts this fraction of the swing's T_sw [-]
   swing_reflex_rise: 0.3    # re-planned swing rises this fraction of its time before advancing [-]
   max_step_length: 0.3      # ANYmal: 0.3 m (was 0.22) so the crawl step v_d 0.9 T_st is not clipped [m]
-  foothold_velocity_gain: 0.3   # ANYmal: 0.3 (was 0.25): catches the crawl->trot switch at 0.1->0.2 m/s [s]
-  foothold_mean_velocity_gain: 0.0  # trot: k_mean (low-passed v_kin - v_des) on the virtual foothold [s], 0 = off (issue 8)
-  foothold_mean_velocity_time: 1.0  # ... its low-pass time constant [s]
-  crawl_velocity_gain: 0.1      # ANYmal: 0.1 (was 0.25): v_kin in the crawl is mostly sway, not progress [s]
+  foothold_velocity_gain: 0.1   # ANYmal: 0.1 (0.3 before issue 8 session 16, README "ANYmal's foothold gains"): +-6 cm 210 -> 272 of 320 seeds [s]
+  foothold_mean_velocity_gain: 0.3  # trot: k_mean (low-passed v_kin - v_des) on the virtual foothold [s], 0 = off (issue 8); ANYmal 0.3: the flat trot's speed with k 0.1, and the trot after a crawl (0: it walks back for 4 s)
+  foothold_mean_velocity_time: 3.0  # ... its low-pass time constant [s]; ANYmal 3 s since session 17 (1 s before): with the swing lead, 1 s costs +-6 cm passes (202 vs 219 of 240)
+  crawl_velocity_gain: 0.0      # ANYmal: 0 (HyQ 0.05; 0.1 before issue 8 session 5): v_kin in the crawl is sway, not progress; on cobbles 0.1 placed the feet short [s]
   crawl_neutral_fraction: 0.5  # crawl touch-down v_d * 0.5 T_st ahead of x_f^0 (kinematic neutral point) [-]
   stance_centering_gain: 0.2   # ANYmal: 0.2 (was 0.5): less pull-back of stance feet that land behind x_f^0 [1/s]
   stance_tracking_gain: [2, 2, 4]  # ANYmal: xy 2 (HyQ 8): 8 costs ANYmal 3% of its fastest trot
@@ -143,16 +159,19 @@ stability:
   trot_min_stance_load: 0.0       # §6 in a trot: weight fraction kept per leg of the staying pair while the other unloads [-]
   push_gain_scale: 0.0            # push recovery: capture-point foothold gain sqrt(h/g) x this past the threshold [-]
   push_velocity_threshold: 0.15   # |v_kin - v_d| that counts as a disturbance [m/s]
-  trot_sway_gain: 0.0     # trot four-feet phase: pull of the base to the next support diagonal's line [1/s], 0 = off (issue 8)
+  trot_sway_gain: 5.0     # ANYmal: 5 (issue 8, helper C): trot four-feet phase pulls the base to the next support diagonal line; cobbles 10 -> 14/20 (README)
   trot_sway_max: 0.1      # ... that offset bounded to [m]
-  trot_sway_deadband: 0.0 # ... less this dead band [m]
-  trot_sway_kin_weight: 0.0 # ... CoM predicted at v_d + this x (v_kin - v_d) [-]
+  trot_sway_deadband: 0.05 # ANYmal: 5 cm dead band (a nominal trot is 1-4 cm off by the planner; 3-4 cm slowed the trot to "short")
+  trot_sway_kin_weight: 0.5 # ANYmal: 0.5: the CoM predicted halfway between v_d and the legs' v_kin (+-6 cm 1 -> 4/20 against 0)
   trot_hold_offset: 0.0   # trot lift-off waits while the offset exceeds this [m], 0 = off
   trot_hold_max: 0.1      # ... at most this long per lift-off [s]
   foothold_workspace_radius: 0.2  # planned foothold within this of x_f^0 in H (leg workspace) [m]
   joint_reference_margin: 0.1     # postural reference kept this far inside the joint limits [rad]
-  trail_slow_start: 0.0       # trot: a stance foot this far behind its planned place along v_d slows the WPG's v_d ... [m]
-  trail_slow_stop: 0.0        # ... to zero this far (<= start = off) [m]
+  # Trailing-leg governor (issue 8 session 14, README "The trailing-leg governor"): +-6 cm
+  # 113 -> 138 of 260 seeds (falls 121 -> 66, runs short of 3 m 26 -> 56), cobbles trot
+  # 88 -> 90/100 (falls 6 -> 0).
+  trail_slow_start: 0.08      # trot: a stance foot this far behind its planned place along v_d slows the WPG's v_d ... [m]
+  trail_slow_stop: 0.20       # ... to zero this far (<= start = off) [m]
 slope:
   # Slope posture (issue 8 round 6; §7 "the posture may need to be tuned per terrain"): acts
   # on the estimated terrain pitch past spread_start only; 0 = off (README "Slope posture").
@@ -163,7 +182,7 @@ slope:
   timing_pitch_high: 0.0    # ... to 1 at this one (high <= low = off) [rad]
   duty_pitch_low: 0.0       # rough_trot_duty's four-feet phase faded out from this |terrain pitch| [rad] ...
   duty_pitch_high: 0.0      # ... to none at this one (high <= low = off) [rad]
-  lead_pitch_low: 0.0       # gait.swing_lead faded out from this |terrain pitch| [rad] ...
-  lead_pitch_high: 0.0      # ... to none at this one (high <= low = off) [rad]
-  lean: 0.0                 # all four footholds downhill along x by this x (|pitch| - lean_start) [m/rad], 0 = off (paper footnote 9)
+  lead_pitch_low: 0.12      # ANYmal: the swing lead faded out from 0.12 rad (+-6 cm: |terrain pitch| < 0.112 in 99.9 % of ticks) ...
+  lead_pitch_high: 0.17     # ... to none at 0.17 rad (just under 10 deg); 20 deg noise probes with the committed keys up 10/10, down 9/10 (lead 0.2 on slopes, T 1 s: up 6/10, down 3/10) [rad]
+  lean: 0.2                 # all four footholds downhill along x by this x (|pitch| - lean_start) [m/rad], 0 = off (paper footnote 9)
   lean_start: 0.1           # [rad]

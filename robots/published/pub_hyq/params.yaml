@@ -85,7 +85,7 @@ gait:
   foothold_velocity_gain: 0.25  # k (v_kin - v_des) on the virtual foothold [s] (0 = paper only)
   foothold_mean_velocity_gain: 0.0  # trot: k_mean (low-passed v_kin - v_des) on the virtual foothold [s], 0 = off (issue 8)
   foothold_mean_velocity_time: 1.0  # ... its low-pass time constant [s]
-  crawl_velocity_gain: 0.25     # the same in the crawl (three feet down) [s]
+  crawl_velocity_gain: 0.05     # the same in the crawl (three feet down) [s]; 0.05 as HyQ (0.25 before issue 8 session 18: the crawl 5 cm up a joint_limit fault at 1.34 m, down short at 2.99 m; README "Published descriptions")
   crawl_neutral_fraction: 0.5  # crawl touch-down v_d * 0.5 T_st ahead of x_f^0 (kinematic neutral point) [-]
   stance_centering_gain: 0.5   # pull of stance references to the virtual footholds [1/s]
   stance_tracking_gain: [8, 8, 4]  # pull of stance references to the measured feet, x y z of H [1/s]

@@ -93,8 +93,9 @@ gait:
   crawl_sway: 0.0             # crawl: sway towards the next support triangle [-]
   sway_gain: 5.0              # pull of that sway [1/s]
   # HyQ's crawl sway (issue 8 session 18, README "HyQ's crawl sway"): 10 cm up over 48 riser
-  # positions 25 -> 45/48, cobbles crawl seeds 111-210 94 -> 97/100; crawl_sway above (the
-  # triangle sway) needs a four-feet phase, which the duty 0.75 crawl does not have.
+  # positions 25 -> 45/48, cobbles crawl 202 -> 202 of 210 seeds (1-210), the crawl ~10 %
+  # slower; crawl_sway above (the triangle sway) needs a four-feet phase, which the duty 0.75
+  # crawl does not have.
   crawl_lateral_sway: 0.025     # crawl: peak lateral sway of the base away from the swinging side, 0 = off (gait/crawl_sway.hpp) [m]
   crawl_lateral_sway_lead: 0.04 # ... its phase lead over the gait clock (the base lags its references; 0.02-0.05: 43-46/48, 0: 41, 0.06: 37) [cycles]
 limits:
