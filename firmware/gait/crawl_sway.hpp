@@ -23,7 +23,7 @@ namespace wbc {
 
 /// The sway's shape for a gait: the first harmonic of side(t) = +1 while a left leg (LF, LH)
 /// swings, -1 for a right one (each swing window taken at its middle), side ~ C cos(2 pi phi)
-/// + S sin(2 pi phi), and its norm. Depends on the gait only: computed once per tick.
+/// + S sin(2 pi phi), and its norm. Depends on the gait only (the WPG keeps it from configure()).
 struct CrawlSwayShape {
   Scalar C = 0, S = 0, norm = 0;
   bool valid() const { return norm > Scalar(1e-3); }  ///< false: no left/right harmonic

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "gait/crawl_sway.hpp"
 #include "gait/rough_terrain.hpp"
 #include "gait/trot_support.hpp"
 
@@ -59,6 +58,16 @@ void WalkingPatternGenerator::configure(const RobotModel& model, const Controlle
   B_c_ = B_c;
   // Time constant of the linear inverted pendulum at the nominal height, sqrt(h / g) [s].
   tau_lip_ = std::sqrt(params.nominal_height / model.constants->gravity);
+  // The crawl's lateral sway: its shape and touch-down offsets depend on the crawl's timing
+  // only (the scheduler changes the trot's at run time, never the crawl's).
+  crawl_sway_shape_ = crawlSwayShape(params.crawl);
+  for (int i = 0; i < kNFeet; ++i) {
+    const Scalar touchdown = params.crawl.liftoff_phase[i] + (1 - params.crawl.duty_factor) +
+                             params.crawl_lateral_sway_lead;
+    Scalar unused_rate = 0;
+    crawlSway(crawl_sway_shape_, touchdown, params.crawl_lateral_sway, crawl_sway_touchdown_[i],
+              unused_rate);
+  }
 }
 
 void WalkingPatternGenerator::reset(const VecJ& q_measured) {
@@ -386,19 +395,15 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   // -> trot fell with the lateral sway dropped, or faded out, over one swing period before
   // the switch (the crawl unswayed at the new v_d ran forward and sideways into the trot);
   // switched at once, the trot starts with the sway's lateral speed (<= 2 pi A f_cycle).
-  if (three_legged && p.crawl_lateral_sway > 0) {
+  if (three_legged && out.schedule.gait == Gait::kCrawl && p.crawl_lateral_sway > 0) {
     const Scalar f_cycle = gp.swing_frequency * (1 - gp.duty_factor);  // cycles per s [1/s]
-    const Scalar lead = p.crawl_lateral_sway_lead;
-    const CrawlSwayShape shape = crawlSwayShape(gp);  // 8 trigonometric calls, then 2 per phase
     Scalar y = 0, dy_dphase = 0;
-    if (crawlSway(shape, out.schedule.phase + lead, p.crawl_lateral_sway, y, dy_dphase)) {
+    if (crawlSway(crawl_sway_shape_, out.schedule.phase + p.crawl_lateral_sway_lead,
+                  p.crawl_lateral_sway, y, dy_dphase)) {
       lat_sway.y() = y;
       // The rate is the phase's: none while the clock waits for a late touch-down.
       lat_sway_rate.y() = out.schedule.held ? Scalar(0) : dy_dphase * f_cycle;
-      for (int i = 0; i < kNFeet; ++i) {
-        const Scalar touchdown = gp.liftoff_phase[i] + (1 - gp.duty_factor) + lead;
-        crawlSway(shape, touchdown, p.crawl_lateral_sway, lat_sway_touchdown[i], dy_dphase);
-      }
+      lat_sway_touchdown = crawl_sway_touchdown_;
     }
   }
   const Scalar centre_gain =

@@ -15,6 +15,7 @@
 #include "common/types.hpp"
 #include "controller/params.hpp"
 #include "estimation/estimation.hpp"
+#include "gait/crawl_sway.hpp"
 #include "gait/gait_scheduler.hpp"
 #include "gait/swing.hpp"
 #include "model/robot_model.hpp"
@@ -120,9 +121,14 @@ class WalkingPatternGenerator {
   std::array<Vec2, kNFeet> H_p_vf_ = zeroArray<Vec2, kNFeet>();  ///< virtual footholds x_f^0
   Scalar tau_lip_ = Scalar(0.22);  ///< sqrt(h/g) at the nominal height [s]
   Scalar switch_wait_ = 0;         ///< time a walking-gait switch has been pending [s]
-  Scalar roughness_ = 0;           ///< low-passed touch-down height error [m]
-  Scalar rough_share_ = 0;         ///< 0..1 place of roughness_ in the roughness band
-  Vec2 B_c_ = Vec2::Zero();        ///< CoM xy in B at the nominal posture (model constant) [m]
+  /// The crawl's lateral sway (gait/crawl_sway.hpp) for params.crawl, set in configure(): its
+  /// shape and each leg's offset at its touch-down phase plus the lead [m] (the gait's
+  /// constants; the tick computes only the offset at the current phase).
+  CrawlSwayShape crawl_sway_shape_{};
+  std::array<Scalar, kNFeet> crawl_sway_touchdown_{};
+  Scalar roughness_ = 0;     ///< low-passed touch-down height error [m]
+  Scalar rough_share_ = 0;   ///< 0..1 place of roughness_ in the roughness band
+  Vec2 B_c_ = Vec2::Zero();  ///< CoM xy in B at the nominal posture (model constant) [m]
   std::array<Scalar, kNFeet> ttl_prev_{};  ///< last tick's time_to_liftoff (trot hold) [s]
   Scalar trot_hold_time_ = 0;              ///< time the current trot lift-off has been held [s]
   Scalar v_scale_ = 1;                     ///< trailing-leg governor's velocity share [-]
