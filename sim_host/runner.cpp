@@ -79,7 +79,7 @@ class CsvLog {
 struct Acc {  // running sums over the stats window
   long n = 0;
   double vx = 0, vy = 0, wz = 0, cvx = 0, cvy = 0, cwz = 0;
-  double evx2 = 0, evy2 = 0, ewz2 = 0, eroll2 = 0, epitch2 = 0;
+  double evx2 = 0, evy2 = 0, ewz2 = 0, eroll2 = 0, epitch2 = 0, ev = 0;
   double h = 0, h2 = 0, hmin = 1e9, hmax = -1e9, tilt_max = 0;
 };
 
@@ -275,6 +275,7 @@ RunSummary runSim(const RunConfig& cfg, std::ostream& out, std::ostream& err) {
     // Metrics (ground truth only; nothing here reaches the controller).
     sum.distance += std::hypot(gt.W_p_base[0] - prev_p[0], gt.W_p_base[1] - prev_p[1]);
     prev_p = gt.W_p_base;
+    sum.tilt_max_run = std::max(sum.tilt_max_run, gt.tilt);
     if (t >= t_stats) {
       const double cy = std::cos(gt.rpy[2]), sy = std::sin(gt.rpy[2]);
       const double hvx = cy * gt.W_v_base[0] + sy * gt.W_v_base[1];
@@ -290,6 +291,7 @@ RunSummary runSim(const RunConfig& cfg, std::ostream& out, std::ostream& err) {
       acc.evx2 += (hvx - cmd.vx) * (hvx - cmd.vx);
       acc.evy2 += (hvy - cmd.vy) * (hvy - cmd.vy);
       acc.ewz2 += (wz - cmd.wz) * (wz - cmd.wz);
+      acc.ev += std::hypot(hvx - cmd.vx, hvy - cmd.vy);
       const double er = wrapAngle(gt.rpy[0] - cmd.roll), ep = wrapAngle(gt.rpy[1] - cmd.pitch);
       acc.eroll2 += er * er;
       acc.epitch2 += ep * ep;
@@ -344,6 +346,7 @@ RunSummary runSim(const RunConfig& cfg, std::ostream& out, std::ostream& err) {
     sum.vx_rmse = std::sqrt(acc.evx2 / n);
     sum.vy_rmse = std::sqrt(acc.evy2 / n);
     sum.wz_rmse = std::sqrt(acc.ewz2 / n);
+    sum.v_err_mean = acc.ev / n;
     sum.roll_rmse = std::sqrt(acc.eroll2 / n);
     sum.pitch_rmse = std::sqrt(acc.epitch2 / n);
     sum.height_mean = acc.h / n;
@@ -392,14 +395,17 @@ RunSummary runSim(const RunConfig& cfg, std::ostream& out, std::ostream& err) {
                 sum.cmd_mean_wz);
   out << buf;
   std::snprintf(buf, sizeof(buf),
-                "  tracking RMSE: vx %.3f vy %.3f m/s, wz %.3f rad/s, roll %.4f pitch %.4f rad\n",
-                sum.vx_rmse, sum.vy_rmse, sum.wz_rmse, sum.roll_rmse, sum.pitch_rmse);
+                "  tracking RMSE: vx %.3f vy %.3f m/s, wz %.3f rad/s, roll %.4f pitch %.4f rad; "
+                "mean |v - v_cmd| %.3f m/s\n",
+                sum.vx_rmse, sum.vy_rmse, sum.wz_rmse, sum.roll_rmse, sum.pitch_rmse,
+                sum.v_err_mean);
   out << buf;
   std::snprintf(
       buf, sizeof(buf),
-      "  height: mean %.4f std %.4f min %.4f max %.4f final %.4f m; tilt max %.4f final %.4f rad\n",
+      "  height: mean %.4f std %.4f min %.4f max %.4f final %.4f m; tilt max %.4f final %.4f rad "
+      "(max from t = 0: %.4f)\n",
       sum.height_mean, sum.height_std, sum.height_min, sum.height_max, sum.height_final,
-      sum.tilt_max, sum.tilt_final);
+      sum.tilt_max, sum.tilt_final, sum.tilt_max_run);
   out << buf;
   return sum;
 }
@@ -451,6 +457,7 @@ bool writeJson(const std::string& path, const RunConfig& cfg, const RunSummary& 
       << "  \"vx_rmse_mps\": " << num(s.vx_rmse) << ",\n"
       << "  \"vy_rmse_mps\": " << num(s.vy_rmse) << ",\n"
       << "  \"wz_rmse_radps\": " << num(s.wz_rmse) << ",\n"
+      << "  \"v_err_mean_mps\": " << num(s.v_err_mean) << ",\n"
       << "  \"roll_rmse_rad\": " << num(s.roll_rmse) << ",\n"
       << "  \"pitch_rmse_rad\": " << num(s.pitch_rmse) << ",\n"
       << "  \"height_mean_m\": " << num(s.height_mean) << ",\n"
@@ -459,6 +466,7 @@ bool writeJson(const std::string& path, const RunConfig& cfg, const RunSummary& 
       << "  \"height_max_m\": " << num(s.height_max) << ",\n"
       << "  \"height_final_m\": " << num(s.height_final) << ",\n"
       << "  \"tilt_max_rad\": " << num(s.tilt_max) << ",\n"
+      << "  \"tilt_max_run_rad\": " << num(s.tilt_max_run) << ",\n"
       << "  \"tilt_final_rad\": " << num(s.tilt_final) << "\n"
       << "}\n";
     if (!f) return false;

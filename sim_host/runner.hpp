@@ -52,10 +52,14 @@ struct RunSummary {
   double mean_vx = 0, mean_vy = 0, mean_wz = 0;                 ///< achieved, in H [m/s, rad/s]
   double cmd_mean_vx = 0, cmd_mean_vy = 0, cmd_mean_wz = 0;
   double vx_rmse = 0, vy_rmse = 0, wz_rmse = 0;  ///< vs command, per tick
-  double roll_rmse = 0, pitch_rmse = 0;          ///< vs command [rad]
+  /// Mean over the stats window's ticks of |v - v_cmd|, the planar base velocity in H
+  /// against the command (intra-stride oscillation included) [m/s].
+  double v_err_mean = 0;
+  double roll_rmse = 0, pitch_rmse = 0;  ///< vs command [rad]
   double height_mean = 0, height_std = 0, height_min = 0, height_max = 0,
          height_final = 0;              ///< [m]
-  double tilt_max = 0, tilt_final = 0;  ///< [rad]
+  double tilt_max = 0, tilt_final = 0;  ///< [rad] (tilt_max over the stats window)
+  double tilt_max_run = 0;              ///< over every tick from t = 0 [rad]
   double stats_start = 0;               ///< [s]
   long ticks = 0;
 };

@@ -1,12 +1,13 @@
 // sim_host/tools — wbc-suite: the rough-terrain scenario suite of issue 8, run with
 // wbc-sim (one child process per run, --jobs at a time) with fixed seeds, summarised as
-// a table scenario x robot x gait -> pass rate, distance, mean velocity error, max tilt,
-// printed and written as Markdown (suite.md) and JSON (suite.json).
+// a table scenario x robot x gait -> pass rate, distance, mean velocity error (per tick,
+// |v - v_cmd|, and of the walk's mean speed), max tilt, printed and written as Markdown
+// (suite.md) and JSON (suite.json).
 //
 // Host only. Every number comes from the runs' JSON summaries (ground truth, computed by
 // sim_host/runner.cpp; nothing of it reaches the controller). A run passes when it
-// completed without a fall, the base moved at least --pass-distance (3 m) forward and the
-// trunk tilt stayed below --pass-tilt (0.5 rad) from t = 1 s on.
+// completed without a fall or a controller fault, the base moved at least --pass-distance
+// (3 m) forward and the trunk tilt stayed below --pass-tilt (0.5 rad) throughout, from t = 0.
 //
 // Usage: wbc-suite [--out DIR] [--jobs N] [--seeds N] [--robots hyq,anymal]
 //                  [--gaits trot,crawl] [--crawl-vx M_S] [--only SUBSTR[,SUBSTR..]] [--params
@@ -14,8 +15,8 @@
 //                  [--wbc-sim PATH]
 //                  [--require SCENARIO/ROBOT/GAIT>=K ...] [--list]
 // Robots: hyq, anymal, and (built with WBC_PUBLISHED_MODELS, i.e. ../shared/models present)
-// pub_hyq, pub_anymal_b, the published descriptions, on the scenarios publishedScenario()
-// lists.
+// pub_hyq, pub_anymal_b, the published descriptions (issue 8: "when present"), on every
+// scenario as our robots.
 // Exit: 0 done (and every --require met), 1 a --require not met, 2 bad input, 3 a run could
 // not be started or gave no summary.
 #include <fcntl.h>
@@ -60,15 +61,6 @@ constexpr bool kHavePublished = true;
 #else
 constexpr bool kHavePublished = false;
 #endif
-
-/// The scenarios the published descriptions run (issue 8 asks for them "when present"): the
-/// reference and the ones with a 100% target or a survived-push target, where a miss says
-/// most about a description nobody here tuned the controller for.
-bool publishedScenario(const std::string& name) {
-  for (const char* n : {"flat", "rough_3cm", "step_up_5cm", "step_down_5cm", "push_0.2bw"})
-    if (name == n) return true;
-  return false;
-}
 
 /// One scenario of the suite: terrain and command; random ones run --seeds seeds.
 struct Scenario {
@@ -146,7 +138,10 @@ struct Run {
   // results
   bool ok = false;  ///< summary read
   bool fell = false;
-  double dx = 0, verr = 0, tilt = 0, fall_time = -1;
+  double dx = 0, fall_time = -1;
+  double verr = 0;   ///< mean over ticks of |v - v_cmd| (planar, H) [m/s]
+  double vmean = 0;  ///< |mean v_x - mean v_x,cmd|, the walk's speed error [m/s]
+  double tilt = 0;   ///< max trunk tilt over the whole run, from t = 0 [rad]
   std::string fall_reason;
   std::string csv;         ///< coarse log (every 20th tick): the controller's fault bits
   unsigned faults = 0;     ///< controller fault bits seen during the run
@@ -245,13 +240,17 @@ bool readSummary(Run& r, const Options& o) {
   if (!jsonValue(t, "fell", fell)) return false;
   r.fell = fell == "true";
   r.dx = jsonNumber(t, "displacement_x_m");
-  r.verr = std::abs(jsonNumber(t, "mean_vx_mps") - jsonNumber(t, "cmd_mean_vx_mps"));
-  r.tilt = jsonNumber(t, "tilt_max_rad");
+  r.verr = jsonNumber(t, "v_err_mean_mps");
+  r.vmean = std::abs(jsonNumber(t, "mean_vx_mps") - jsonNumber(t, "cmd_mean_vx_mps"));
+  // The issue's pass: tilt below the limit "throughout", so from t = 0, not the stats window.
+  r.tilt = jsonNumber(t, "tilt_max_run_rad");
   r.fall_time = jsonNumber(t, "fall_time_s");
   jsonValue(t, "fall_reason", r.fall_reason);
   const double code = jsonNumber(t, "exit_code");
   r.ok = code == 0 || code == 1;
-  r.pass = r.ok && !r.fell && r.dx >= o.pass_distance && r.tilt < o.pass_tilt;
+  // A controller fault (readFaults(), read before this) ends in damping: never a pass, even
+  // when it trips after the distance is covered.
+  r.pass = r.ok && !r.fell && r.faults == 0 && r.dx >= o.pass_distance && r.tilt < o.pass_tilt;
   return r.ok;
 }
 
@@ -356,7 +355,6 @@ int main(int argc, char** argv) {
     for (const std::string& robot : o.robots) {
       const RobotInfo& ri = *std::find_if(std::begin(kRobots), std::end(kRobots),
                                           [&](const RobotInfo& k) { return k.name == robot; });
-      if (ri.published && !publishedScenario(sc.name)) continue;
       for (const std::string& gait : sc.gaits) {
         if (std::find(o.gaits.begin(), o.gaits.end(), gait) == o.gaits.end()) continue;
         const int nseed = sc.random ? o.seeds : 1;
@@ -491,7 +489,7 @@ int main(int argc, char** argv) {
     std::string scenario, robot, gait, group;
     double target = 0;
     int n = 0, pass = 0;
-    double dx = 0, verr = 0, tilt = 0;
+    double dx = 0, verr = 0, vmean = 0, tilt = 0;
     std::vector<int> failed_seeds;
     std::map<std::string, int> causes;  ///< why the failed runs failed
   };
@@ -511,6 +509,7 @@ int main(int argc, char** argv) {
           c.pass += r.pass ? 1 : 0;
           c.dx += r.dx;
           c.verr += r.verr;
+          c.vmean += r.vmean;
           c.tilt = std::max(c.tilt, r.tilt);
           if (!r.pass) {
             c.failed_seeds.push_back(r.seed);
@@ -524,13 +523,14 @@ int main(int argc, char** argv) {
         if (c.n == 0) continue;
         c.dx /= c.n;
         c.verr /= c.n;
+        c.vmean /= c.n;
         cells.push_back(c);
       }
 
   std::ostringstream md;
-  md << "| scenario | robot | gait | runs | pass rate | distance [m] | mean \\|v err\\| [m/s] | "
-        "max tilt [rad] | target | met | failures "
-        "|\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "| scenario | robot | gait | runs | pass rate | distance [m] | mean \\|v - v_cmd\\| "
+        "[m/s] | \\|mean v_x - v_d\\| [m/s] | max tilt [rad] | target | met | failures "
+        "|\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Cell& c : cells) {
     const double rate = double(c.pass) / c.n;
     // The issue's targets are stated for the trot (and the crawl where the paper uses it).
@@ -538,8 +538,8 @@ int main(int argc, char** argv) {
     const std::string met = c.target > 0 ? (rate + 1e-9 >= c.target ? "yes" : "**no**") : "";
     md << "| " << c.scenario << " | " << c.robot << " | " << c.gait << " | " << c.n << " | "
        << c.pass << "/" << c.n << " (" << fmt("%.0f", 100 * rate) << "%) | " << fmt("%.2f", c.dx)
-       << " | " << fmt("%.3f", c.verr) << " | " << fmt("%.2f", c.tilt) << " | " << target << " | "
-       << met << " | ";
+       << " | " << fmt("%.3f", c.verr) << " | " << fmt("%.3f", c.vmean) << " | "
+       << fmt("%.2f", c.tilt) << " | " << target << " | " << met << " | ";
     for (const auto& [why, n] : c.causes) md << why << " x" << n << " ";
     md << "|\n";
   }
@@ -555,6 +555,7 @@ int main(int argc, char** argv) {
        << ", \"pass_rate\": " << fmt("%.4f", double(c.pass) / c.n)
        << ", \"mean_distance_m\": " << fmt("%.4f", c.dx)
        << ", \"mean_velocity_error_mps\": " << fmt("%.4f", c.verr)
+       << ", \"mean_speed_error_mps\": " << fmt("%.4f", c.vmean)
        << ", \"max_tilt_rad\": " << fmt("%.4f", c.tilt) << ", \"target\": " << c.target
        << ", \"failures\": {";
     bool first = true;

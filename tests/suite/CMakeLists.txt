@@ -1,7 +1,7 @@
 # tests/suite: the shortened rough-terrain suite of issue 8 (wbc-suite, trot and crawl, seeds 1-2,
 # both robots) with asserted pass counts, so a regression shows. The full suite and its
-# table: README "Rough terrain". Runs 34 wbc-sim runs (24 trot, 10 crawl at 0.15 m/s) on 2 jobs
-# (30-50 s on the shared dev machine), plus 18 (9 per robot) with the published descriptions.
+# table: README "Rough terrain". Runs 26 wbc-sim runs (20 trot, 6 crawl at 0.15 m/s) on 2 jobs
+# (30-50 s on the shared dev machine), plus 26 (13 per robot) with the published descriptions.
 # Counts are the measured ones (README table, seeds 1-2); scenarios that miss the issue's
 # targets are left out here (they would only assert a failure). HyQ +-6 cm and cobbles trot
 # run over 60 and 10 seeds in suite_rough_terrain_hyq(_6cm) below: at 2 seeds a 60 % cell
@@ -20,8 +20,8 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
     --require step_up_5cm/hyq/crawl>=1 --require step_up_5cm/anymal/crawl>=1
     --require step_down_5cm/hyq/crawl>=1 --require step_down_5cm/anymal/crawl>=1)
   # The published descriptions (WBC_PUBLISHED_MODELS: wbc-suite adds them to its default
-  # robots on flat, +-3 cm, 5 cm steps and the 0.2 BW push; README "Rough terrain"). Asserted
-  # at the measured seed 1-2 counts. pub_anymal_b's +-3 cm trot: 10/10 with the rough-terrain
+  # robots on every scenario; here the --only list below; README "Rough terrain"). Asserted
+  # at the measured seed 1-2 counts on flat, +-3 cm, the 5 cm steps and the 0.2 BW push. pub_anymal_b's +-3 cm trot: 10/10 with the rough-terrain
   # trot timing (5/10 before, seeds 1-2 short of 3 m), 9/10 in session 18 before its file was
   # re-synced to robots/anymal's (30/30 over seeds 1-30 after). pub_hyq's crawl on the 5 cm
   # steps: a joint_limit fault and a run short until session 18, 1/1 each with HyQ's
