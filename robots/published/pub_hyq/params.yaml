@@ -1,6 +1,9 @@
 # Published HyQ (example-robot-data hyq.urdf, ../shared/models/hyq/; issue 8):
 # controller parameters for validating the controller on a description nobody in
-# this project wrote. Start: robots/hyq/params.yaml, unchanged except below.
+# this project wrote: robots/hyq/params.yaml, unchanged except below (re-synced in
+# session 19; until then this file had kept HyQ's values of before most of issue 8's
+# tuning, which left the published HyQ without the rough-ground keys: README
+# "Published descriptions", 9 -> 15 of its 21 target cells met).
 # Units: SI, angles in rad. Every key is required.
 #
 # What changed and why:
@@ -13,9 +16,13 @@
 #   < 1e-15 m). Our [0.1, 0.75, -1.5] (LF) becomes [-0.2549, 0.8823, -1.7789].
 # - nominal_height: the same 0.50 m (the hips sit at the same place in both base
 #   frames, z = 0, and the feet 0.502 m below them).
+# - gait.crawl_lateral_sway 0 (HyQ: 0.025 m): with HyQ's sway the published HyQ's
+#   crawl down the 5 cm step stops short (2.96 m) and down the 10 cm step at the
+#   suite's riser positions passes 0/10 against 10/10 without (session 19).
 robot: pub_hyq
 posture:
-  # LF, RF, LH, RH x HAA, HFE, KFE (the generated model's order; names lf_haa_joint..).
+  # LF, RF, LH, RH x HAA, HFE, KFE (the generated model's order; names lf_haa_joint..),
+  # in the published joint conventions (header).
   q_nominal: [-0.2549, 0.8823, -1.7789,  -0.2549, 0.8823, -1.7789,
               -0.2549, -0.8823, 1.7789,  -0.2549, -0.8823, 1.7789]
   nominal_height: 0.50      # base above the foot centres at q_nominal [m] (eq. 17)
@@ -26,7 +33,7 @@ wbc:
   w_orientation: 1.0e3      # eq. 8 weight
   w_posture: 1.0            # eq. 9 weight
   regularization: 1.0e-6    # Table 2 Hessian regularisation
-  qp_step_budget: 40        # GI steps per S1 solve [steps], 0 = unbounded; as robots/hyq (README timing)
+  qp_step_budget: 28        # GI steps per S1 solve [steps], 0 = unbounded; 28 keeps the worst counted tick of the timing logs at 0.29 M instructions with WBC_MARCH=x86-64-v3 with the torque rows (40: 0.33 M; issue 7's target 0.30 M); +-6 cm with the suite's noise 172 / 168 / 159 of 200 at 40 / 28 / 25, without 176 at 28 (README timing, session 13)
   kp_orientation: [1000, 1000, 1000]   # §5 [1/s^2]
   kd_orientation: [100, 100, 100]      # §5 [1/s]
   posture_swing:  {kp: [300, 300, 300], kd: [8, 12, 5]}     # §5
@@ -43,10 +50,12 @@ wbc:
   qdd_limit_margin: 0.02    # m, inside the URDF limits [rad]
   qdd_limit_horizon: 0.05   # T [s] (0 = off)
   # Addition to eq. 4/10-12 (issue 8; the paper's QP has no torque rows): the actuated rows
-  # of eq. 3 bounded by +-fraction x tau_max (URDF effort) inside the QP (0 = off). Off for
-  # HyQ: 0.95 gains on the suite (+-6 cm 3 -> 7/10) but the omnidirectional rough trot
-  # (sim_host/scenarios/rough_trot.txt) falls on seeds 1-2 with it, not without (README).
-  torque_limit_fraction: 0.0
+  # of eq. 3 bounded by +-fraction x tau_max (URDF effort) inside the QP (0 = off). HyQ: 1.0
+  # (issue 8 session 12, README "HyQ's torque rows"): +-6 cm 136 -> 160/200 (seeds 101-300),
+  # cobbles crawl 43 -> 50/50, omnidirectional rough trot 35 -> 37/40 seeds; 0.95 the same
+  # within a seed or two but its suite cells 10 cm up 0/1. A bound-active tick at 1.0 counts
+  # toward torque_limit_time as the drive's clipping did with the rows off.
+  torque_limit_fraction: 1.0
   load_ramp_time: 0.05      # smooth (un)loading of F_z bounds (§4.2, §6) [s]
 gait:
   trot:  {swing_frequency: 2.0, duty_factor: 0.5,  liftoff_phase: [0.0, 0.5, 0.5, 0.0],   step_height: 0.1}
@@ -55,24 +64,33 @@ gait:
   height_rise_rate_max: 0.0        # bound on eq. 32's correction clik_gain (h_d - h) raising the base [m/s], 0 = unbounded (the paper)
   contact_threshold: 50     # §4.3 [N]
   touchdown_hold_time: 0.0   # haptic touch-down once eq. 18 has read contact this long [s], 0 = first tick (§3.3)
-  contact_accel_window: 0    # eq. 18 with its inertial term, measured qdd differenced over this many ticks (1-8), 0 = neglected (footnote 12) [ticks]
+  # HyQ: 2 (issue 8 session 11, README "Eq. 18 with its inertial term"): +-6 cm 329 -> 393 of
+  # 600 seeds (101-700), cobbles trot 93 -> 96/100, cobbles crawl 41 -> 43/50 (seeds 11-60;
+  # 9 -> 8/10 on the suite's 1-10), every other suite cell as before.
+  contact_accel_window: 2    # eq. 18 with its inertial term, measured qdd differenced over this many ticks (1-8), 0 = neglected (footnote 12) [ticks]
   rough_trot_frequency: 3.0    # trot f_sw on rough ground, 0 = off (issue 8, §7) [Hz]
-  rough_step_height: 0       # trot swing apex on rough ground (same roughness band), 0 = off [m]
-  rough_crawl_step_height: 0  # crawl swing apex on rough ground (same roughness band), 0 = off [m]
+  rough_step_height: 0.12      # trot swing apex on rough ground (same roughness band), 0 = off [m] (README: +-6 cm 3 -> 7/10, 0.13: 4/10, 0.15: 0/10)
+  rough_crawl_step_height: 0.12  # crawl swing apex on rough ground (same roughness band), 0 = off [m] (README: 10 cm up crawl 0 -> 1/1, 5/6 step positions)
   rough_swing_rise: 0.0        # trot swing rises first for this fraction of T_sw on rough ground (same band), 0 = off [-]
   swing_lead: 0.0              # every swing (not on slopes, slope.lead_pitch_*): x of eq. 26 completes this fraction of T_sw early, the rest of the descent along z of S, 0 = eq. 26 [-]
-  step_up_threshold: 0.0      # riser memory: a stance foot sinking / a front foot climbing more than this adapts the next swings, 0 = off (issue 8) [m]
+  # Riser memory (issue 8 session 6, README "Step-up adaptation"): 10 cm up trot 0/1 (short,
+  # RH against the riser face) -> 1/1, six step positions 3/6 -> 5/6, +-6 cm 7/10 as before.
+  step_up_threshold: 0.07      # riser memory: a stance foot sinking / a front foot climbing more than this adapts the next swings, 0 = off (issue 8) [m]
   step_up_clearance: 0.04     # adapted apex: at least the read height + this above lift-off [m]
-  step_up_rise: 0.0           # adapted swing rises first for this fraction of T_sw [-]
+  step_up_rise: 0.15           # adapted swing rises first for this fraction of T_sw [-]
   step_up_swings: 6           # the same-side hind leg's swings adapted after a front foot climbed [-]
   step_up_across: false       # true: a front foot's slide off an edge also adapts the other front leg's next swing [-]
-  rough_trot_duty: 0.0         # trot duty factor at roughness_high, 0 = keep trot.duty_factor [-]
+  # HyQ: a four-feet phase at each diagonal switch on rough ground, faded out on slopes
+  # (issue 8 session 9, README "HyQ's rough duty 0.6": 0.6, +-6 cm 39 -> 61/100 seeds);
+  # 0.55 with the torque rows (session 13, "HyQ's rough duty 0.55 and step budget 28"):
+  # +-6 cm 535 -> 567/660.
+  rough_trot_duty: 0.55        # trot duty factor at roughness_high, 0 = keep trot.duty_factor [-]
   rough_stance_tracking_xy: 0.0  # stance tracking x, y at roughness_high, 0 = keep [1/s]
   roughness_low: 0.0035        # roughness where the trot starts to speed up [m]
   roughness_high: 0.005        # roughness at rough_trot_frequency [m]
   roughness_filter: 0.1        # low-pass weight of each touch-down's height error [-]
   max_reach_depth: 0.12     # reaching below lift-off height (§3.3) [m]
-  swing_reflex_force: 0     # swing collision reflex: force against the travel direction [N], 0 = off (issue 8)
+  swing_reflex_force: 0     # swing collision reflex: force against the travel direction [N], 0 = off (issue 8; measured worse at 35-60 N, README)
   swing_reflex_start: 0.1   # reflex armed from this fraction of T_sw (lift-off transient) [-]
   swing_reflex_phase: 1.0   # ... until this fraction of T_sw [-]
   swing_reflex_ratio: 0.7   # ... and the force against the travel exceeds this x its normal part [-]
@@ -85,15 +103,19 @@ gait:
   foothold_velocity_gain: 0.25  # k (v_kin - v_des) on the virtual foothold [s] (0 = paper only)
   foothold_mean_velocity_gain: 0.0  # trot: k_mean (low-passed v_kin - v_des) on the virtual foothold [s], 0 = off (issue 8)
   foothold_mean_velocity_time: 1.0  # ... its low-pass time constant [s]
-  crawl_velocity_gain: 0.05     # the same in the crawl (three feet down) [s]; 0.05 as HyQ (0.25 before issue 8 session 18: the crawl 5 cm up a joint_limit fault at 1.34 m, down short at 2.99 m; README "Published descriptions")
+  crawl_velocity_gain: 0.05     # the same in the crawl (three feet down) [s] (README: 0.25 drove a sideways limit cycle after the 5 cm step down)
   crawl_neutral_fraction: 0.5  # crawl touch-down v_d * 0.5 T_st ahead of x_f^0 (kinematic neutral point) [-]
   stance_centering_gain: 0.5   # pull of stance references to the virtual footholds [1/s]
   stance_tracking_gain: [8, 8, 4]  # pull of stance references to the measured feet, x y z of H [1/s]
   min_opposite_load: 0.0      # §6: weight fraction kept on the leg opposite a crawl swing [-]
   crawl_sway: 0.0             # crawl: sway towards the next support triangle [-]
   sway_gain: 5.0              # pull of that sway [1/s]
-  crawl_lateral_sway: 0.0      # crawl without a four-feet phase: peak lateral sway of the base, 0 = off (gait/crawl_sway.hpp) [m]
-  crawl_lateral_sway_lead: 0.0 # ... its phase lead [cycles]
+  # HyQ's crawl sway (issue 8 session 18, README "HyQ's crawl sway"): 10 cm up over 48 riser
+  # positions 25 -> 45/48, cobbles crawl 202 -> 202 of 210 seeds (1-210), the crawl ~10 %
+  # slower; crawl_sway above (the triangle sway) needs a four-feet phase, which the duty 0.75
+  # crawl does not have.
+  crawl_lateral_sway: 0.0     # (HyQ 0.025, header) crawl: peak lateral sway of the base away from the swinging side, 0 = off (gait/crawl_sway.hpp) [m]
+  crawl_lateral_sway_lead: 0.04 # ... its phase lead over the gait clock (the base lags its references; 0.02-0.05: 43-46/48, 0: 41, 0.06: 37) [cycles]
 limits:
   vx_max: 0.6
   vy_max: 0.3
@@ -142,18 +164,22 @@ stability:
   trot_hold_max: 0.1      # ... at most this long per lift-off [s]
   foothold_workspace_radius: 0.25 # planned foothold within this of x_f^0 in H (leg workspace) [m]
   joint_reference_margin: 0.1     # postural reference kept this far inside the joint limits [rad]
-  trail_slow_start: 0.0       # trot: a stance foot this far behind its planned place along v_d slows the WPG's v_d ... [m]
-  trail_slow_stop: 0.0        # ... to zero this far (<= start = off) [m]
+  # Trailing-leg governor (issue 8 session 14, README "The trailing-leg governor"): +-6 cm
+  # 567 -> 622 of 660 seeds (85.9 -> 94.2 %), 168 -> 196/200 with the suite's noise; a
+  # blocked front swing that touched down short no longer leaves its leg behind at the HFE
+  # torque limit.
+  trail_slow_start: 0.05      # trot: a stance foot this far behind its planned place along v_d slows the WPG's v_d ... [m]
+  trail_slow_stop: 0.20       # ... to zero this far (<= start = off) [m]
 slope:
   # Slope posture (issue 8 round 6; §7 "the posture may need to be tuned per terrain"): acts
   # on the estimated terrain pitch past spread_start only; 0 = off (README "Slope posture").
-  stance_spread: 0.0        # uphill: front footholds forward, hind backward by this x (|pitch| - spread_start) [m/rad], 0 = off
+  stance_spread: 0.83       # uphill: front footholds forward, hind backward by this x (|pitch| - spread_start) [m/rad], 0 = off
   spread_start: 0.2         # [rad]
-  pitch_relief: 0.0         # trunk pitch reference closer to level by this x (|pitch| - spread_start) [rad/rad], 0 = off
-  timing_pitch_low: 0.0     # rough-terrain gait share from 0 at this |terrain pitch| [rad] ...
-  timing_pitch_high: 0.0    # ... to 1 at this one (high <= low = off) [rad]
-  duty_pitch_low: 0.0       # rough_trot_duty's four-feet phase faded out from this |terrain pitch| [rad] ...
-  duty_pitch_high: 0.0      # ... to none at this one (high <= low = off) [rad]
+  pitch_relief: 0.23        # trunk pitch reference closer to level by this x (|pitch| - spread_start) [rad/rad], 0 = off
+  timing_pitch_low: 0.2     # rough-terrain gait share from 0 at this |terrain pitch| [rad] ...
+  timing_pitch_high: 0.25   # ... to 1 at this one (high <= low = off) [rad]
+  duty_pitch_low: 0.1       # rough_trot_duty's four-feet phase faded out from this |terrain pitch| [rad] ...
+  duty_pitch_high: 0.2      # ... to none at this one (high <= low = off) [rad]
   lead_pitch_low: 0.0       # gait.swing_lead faded out from this |terrain pitch| [rad] ...
   lead_pitch_high: 0.0      # ... to none at this one (high <= low = off) [rad]
   lean: 0.0                 # all four footholds downhill along x by this x (|pitch| - lean_start) [m/rad], 0 = off (paper footnote 9)
