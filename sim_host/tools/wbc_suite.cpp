@@ -2,7 +2,8 @@
 // wbc-sim (one child process per run, --jobs at a time) with fixed seeds, summarised as
 // a table scenario x robot x gait -> pass rate, distance, mean velocity error (per tick,
 // |v - v_cmd|, and of the walk's mean speed), max tilt, printed and written as Markdown
-// (suite.md) and JSON (suite.json).
+// (suite.md) and JSON (suite.json). JSON cells: mean_velocity_error_mps is the per-tick
+// mean |v - v_cmd| since session 19 (before: the speed error, now mean_speed_error_mps).
 //
 // Host only. Every number comes from the runs' JSON summaries (ground truth, computed by
 // sim_host/runner.cpp; nothing of it reaches the controller). A run passes when it

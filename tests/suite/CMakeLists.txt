@@ -21,11 +21,12 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
     --require step_down_5cm/hyq/crawl>=1 --require step_down_5cm/anymal/crawl>=1)
   # The published descriptions (WBC_PUBLISHED_MODELS: wbc-suite adds them to its default
   # robots on every scenario; here the --only list below; README "Rough terrain"). Asserted
-  # at the measured seed 1-2 counts on flat, +-3 cm, the 5 cm steps and the 0.2 BW push. pub_anymal_b's +-3 cm trot: 10/10 with the rough-terrain
-  # trot timing (5/10 before, seeds 1-2 short of 3 m), 9/10 in session 18 before its file was
-  # re-synced to robots/anymal's (30/30 over seeds 1-30 after). pub_hyq's crawl on the 5 cm
-  # steps: a joint_limit fault and a run short until session 18, 1/1 each with HyQ's
-  # crawl_velocity_gain.
+  # at the measured seed 1-2 counts, every cell of the list (all pass). pub_anymal_b's +-3 cm
+  # trot: 10/10 with the rough-terrain trot timing (5/10 before, seeds 1-2 short of 3 m), 9/10
+  # in session 18 before its file was re-synced to robots/anymal's (30/30 over seeds 1-30
+  # after). pub_hyq's crawl on the 5 cm steps: a joint_limit fault and a run short until
+  # session 18, 1/1 each with HyQ's crawl_velocity_gain; its 10 deg climb ran short (2.85 m)
+  # until its file was re-synced to robots/hyq's in session 19 (the crawl's lateral sway off).
   if(WBC_PUBLISHED_MODELS)
     list(APPEND _req
       --require flat/pub_hyq/crawl>=1 --require step_up_5cm/pub_hyq/crawl>=1
@@ -36,7 +37,10 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
       --require step_down_5cm/pub_anymal_b/crawl>=1
       --require step_up_5cm/pub_hyq/trot>=1 --require step_up_5cm/pub_anymal_b/trot>=1
       --require step_down_5cm/pub_hyq/trot>=1 --require step_down_5cm/pub_anymal_b/trot>=1
-      --require push_0.2bw/pub_hyq/trot>=1 --require push_0.2bw/pub_anymal_b/trot>=1)
+      --require push_0.2bw/pub_hyq/trot>=1 --require push_0.2bw/pub_anymal_b/trot>=1
+      --require slope_up_10deg/pub_hyq/trot>=1 --require slope_up_10deg/pub_anymal_b/trot>=1
+      --require slope_down_10deg/pub_hyq/trot>=1 --require slope_down_10deg/pub_anymal_b/trot>=1
+      --require sensor_noise_bias/pub_hyq/trot>=2 --require sensor_noise_bias/pub_anymal_b/trot>=2)
   endif()
   add_test(NAME suite_rough_terrain_short
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_short
