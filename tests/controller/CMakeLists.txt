@@ -80,6 +80,7 @@ gtest_discover_tests(test_trot_support TEST_PREFIX "gait." PROPERTIES LABELS gai
 
 # Swing collision reflex and the rough-ground trot apex (issue 8).
 wbc_wpg_test(test_swing_reflex)
+wbc_wpg_test(test_stability_margins)
 
 # The crawl's lateral sway (issue 8): gait/crawl_sway.hpp and its use in the WPG.
 wbc_wpg_test(test_crawl_sway)

@@ -101,6 +101,38 @@ TEST_P(WbcStatic, SwingFeetCarryNoForce) {
   EXPECT_GT(x[kNv + 11], 0);
 }
 
+/// §6's minimum load (WbcInput::min_load from the WPG, test_stability_margins.cpp) is a lower
+/// F_z bound in the QP: standing on four feet, LF asked for 0.4 m g (its static share is
+/// about a quarter) carries it, and the feet still carry m g (Newton) with the moments
+/// balanced by the others; the minimum never exceeds the upper bound (f_max_z).
+TEST_P(WbcStatic, MinimumLoadRaisesTheNormalForceBound) {
+  Fixture f(GetParam());
+  const RobotConstants& rc = *f.model->constants;
+  const Scalar mg = rc.total_mass * rc.gravity;
+  const auto solve = [&](Scalar lf_min) {
+    f.wi.min_load = {lf_min, 0, 0, 0};
+    f.build({true, true, true, true});
+    WbcStack stack;
+    VecX x = VecX::Zero();
+    WbcSolveInfo info;
+    stack.solveS1(f.tasks, f.params, x, info);
+    EXPECT_EQ(info.status, WbcStatus::kOk);
+    return x;
+  };
+  const VecX free = solve(0);
+  EXPECT_LT(free[kNv + 2], 0.3 * mg);  // LF's share without the minimum
+  const VecX held = solve(0.4 * mg);
+  EXPECT_GE(held[kNv + 2], 0.4 * mg - 1e-6 * mg);
+  Scalar Fz = 0;
+  for (int i = 0; i < 4; ++i) Fz += held[kNv + 3 * i + 2];
+  EXPECT_NEAR(Fz, mg, 1e-3 * mg);
+  // Above f_max_z the bound is the upper one (a feasible box).
+  f.wi.min_load = {2 * f.params.f_max_z, 0, 0, 0};
+  f.build({true, true, true, true});
+  EXPECT_LE(f.tasks.lb[kNv + 2], f.tasks.ub[kNv + 2]);
+  EXPECT_EQ(f.tasks.lb[kNv + 2], f.params.f_max_z);
+}
+
 /// S3 is strictly prioritised: on perturbed states its contact residual is never worse
 /// than S1's, and its orientation residual is never worse than S1's among the solutions
 /// that keep S3's contact level (S1 trades them by weights).

@@ -1,0 +1,160 @@
+// tests/controller — §6's stability margins in the WPG (params.hpp min_opposite_load,
+// trot_min_stance_load; gait/walking_pattern_generator.cpp): the minimum loads it hands the
+// QP's F_z bounds (wbc/tasks.cpp; the QP side in test_wbc.cpp), tick by tick over HyQ's
+// crawl and trot at q_nominal (feet fixed, the WPG alone), checked against what §6 asks:
+// the leg diagonally opposite a crawl swing keeps a share of the weight while that leg is
+// unloaded, the staying trot pair keeps one while the other pair unloads, and both keys at
+// 0 (every committed params file) hand the QP no minimum at all.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "wpg_rig.hpp"
+
+namespace wbc {
+namespace {
+
+using test::hyqParams;
+
+/// HyQ at q_nominal walking gait `g` at `vx` [m/s]; contact past T_sw (kReaching), so each
+/// swing runs its whole profile.
+struct Rig {
+  test::NominalWpg r;
+  WpgInput wi;
+  WpgOutput out;
+  ControllerParams p;
+  Scalar weight = 0;  ///< m g [N]
+  Rig(const ControllerParams& params, Gait g, Scalar vx) : p(params) {
+    test::makeNominalWpg("hyq", p, r);
+    const RobotConstants& rc = *findRobotModel("hyq")->constants;
+    weight = rc.total_mass * rc.gravity;
+    wi.dt = 0.001;
+    wi.gait = g;
+    wi.H_v_des = Vec2(vx, 0);
+    wi.H_v_kin = wi.H_v_des;
+    wi.height_des = p.nominal_height;
+  }
+  void tick() {
+    for (int i = 0; i < kNFeet; ++i)
+      wi.contact[i] = out.state[i] == LegState::kStance || out.state[i] == LegState::kReaching;
+    r.wpg.update(wi, r.base, r.kin, p.q_nominal, out);
+  }
+};
+
+constexpr int kOpposite[kNFeet] = {3, 2, 1, 0};  // LF<->RH, RF<->LH
+
+TEST(StabilityMargins, CrawlKeepsTheShareOnTheLegOppositeTheSwing) {
+  ControllerParams p = hyqParams();
+  p.min_opposite_load = 0.1;
+  ASSERT_GT(p.load_ramp_time, 0);
+  Rig rig(p, Gait::kCrawl, 0.15);
+  int swinging_ticks = 0, ramp_ticks = 0;
+  for (int t = 0; t < 6000; ++t) {
+    rig.tick();
+    const WpgOutput& o = rig.out;
+    Scalar sum = 0;
+    for (int i = 0; i < kNFeet; ++i) {
+      const int j = kOpposite[i];
+      sum += o.min_load[i];
+      if (!o.stance[i]) {
+        EXPECT_EQ(o.min_load[i], 0) << "a swinging leg carries no minimum, leg " << i;
+        continue;
+      }
+      if (!o.stance[j]) {  // its diagonal partner is in the air: the whole share
+        ++swinging_ticks;
+        EXPECT_NEAR(o.min_load[i], 0.1 * rig.weight, 1e-9 * rig.weight) << "tick " << t;
+      } else if (o.load_scale[j] < 1) {  // the partner (un)loads: a share of the share
+        ++ramp_ticks;
+        // in proportion to the load the partner has shed (its own ramp: §6's gradual
+        // unloading), the whole share on its last stance tick, where load_scale is 0
+        EXPECT_NEAR(o.min_load[i], (1 - o.load_scale[j]) * 0.1 * rig.weight, 1e-9 * rig.weight)
+            << "tick " << t;
+      } else {
+        EXPECT_EQ(o.min_load[i], 0) << "tick " << t << " leg " << i;
+      }
+    }
+    // The QP can meet the minimums: together they stay below the weight.
+    EXPECT_LE(sum, rig.weight) << "tick " << t;
+  }
+  // Every leg swings several times in 6 s (a 1.6 s cycle), each with its ramps.
+  EXPECT_GT(swinging_ticks, 4 * 500);
+  EXPECT_GT(ramp_ticks, 100);
+}
+
+TEST(StabilityMargins, CrawlUnloadingRaisesTheOppositeMinimumSmoothly) {
+  // Over an unloading ramp the partner's minimum follows (1 - load_scale) x share x m g: it
+  // rises with no jump larger than the ramp's own step (dt / load_ramp_time of the share).
+  ControllerParams p = hyqParams();
+  p.min_opposite_load = 0.1;
+  Rig rig(p, Gait::kCrawl, 0.15);
+  std::array<Scalar, kNFeet> prev{};
+  const Scalar step = 0.1 * rig.weight * rig.wi.dt / p.load_ramp_time;
+  for (int t = 0; t < 4000; ++t) {
+    rig.tick();
+    for (int i = 0; i < kNFeet; ++i) {
+      if (t > 0 && rig.out.stance[i]) {
+        EXPECT_LE(std::fabs(rig.out.min_load[i] - prev[i]), step * 1.0001 + 1e-9)
+            << "tick " << t << " leg " << i;
+      }
+      prev[i] = rig.out.min_load[i];
+    }
+  }
+}
+
+TEST(StabilityMargins, TrotKeepsTheShareOnTheStayingPairWhileTheOtherUnloads) {
+  ControllerParams p = hyqParams();
+  p.trot_min_stance_load = 0.15;
+  ASSERT_GT(p.load_ramp_time, 0);
+  Rig rig(p, Gait::kTrot, 0.25);
+  int unloading_ticks = 0, near_liftoff = 0;
+  for (int t = 0; t < 6000; ++t) {
+    rig.tick();
+    const WpgOutput& o = rig.out;
+    // The pair about to lift: in stance, lift-off within the ramp.
+    Scalar unloading = 0;
+    std::array<bool, kNFeet> lifting{};
+    for (int i = 0; i < kNFeet; ++i) {
+      const Scalar ttl = o.schedule.time_to_liftoff[i];
+      lifting[i] = o.stance[i] && ttl >= 0 && ttl < p.load_ramp_time;
+      if (lifting[i]) unloading = std::fmax(unloading, 1 - o.load_scale[i]);
+    }
+    if (unloading > 0) ++unloading_ticks;
+    if (unloading > 0.9) ++near_liftoff;
+    for (int i = 0; i < kNFeet; ++i) {
+      if (!o.stance[i] || lifting[i]) {
+        EXPECT_EQ(o.min_load[i], 0) << "tick " << t << " leg " << i;
+        continue;
+      }
+      EXPECT_NEAR(o.min_load[i], unloading * 0.15 * rig.weight, 1e-9 * rig.weight)
+          << "tick " << t << " leg " << i;
+    }
+  }
+  EXPECT_GT(unloading_ticks, 10 * 40);  // ~24 lift-offs of a pair in 6 s, 50 ms ramps
+  EXPECT_GT(near_liftoff, 10);          // the share reaches (nearly) 0.15 m g
+}
+
+TEST(StabilityMargins, OffByDefaultAndEachKeyOnlyInItsGait) {
+  // The committed HyQ file (both keys 0): no minimum in either gait. min_opposite_load acts
+  // in the crawl only (three feet down), trot_min_stance_load in the trot only.
+  for (const Gait g : {Gait::kCrawl, Gait::kTrot}) {
+    ControllerParams committed = hyqParams();
+    ASSERT_EQ(committed.min_opposite_load, 0);
+    ASSERT_EQ(committed.trot_min_stance_load, 0);
+    ControllerParams other = committed;
+    if (g == Gait::kCrawl)
+      other.trot_min_stance_load = 0.15;
+    else
+      other.min_opposite_load = 0.1;
+    for (const ControllerParams& p : {committed, other}) {
+      Rig rig(p, g, g == Gait::kCrawl ? Scalar(0.15) : Scalar(0.25));
+      for (int t = 0; t < 3000; ++t) {
+        rig.tick();
+        for (int i = 0; i < kNFeet; ++i) ASSERT_EQ(rig.out.min_load[i], 0) << t;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace wbc
