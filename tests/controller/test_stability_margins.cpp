@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "wpg_rig.hpp"
 
@@ -43,6 +44,8 @@ struct Rig {
 };
 
 constexpr int kOpposite[kNFeet] = {3, 2, 1, 0};  // LF<->RH, RF<->LH
+// Relative tolerance on a minimum load: its product's rounding (float builds: single).
+constexpr double kRel = std::is_same_v<Scalar, float> ? 1e-6 : 1e-12;
 
 TEST(StabilityMargins, CrawlKeepsTheShareOnTheLegOppositeTheSwing) {
   ControllerParams p = hyqParams();
@@ -63,12 +66,12 @@ TEST(StabilityMargins, CrawlKeepsTheShareOnTheLegOppositeTheSwing) {
       }
       if (!o.stance[j]) {  // its diagonal partner is in the air: the whole share
         ++swinging_ticks;
-        EXPECT_NEAR(o.min_load[i], 0.1 * rig.weight, 1e-9 * rig.weight) << "tick " << t;
+        EXPECT_NEAR(o.min_load[i], 0.1 * rig.weight, kRel * rig.weight) << "tick " << t;
       } else if (o.load_scale[j] < 1) {  // the partner (un)loads: a share of the share
         ++ramp_ticks;
         // in proportion to the load the partner has shed (its own ramp: §6's gradual
         // unloading), the whole share on its last stance tick, where load_scale is 0
-        EXPECT_NEAR(o.min_load[i], (1 - o.load_scale[j]) * 0.1 * rig.weight, 1e-9 * rig.weight)
+        EXPECT_NEAR(o.min_load[i], (1 - o.load_scale[j]) * 0.1 * rig.weight, kRel * rig.weight)
             << "tick " << t;
       } else {
         EXPECT_EQ(o.min_load[i], 0) << "tick " << t << " leg " << i;
@@ -126,7 +129,7 @@ TEST(StabilityMargins, TrotKeepsTheShareOnTheStayingPairWhileTheOtherUnloads) {
         EXPECT_EQ(o.min_load[i], 0) << "tick " << t << " leg " << i;
         continue;
       }
-      EXPECT_NEAR(o.min_load[i], unloading * 0.15 * rig.weight, 1e-9 * rig.weight)
+      EXPECT_NEAR(o.min_load[i], unloading * 0.15 * rig.weight, kRel * rig.weight)
           << "tick " << t << " leg " << i;
     }
   }

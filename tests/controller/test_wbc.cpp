@@ -122,7 +122,9 @@ TEST_P(WbcStatic, MinimumLoadRaisesTheNormalForceBound) {
   const VecX free = solve(0);
   EXPECT_LT(free[kNv + 2], 0.3 * mg);  // LF's share without the minimum
   const VecX held = solve(0.4 * mg);
-  EXPECT_GE(held[kNv + 2], 0.4 * mg - 1e-6 * mg);
+  // the solver's tolerance on an active bound (float builds: single precision)
+  const double tol = std::is_same_v<Scalar, float> ? 1e-3 : 1e-6;
+  EXPECT_GE(held[kNv + 2], 0.4 * mg - tol * mg);
   Scalar Fz = 0;
   for (int i = 0; i < 4; ++i) Fz += held[kNv + 3 * i + 2];
   EXPECT_NEAR(Fz, mg, 1e-3 * mg);
