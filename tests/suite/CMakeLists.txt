@@ -15,6 +15,10 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
     --require slope_up_10deg/hyq/trot>=1 --require slope_down_10deg/hyq/trot>=1
     --require slope_up_10deg/anymal/trot>=1 --require slope_down_10deg/anymal/trot>=1
     --require push_0.2bw/hyq/trot>=1 --require push_0.2bw/anymal/trot>=1
+    # no target in the issue (0.1 and 0.3 BW, mu = 0.5), but passing since they were added
+    --require push_0.1bw/hyq/trot>=1 --require push_0.1bw/anymal/trot>=1
+    --require push_0.3bw/hyq/trot>=1 --require push_0.3bw/anymal/trot>=1
+    --require low_friction_mu0.5/hyq/trot>=1 --require low_friction_mu0.5/anymal/trot>=1
     --require sensor_noise_bias/hyq/trot>=2 --require sensor_noise_bias/anymal/trot>=2
     --require flat/hyq/crawl>=1 --require flat/anymal/crawl>=1
     --require step_up_5cm/hyq/crawl>=1 --require step_up_5cm/anymal/crawl>=1
@@ -40,12 +44,15 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
       --require push_0.2bw/pub_hyq/trot>=1 --require push_0.2bw/pub_anymal_b/trot>=1
       --require slope_up_10deg/pub_hyq/trot>=1 --require slope_up_10deg/pub_anymal_b/trot>=1
       --require slope_down_10deg/pub_hyq/trot>=1 --require slope_down_10deg/pub_anymal_b/trot>=1
-      --require sensor_noise_bias/pub_hyq/trot>=2 --require sensor_noise_bias/pub_anymal_b/trot>=2)
+      --require sensor_noise_bias/pub_hyq/trot>=2 --require sensor_noise_bias/pub_anymal_b/trot>=2
+      --require push_0.1bw/pub_hyq/trot>=1 --require push_0.1bw/pub_anymal_b/trot>=1
+      --require push_0.3bw/pub_hyq/trot>=1 --require push_0.3bw/pub_anymal_b/trot>=1
+      --require low_friction_mu0.5/pub_hyq/trot>=1 --require low_friction_mu0.5/pub_anymal_b/trot>=1)
   endif()
   add_test(NAME suite_rough_terrain_short
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_short
                    --seeds 2 --jobs 2 --gaits trot,crawl
-                   --only flat,rough_3cm,step_up_5cm,step_down_5cm,slope_up_10deg,slope_down_10deg,push_0.2bw,sensor_noise
+                   --only flat,rough_3cm,step_up_5cm,step_down_5cm,slope_up_10deg,slope_down_10deg,push,low_friction,sensor_noise
                    ${_req})
   set_tests_properties(suite_rough_terrain_short PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
 
@@ -87,14 +94,15 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   # ANYmal's slopes (README "ANYmal's slope lean and bounded height rise"): 20 deg up 0/1
   # before both (a fall at 0.08 m), 1/1 with them (3.69 m; 8/10 with the suite's sensor
   # noise; 10/10 since session 16); the 10 deg cells 1/1 before and after (10 deg up 3.02 ->
-  # 3.25 m). 20 deg down passes its cell since session 16 (README "ANYmal's foothold gains": 3.27 m) but 6/10
-  # with the suite's sensor noise, a cell near its rate: not asserted.
+  # 3.25 m). 20 deg down passes its cell since session 16 (README "ANYmal's foothold gains": 3.27
+  # m; 6/10 with the suite's sensor noise then, 9/10 since ANYmal's swing lead, session 17):
+  # asserted since session 19 (the cell itself has no noise: one deterministic run).
   add_test(NAME suite_slopes_anymal
            COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_slopes_anymal
                    --jobs 2 --robots anymal --gaits trot
-                   --only slope_up_10deg,slope_down_10deg,slope_up_20deg
+                   --only slope_up_10deg,slope_down_10deg,slope_up_20deg,slope_down_20deg
                    --require slope_up_10deg/anymal/trot>=1 --require slope_down_10deg/anymal/trot>=1
-                   --require slope_up_20deg/anymal/trot>=1)
+                   --require slope_up_20deg/anymal/trot>=1 --require slope_down_20deg/anymal/trot>=1)
   set_tests_properties(suite_slopes_anymal PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
 
   # HyQ's crawl on rough ground (10 seeds of cobbles, the 10 cm steps; README "Rough-ground
@@ -119,6 +127,22 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
                    --seeds 24 --jobs 2 --robots hyq --gaits trot,crawl --only step_x_up_10cm
                    --require step_x_up_10cm/hyq/crawl>=19 --require step_x_up_10cm/hyq/trot>=21)
   set_tests_properties(suite_steps_x_hyq PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
+
+  # The other 10 cm (ANYmal 8 cm) cells with the riser at a position per seed: ANYmal up, and
+  # down for both robots and gaits, 10/10 each on the suite's seeds (session 18's table and
+  # 19's); asserted at 8 of 10 (P(<= 7) ~ 1 % at a rate of 0.95).
+  add_test(NAME suite_steps_x_anymal
+           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_steps_x_anymal
+                   --seeds 10 --jobs 2 --robots anymal --gaits trot,crawl --only step_x_
+                   --require step_x_up_10cm/anymal/trot>=8 --require step_x_up_10cm/anymal/crawl>=8
+                   --require step_x_down_10cm/anymal/trot>=8
+                   --require step_x_down_10cm/anymal/crawl>=8)
+  set_tests_properties(suite_steps_x_anymal PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
+  add_test(NAME suite_steps_x_down_hyq
+           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_steps_x_down_hyq
+                   --seeds 10 --jobs 2 --robots hyq --gaits trot,crawl --only step_x_down
+                   --require step_x_down_10cm/hyq/trot>=8 --require step_x_down_10cm/hyq/crawl>=8)
+  set_tests_properties(suite_steps_x_down_hyq PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
 
   # ANYmal's +-3 cm trot over the suite's 10 seeds, at the issue's 100 % target (measured
   # 10/10 with the rough-terrain trot timing on; 9/10 before it), and its cobbles trot
