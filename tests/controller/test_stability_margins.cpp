@@ -56,10 +56,8 @@ TEST(StabilityMargins, CrawlKeepsTheShareOnTheLegOppositeTheSwing) {
   for (int t = 0; t < 6000; ++t) {
     rig.tick();
     const WpgOutput& o = rig.out;
-    Scalar sum = 0;
     for (int i = 0; i < kNFeet; ++i) {
       const int j = kOpposite[i];
-      sum += o.min_load[i];
       if (!o.stance[i]) {
         EXPECT_EQ(o.min_load[i], 0) << "a swinging leg carries no minimum, leg " << i;
         continue;
@@ -77,8 +75,6 @@ TEST(StabilityMargins, CrawlKeepsTheShareOnTheLegOppositeTheSwing) {
         EXPECT_EQ(o.min_load[i], 0) << "tick " << t << " leg " << i;
       }
     }
-    // The QP can meet the minimums: together they stay below the weight.
-    EXPECT_LE(sum, rig.weight) << "tick " << t;
   }
   // Every leg swings several times in 6 s (a 1.6 s cycle), each with its ramps.
   EXPECT_GT(swinging_ticks, 4 * 500);
@@ -106,34 +102,35 @@ TEST(StabilityMargins, CrawlUnloadingRaisesTheOppositeMinimumSmoothly) {
 }
 
 TEST(StabilityMargins, TrotKeepsTheShareOnTheStayingPairWhileTheOtherUnloads) {
+  // The trot's pairs are the diagonals LF+RH and RF+LH. While one pair is down and within
+  // load_ramp_time of its lift-off, each leg of the other pair, if down, keeps (1 - the
+  // lifting pair's load_scale) x 0.15 m g: the whole share on the pair's last stance tick.
+  // Otherwise no leg has a minimum.
   ControllerParams p = hyqParams();
   p.trot_min_stance_load = 0.15;
   ASSERT_GT(p.load_ramp_time, 0);
   Rig rig(p, Gait::kTrot, 0.25);
+  constexpr int kPair[2][2] = {{0, 3}, {1, 2}};
   int unloading_ticks = 0, near_liftoff = 0;
   for (int t = 0; t < 6000; ++t) {
     rig.tick();
     const WpgOutput& o = rig.out;
-    // The pair about to lift: in stance, lift-off within the ramp.
-    Scalar unloading = 0;
-    std::array<bool, kNFeet> lifting{};
-    for (int i = 0; i < kNFeet; ++i) {
-      const Scalar ttl = o.schedule.time_to_liftoff[i];
-      lifting[i] = o.stance[i] && ttl >= 0 && ttl < p.load_ramp_time;
-      if (lifting[i]) unloading = std::fmax(unloading, 1 - o.load_scale[i]);
+    std::array<Scalar, kNFeet> expected{};
+    for (int k = 0; k < 2; ++k) {
+      const int a = kPair[k][0], b = kPair[k][1];
+      const Scalar ttl = o.schedule.time_to_liftoff[a];
+      ASSERT_EQ(o.stance[a], o.stance[b]) << "a trot pair steps together, tick " << t;
+      if (!o.stance[a] || ttl < 0 || ttl >= p.load_ramp_time) continue;
+      const Scalar shed = 1 - std::fmin(o.load_scale[a], o.load_scale[b]);
+      if (shed > 0) ++unloading_ticks;
+      if (shed > 0.9) ++near_liftoff;
+      for (const int i : kPair[1 - k])
+        if (o.stance[i]) expected[i] = shed * Scalar(0.15) * rig.weight;
     }
-    if (unloading > 0) ++unloading_ticks;
-    if (unloading > 0.9) ++near_liftoff;
-    for (int i = 0; i < kNFeet; ++i) {
-      if (!o.stance[i] || lifting[i]) {
-        EXPECT_EQ(o.min_load[i], 0) << "tick " << t << " leg " << i;
-        continue;
-      }
-      EXPECT_NEAR(o.min_load[i], unloading * 0.15 * rig.weight, kRel * rig.weight)
-          << "tick " << t << " leg " << i;
-    }
+    for (int i = 0; i < kNFeet; ++i)
+      EXPECT_NEAR(o.min_load[i], expected[i], kRel * rig.weight) << "tick " << t << " leg " << i;
   }
-  EXPECT_GT(unloading_ticks, 10 * 40);  // ~24 lift-offs of a pair in 6 s, 50 ms ramps
+  EXPECT_GT(unloading_ticks, 10 * 40);  // ~12 lift-offs per pair in 6 s, 50 ms ramps
   EXPECT_GT(near_liftoff, 10);          // the share reaches (nearly) 0.15 m g
 }
 

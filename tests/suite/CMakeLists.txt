@@ -1,7 +1,7 @@
 # tests/suite: the shortened rough-terrain suite of issue 8 (wbc-suite, trot and crawl, seeds 1-2,
 # both robots) with asserted pass counts, so a regression shows. The full suite and its
-# table: README "Rough terrain". Runs 26 wbc-sim runs (20 trot, 6 crawl at 0.15 m/s) on 2 jobs
-# (30-50 s on the shared dev machine), plus 26 (13 per robot) with the published descriptions.
+# table: README "Rough terrain". Runs 32 wbc-sim runs (26 trot, 6 crawl at 0.15 m/s) on 2 jobs
+# (about 40 s on the shared dev machine), plus 32 (16 per robot) with the published descriptions.
 # Counts are the measured ones (README table, seeds 1-2); scenarios that miss the issue's
 # targets are left out here (they would only assert a failure). HyQ +-6 cm and cobbles trot
 # run over 60 and 10 seeds in suite_rough_terrain_hyq(_6cm) below: at 2 seeds a 60 % cell
