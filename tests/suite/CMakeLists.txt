@@ -6,6 +6,15 @@
 # targets are left out here (they would only assert a failure). HyQ +-6 cm and cobbles trot
 # run over 60 and 10 seeds in suite_rough_terrain_hyq(_6cm) below: at 2 seeds a 60 % cell
 # asserts a coin flip that any change of the controller reshuffles.
+# One suite test: wbc-suite writing into ${CMAKE_CURRENT_BINARY_DIR}/OUT, the rest of the
+# arguments its own (--robots, --only, the --require assertions), labelled suite and
+# closed_loop, TIMEOUT [s].
+function(wbc_suite_test name out timeout)
+  add_test(NAME ${name}
+           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/${out} ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS "suite;closed_loop" TIMEOUT ${timeout})
+endfunction()
+
 if(TARGET wbc-suite AND TARGET wbc-sim)
   set(_req
     --require flat/hyq/trot>=1 --require flat/anymal/trot>=1
@@ -49,12 +58,10 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
       --require push_0.3bw/pub_hyq/trot>=1 --require push_0.3bw/pub_anymal_b/trot>=1
       --require low_friction_mu0.5/pub_hyq/trot>=1 --require low_friction_mu0.5/pub_anymal_b/trot>=1)
   endif()
-  add_test(NAME suite_rough_terrain_short
-           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_short
-                   --seeds 2 --jobs 2 --gaits trot,crawl
-                   --only flat,rough_3cm,step_up_5cm,step_down_5cm,slope_up_10deg,slope_down_10deg,push,low_friction,sensor_noise
-                   ${_req})
-  set_tests_properties(suite_rough_terrain_short PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
+  wbc_suite_test(suite_rough_terrain_short suite_short 600
+                 --seeds 2 --jobs 2 --gaits trot,crawl
+                 --only flat,rough_3cm,step_up_5cm,step_down_5cm,slope_up_10deg,slope_down_10deg,push,low_friction,sensor_noise
+                 ${_req})
 
   # HyQ's rough trot cells. Cobbles over the suite's 10 seeds at 9 (measured 10/10 with the
   # rough-ground trot apex rough_step_height 0.12, also at 0.13 and 0.15, and after every
@@ -71,25 +78,19 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   # trailing-leg governor (README "The trailing-leg governor"): 44 -> 55/60, 567 -> 622 of
   # 660 seeds; asserted at 50: P(<= 49) ~ 0.1 % at a rate of 0.94, while the rate of 0.86
   # before it would pass ~79 % of the time (a ~8 % regression shows only in the README sweep).
-  add_test(NAME suite_rough_terrain_hyq
-           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_hyq
-                   --seeds 10 --jobs 2 --robots hyq --gaits trot --only cobbles_8cm
-                   --require cobbles_8cm/hyq/trot>=9)
-  set_tests_properties(suite_rough_terrain_hyq PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
-  add_test(NAME suite_rough_terrain_hyq_6cm
-           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_hyq_6cm
-                   --seeds 60 --jobs 2 --robots hyq --gaits trot --only rough_6cm
-                   --require rough_6cm/hyq/trot>=50)
-  set_tests_properties(suite_rough_terrain_hyq_6cm PROPERTIES LABELS "suite;closed_loop" TIMEOUT 900)
+  wbc_suite_test(suite_rough_terrain_hyq suite_hyq 600
+                 --seeds 10 --jobs 2 --robots hyq --gaits trot --only cobbles_8cm
+                 --require cobbles_8cm/hyq/trot>=9)
+  wbc_suite_test(suite_rough_terrain_hyq_6cm suite_hyq_6cm 900
+                 --seeds 60 --jobs 2 --robots hyq --gaits trot --only rough_6cm
+                 --require rough_6cm/hyq/trot>=50)
 
   # HyQ's 20 deg slopes (README "Slope posture"): up 0/1 before the slope posture (short,
   # 2.51 m: the front HFE at its limit), 1/1 with it; down 1/1 before and after. Also
   # measured with the suite's sensor noise on seeds 1-10: up 0 -> 9/10, down 8 -> 9/10.
-  add_test(NAME suite_slopes_hyq
-           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_slopes_hyq
-                   --jobs 2 --robots hyq --gaits trot --only slope_up_20deg,slope_down_20deg
-                   --require slope_up_20deg/hyq/trot>=1 --require slope_down_20deg/hyq/trot>=1)
-  set_tests_properties(suite_slopes_hyq PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
+  wbc_suite_test(suite_slopes_hyq suite_slopes_hyq 600
+                 --jobs 2 --robots hyq --gaits trot --only slope_up_20deg,slope_down_20deg
+                 --require slope_up_20deg/hyq/trot>=1 --require slope_down_20deg/hyq/trot>=1)
 
   # ANYmal's slopes (README "ANYmal's slope lean and bounded height rise"): 20 deg up 0/1
   # before both (a fall at 0.08 m), 1/1 with them (3.69 m; 8/10 with the suite's sensor
@@ -97,52 +98,42 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   # 3.25 m). 20 deg down passes its cell since session 16 (README "ANYmal's foothold gains": 3.27
   # m; 6/10 with the suite's sensor noise then, 9/10 since ANYmal's swing lead, session 17):
   # asserted since session 19 (the cell itself has no noise: one deterministic run).
-  add_test(NAME suite_slopes_anymal
-           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_slopes_anymal
-                   --jobs 2 --robots anymal --gaits trot
-                   --only slope_up_10deg,slope_down_10deg,slope_up_20deg,slope_down_20deg
-                   --require slope_up_10deg/anymal/trot>=1 --require slope_down_10deg/anymal/trot>=1
-                   --require slope_up_20deg/anymal/trot>=1 --require slope_down_20deg/anymal/trot>=1)
-  set_tests_properties(suite_slopes_anymal PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
+  wbc_suite_test(suite_slopes_anymal suite_slopes_anymal 600
+                 --jobs 2 --robots anymal --gaits trot
+                 --only slope_up_10deg,slope_down_10deg,slope_up_20deg,slope_down_20deg
+                 --require slope_up_10deg/anymal/trot>=1 --require slope_down_10deg/anymal/trot>=1
+                 --require slope_up_20deg/anymal/trot>=1 --require slope_down_20deg/anymal/trot>=1)
 
   # HyQ's crawl on rough ground (10 seeds of cobbles, the 10 cm steps; README "Rough-ground
   # crawl apex"): measured cobbles 9/10 (6/10 before the crawl apex and crawl_velocity_gain
   # 0.05), asserted at 8 for the reshuffling of a 90 % cell (20 seeds: 18/20); 10 cm up and
   # down 1/1 (0/1 before).
-  add_test(NAME suite_rough_terrain_hyq_crawl
-           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_hyq_crawl
-                   --seeds 10 --jobs 2 --robots hyq --gaits crawl
-                   --only cobbles_8cm,step_up_10cm,step_down_10cm
-                   --require cobbles_8cm/hyq/crawl>=8 --require step_up_10cm/hyq/crawl>=1
-                   --require step_down_10cm/hyq/crawl>=1)
-  set_tests_properties(suite_rough_terrain_hyq_crawl PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
+  wbc_suite_test(suite_rough_terrain_hyq_crawl suite_hyq_crawl 600
+                 --seeds 10 --jobs 2 --robots hyq --gaits crawl
+                 --only cobbles_8cm,step_up_10cm,step_down_10cm
+                 --require cobbles_8cm/hyq/crawl>=8 --require step_up_10cm/hyq/crawl>=1
+                 --require step_down_10cm/hyq/crawl>=1)
 
   # HyQ's 10 cm step up with the riser at 24 positions (x0 = 0.775 + 0.025 seed m; README
   # "HyQ's crawl sway"): the crawl 13/24 before the lateral crawl sway (session 17), 23/24
   # with it (45/48 at twice the positions); asserted at 19: P(<= 18) ~ 0.3 % at a rate of
   # 0.94, and the rate before it would pass ~1 % of the time. The trot 24/24 since the
   # trailing-leg governor (16/24 before), asserted at 21.
-  add_test(NAME suite_steps_x_hyq
-           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_steps_x_hyq
-                   --seeds 24 --jobs 2 --robots hyq --gaits trot,crawl --only step_x_up_10cm
-                   --require step_x_up_10cm/hyq/crawl>=19 --require step_x_up_10cm/hyq/trot>=21)
-  set_tests_properties(suite_steps_x_hyq PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
+  wbc_suite_test(suite_steps_x_hyq suite_steps_x_hyq 600
+                 --seeds 24 --jobs 2 --robots hyq --gaits trot,crawl --only step_x_up_10cm
+                 --require step_x_up_10cm/hyq/crawl>=19 --require step_x_up_10cm/hyq/trot>=21)
 
   # The other 10 cm (ANYmal 8 cm) cells with the riser at a position per seed: ANYmal up, and
   # down for both robots and gaits, 10/10 each on the suite's seeds (session 18's table and
   # 19's); asserted at 8 of 10 (P(<= 7) ~ 1 % at a rate of 0.95).
-  add_test(NAME suite_steps_x_anymal
-           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_steps_x_anymal
-                   --seeds 10 --jobs 2 --robots anymal --gaits trot,crawl --only step_x_
-                   --require step_x_up_10cm/anymal/trot>=8 --require step_x_up_10cm/anymal/crawl>=8
-                   --require step_x_down_10cm/anymal/trot>=8
-                   --require step_x_down_10cm/anymal/crawl>=8)
-  set_tests_properties(suite_steps_x_anymal PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
-  add_test(NAME suite_steps_x_down_hyq
-           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_steps_x_down_hyq
-                   --seeds 10 --jobs 2 --robots hyq --gaits trot,crawl --only step_x_down
-                   --require step_x_down_10cm/hyq/trot>=8 --require step_x_down_10cm/hyq/crawl>=8)
-  set_tests_properties(suite_steps_x_down_hyq PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
+  wbc_suite_test(suite_steps_x_anymal suite_steps_x_anymal 600
+                 --seeds 10 --jobs 2 --robots anymal --gaits trot,crawl --only step_x_
+                 --require step_x_up_10cm/anymal/trot>=8 --require step_x_up_10cm/anymal/crawl>=8
+                 --require step_x_down_10cm/anymal/trot>=8
+                 --require step_x_down_10cm/anymal/crawl>=8)
+  wbc_suite_test(suite_steps_x_down_hyq suite_steps_x_down_hyq 600
+                 --seeds 10 --jobs 2 --robots hyq --gaits trot,crawl --only step_x_down
+                 --require step_x_down_10cm/hyq/trot>=8 --require step_x_down_10cm/hyq/crawl>=8)
 
   # ANYmal's +-3 cm trot over the suite's 10 seeds, at the issue's 100 % target (measured
   # 10/10 with the rough-terrain trot timing on; 9/10 before it), and its cobbles trot
@@ -151,11 +142,9 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   # apex 0.10 (179/200 on seeds 101-300), asserted at 6 (P(<= 5) ~ 0.2 % at 0.9). Session
   # 16, with ANYmal's foothold gains: 9/10, 99/100 on seeds 101-200; asserted at 7 (P(<= 6)
   # ~ 0.1 % at 0.95).
-  add_test(NAME suite_rough_terrain_anymal
-           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_anymal
-                   --seeds 10 --jobs 2 --robots anymal --gaits trot --only rough_3cm,cobbles_8cm
-                   --require rough_3cm/anymal/trot>=10 --require cobbles_8cm/anymal/trot>=7)
-  set_tests_properties(suite_rough_terrain_anymal PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
+  wbc_suite_test(suite_rough_terrain_anymal suite_anymal 600
+                 --seeds 10 --jobs 2 --robots anymal --gaits trot --only rough_3cm,cobbles_8cm
+                 --require rough_3cm/anymal/trot>=10 --require cobbles_8cm/anymal/trot>=7)
 
   # ANYmal's +-6 cm trot (target 90 %, missed: README) over 60 seeds: 15/60 before the rough
   # trot apex 0.10 (session 10, README "ANYmal's rough trot apex"), 26/60 with it (and 38 ->
@@ -169,36 +158,30 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   # 171 -> 223 of 260 seeds; asserted at 44: P(<= 43) ~ 0.6 % at a rate of 0.85.
   # Session 17, with ANYmal's swing lead (README "ANYmal's swing lead"): 54 -> 56/60, 394 ->
   # 442 of 480 seeds; asserted at 48: P(<= 47) ~ 0.1 % at a rate of 0.92.
-  add_test(NAME suite_rough_terrain_anymal_6cm
-           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_anymal_6cm
-                   --seeds 60 --jobs 2 --robots anymal --gaits trot --only rough_6cm
-                   --require rough_6cm/anymal/trot>=48)
-  set_tests_properties(suite_rough_terrain_anymal_6cm PROPERTIES LABELS "suite;closed_loop" TIMEOUT 900)
+  wbc_suite_test(suite_rough_terrain_anymal_6cm suite_anymal_6cm 900
+                 --seeds 60 --jobs 2 --robots anymal --gaits trot --only rough_6cm
+                 --require rough_6cm/anymal/trot>=48)
 
   # ANYmal's crawl on cobbles over the suite's 10 seeds (README "ANYmal's rough-ground crawl
   # apex"): measured 10/10 with rough_crawl_step_height 0.08 and crawl_velocity_gain 0 (0/10
   # before: "short" x9, the 6 cm apex stubbing box sides), 9/10 with the step-up adaptation
   # (session 6), asserted at 8 for the reshuffling of a 90 % cell; 10 cm down 1/1 as before.
-  add_test(NAME suite_rough_terrain_anymal_crawl
-           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_anymal_crawl
-                   --seeds 10 --jobs 2 --robots anymal --gaits crawl
-                   --only cobbles_8cm,step_down_10cm
-                   --require cobbles_8cm/anymal/crawl>=8 --require step_down_10cm/anymal/crawl>=1)
-  set_tests_properties(suite_rough_terrain_anymal_crawl PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
+  wbc_suite_test(suite_rough_terrain_anymal_crawl suite_anymal_crawl 600
+                 --seeds 10 --jobs 2 --robots anymal --gaits crawl
+                 --only cobbles_8cm,step_down_10cm
+                 --require cobbles_8cm/anymal/crawl>=8 --require step_down_10cm/anymal/crawl>=1)
 
   # The 10 cm steps (8 cm for ANYmal) up and down, both robots and gaits (README "Step-up
   # adaptation"): up 0/1 before the step-up adaptation for HyQ trot ("short" 2.92 m), ANYmal
   # trot (a fall at 1.11 m) and ANYmal crawl ("short" 2.87 m), 1/1 with it; HyQ crawl up and
   # every step down 1/1 before and after.
-  add_test(NAME suite_steps_10cm
-           COMMAND $<TARGET_FILE:wbc-suite> --out ${CMAKE_CURRENT_BINARY_DIR}/suite_steps_10cm
-                   --jobs 2 --robots hyq,anymal --gaits trot,crawl
-                   --only step_up_10cm,step_down_10cm
-                   --require step_up_10cm/hyq/trot>=1 --require step_up_10cm/hyq/crawl>=1
-                   --require step_up_10cm/anymal/trot>=1 --require step_up_10cm/anymal/crawl>=1
-                   --require step_down_10cm/hyq/trot>=1 --require step_down_10cm/anymal/trot>=1
-                   --require step_down_10cm/anymal/crawl>=1)
-  set_tests_properties(suite_steps_10cm PROPERTIES LABELS "suite;closed_loop" TIMEOUT 600)
+  wbc_suite_test(suite_steps_10cm suite_steps_10cm 600
+                 --jobs 2 --robots hyq,anymal --gaits trot,crawl
+                 --only step_up_10cm,step_down_10cm
+                 --require step_up_10cm/hyq/trot>=1 --require step_up_10cm/hyq/crawl>=1
+                 --require step_up_10cm/anymal/trot>=1 --require step_up_10cm/anymal/crawl>=1
+                 --require step_down_10cm/hyq/trot>=1 --require step_down_10cm/anymal/trot>=1
+                 --require step_down_10cm/anymal/crawl>=1)
 
   # Bad input of wbc-suite: a clear error, exit 2, nothing run.
   add_test(NAME suite_bad_input
