@@ -96,26 +96,10 @@ TEST(CrawlSway, NoSwayWithoutASideHarmonicOrAmplitude) {
   EXPECT_EQ(dy, 0);
 }
 
-/// HyQ at q_nominal crawling at 0.15 m/s, feet fixed (the WPG alone); contact only past
-/// T_sw (kReaching), so each swing runs its whole profile and ends at its foothold.
-struct CrawlRig {
-  test::NominalWpg r;
-  WpgInput wi;
-  WpgOutput out;
-  ControllerParams p;
-  explicit CrawlRig(const ControllerParams& params) : p(params) {
-    test::makeNominalWpg("hyq", p, r);
-    wi.dt = 0.001;
-    wi.gait = Gait::kCrawl;
-    wi.H_v_des = Vec2(0.15, 0);
-    wi.H_v_kin = wi.H_v_des;
-    wi.height_des = p.nominal_height;
-  }
-  void tick() {
-    for (int i = 0; i < kNFeet; ++i)
-      wi.contact[i] = out.state[i] == LegState::kStance || out.state[i] == LegState::kReaching;
-    r.wpg.update(wi, r.base, r.kin, p.q_nominal, out);
-  }
+/// HyQ at q_nominal crawling at 0.15 m/s, the WPG alone (wpg_rig.hpp).
+struct CrawlRig : test::WalkingWpg {
+  explicit CrawlRig(const ControllerParams& params)
+      : WalkingWpg("hyq", params, Gait::kCrawl, Scalar(0.15)) {}
 };
 
 TEST(CrawlSway, StanceReferencesCarryTheSwayRate) {

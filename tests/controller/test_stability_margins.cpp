@@ -18,28 +18,13 @@ namespace {
 
 using test::hyqParams;
 
-/// HyQ at q_nominal walking gait `g` at `vx` [m/s]; contact past T_sw (kReaching), so each
-/// swing runs its whole profile.
-struct Rig {
-  test::NominalWpg r;
-  WpgInput wi;
-  WpgOutput out;
-  ControllerParams p;
-  Scalar weight = 0;  ///< m g [N]
-  Rig(const ControllerParams& params, Gait g, Scalar vx) : p(params) {
-    test::makeNominalWpg("hyq", p, r);
+/// HyQ at q_nominal walking gait `g` at `vx` [m/s], the WPG alone (wpg_rig.hpp), and its
+/// weight m g [N].
+struct Rig : test::WalkingWpg {
+  Scalar weight = 0;
+  Rig(const ControllerParams& params, Gait g, Scalar vx) : WalkingWpg("hyq", params, g, vx) {
     const RobotConstants& rc = *findRobotModel("hyq")->constants;
     weight = rc.total_mass * rc.gravity;
-    wi.dt = 0.001;
-    wi.gait = g;
-    wi.H_v_des = Vec2(vx, 0);
-    wi.H_v_kin = wi.H_v_des;
-    wi.height_des = p.nominal_height;
-  }
-  void tick() {
-    for (int i = 0; i < kNFeet; ++i)
-      wi.contact[i] = out.state[i] == LegState::kStance || out.state[i] == LegState::kReaching;
-    r.wpg.update(wi, r.base, r.kin, p.q_nominal, out);
   }
 };
 

@@ -45,4 +45,27 @@ inline bool makeNominalWpg(const char* robot, const ControllerParams& p, Nominal
   return true;
 }
 
+/// `robot` at q_nominal walking gait `g` at `vx` [m/s] in H, feet fixed (the WPG alone): the
+/// measured velocity is the command, and a foot is in contact in stance or once past T_sw
+/// (kReaching), so each swing runs its whole profile and ends at its foothold.
+struct WalkingWpg {
+  NominalWpg r;
+  WpgInput wi;
+  WpgOutput out;
+  ControllerParams p;
+  WalkingWpg(const char* robot, const ControllerParams& params, Gait g, Scalar vx) : p(params) {
+    makeNominalWpg(robot, p, r);
+    wi.dt = 0.001;
+    wi.gait = g;
+    wi.H_v_des = Vec2(vx, 0);
+    wi.H_v_kin = wi.H_v_des;
+    wi.height_des = p.nominal_height;
+  }
+  void tick() {
+    for (int i = 0; i < kNFeet; ++i)
+      wi.contact[i] = out.state[i] == LegState::kStance || out.state[i] == LegState::kReaching;
+    r.wpg.update(wi, r.base, r.kin, p.q_nominal, out);
+  }
+};
+
 }  // namespace wbc::test
