@@ -21,6 +21,8 @@
 
 namespace wbc {
 
+inline constexpr Scalar kCrawlSwayTwoPi = Scalar(6.283185307179586);  ///< one cycle [rad]
+
 /// The sway's shape for a gait: the first harmonic of side(t) = +1 while a left leg (LF, LH)
 /// swings, -1 for a right one (each swing window taken at its middle), side ~ C cos(2 pi phi)
 /// + S sin(2 pi phi), and its norm. Depends on the gait only (the WPG keeps it from configure()).
@@ -30,13 +32,12 @@ struct CrawlSwayShape {
 };
 
 inline CrawlSwayShape crawlSwayShape(const GaitParams& g) {
-  constexpr Scalar kTwoPi = Scalar(6.283185307179586);
   CrawlSwayShape k;
   for (int i = 0; i < kNumLegs; ++i) {
     const Scalar side = (i == 0 || i == 2) ? Scalar(1) : Scalar(-1);
     const Scalar mid = g.liftoff_phase[i] + (1 - g.duty_factor) / 2;
-    k.C += side * std::cos(kTwoPi * mid);
-    k.S += side * std::sin(kTwoPi * mid);
+    k.C += side * std::cos(kCrawlSwayTwoPi * mid);
+    k.S += side * std::sin(kCrawlSwayTwoPi * mid);
   }
   k.norm = std::sqrt(k.C * k.C + k.S * k.S);
   return k;
@@ -49,14 +50,13 @@ inline CrawlSwayShape crawlSwayShape(const GaitParams& g) {
 /// left/right harmonic (both sides swing symmetrically in time) or amplitude <= 0.
 inline bool crawlSway(const CrawlSwayShape& k, Scalar phase, Scalar amplitude, Scalar& y,
                       Scalar& dy_dphase) {
-  constexpr Scalar kTwoPi = Scalar(6.283185307179586);
   y = 0;
   dy_dphase = 0;
   if (!k.valid() || !(amplitude > 0)) return false;
-  const Scalar c = std::cos(kTwoPi * phase), s = std::sin(kTwoPi * phase);
+  const Scalar c = std::cos(kCrawlSwayTwoPi * phase), s = std::sin(kCrawlSwayTwoPi * phase);
   // Away from the swinging side: -amplitude x the unit first harmonic.
   y = -amplitude * (k.C * c + k.S * s) / k.norm;
-  dy_dphase = -amplitude * kTwoPi * (k.S * c - k.C * s) / k.norm;
+  dy_dphase = -amplitude * kCrawlSwayTwoPi * (k.S * c - k.C * s) / k.norm;
   return true;
 }
 
