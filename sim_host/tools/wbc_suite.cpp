@@ -11,9 +11,8 @@
 // (3 m) forward and the trunk tilt stayed below --pass-tilt (0.5 rad) throughout, from t = 0.
 //
 // Usage: wbc-suite [--out DIR] [--jobs N] [--seeds N] [--robots hyq,anymal]
-//                  [--gaits trot,crawl] [--crawl-vx M_S] [--only SUBSTR[,SUBSTR..]] [--params
-//                  ROBOT=FILE]
-//                  [--wbc-sim PATH]
+//                  [--gaits trot,crawl] [--crawl-vx M_S] [--only SUBSTR[,SUBSTR..]]
+//                  [--params ROBOT=FILE] [--urdf ROBOT=FILE] [--wbc-sim PATH]
 //                  [--require SCENARIO/ROBOT/GAIT>=K ...] [--list]
 // Robots: hyq, anymal, and (built with WBC_PUBLISHED_MODELS, i.e. ../shared/models present)
 // pub_hyq, pub_anymal_b, the published descriptions (issue 8: "when present"), on every
@@ -118,6 +117,9 @@ struct Options {
   std::vector<std::string> only;
   std::vector<std::string> gaits = {"trot", "crawl"};
   std::map<std::string, std::string> params;
+  /// Simulated URDF per robot (wbc-sim --urdf): the plant changes, the controller's
+  /// generated model does not (for example the same robot without its leg collisions).
+  std::map<std::string, std::string> urdf;
   std::string wbc_sim;
   std::vector<std::string> require;
   bool list = false;
@@ -273,7 +275,7 @@ int usage(const std::string& msg) {
   std::cerr << "wbc-suite: error: " << msg
             << "\nusage: wbc-suite [--out DIR] [--jobs N] [--seeds N] [--robots A,B] "
                "[--gaits trot,crawl] [--crawl-vx M_S] [--only SUBSTR,..] [--params ROBOT=FILE] "
-               "[--wbc-sim PATH] "
+               "[--urdf ROBOT=FILE] [--wbc-sim PATH] "
                "[--require SCENARIO/ROBOT/GAIT>=K] [--list]\n";
   return 2;
 }
@@ -315,13 +317,13 @@ int main(int argc, char** argv) {
         if (g != "trot" && g != "crawl") return usage("unknown gait '" + g + "' (trot, crawl)");
     } else if (a == "--only") {
       o.only = split(val(), ',');
-    } else if (a == "--params") {
+    } else if (a == "--params" || a == "--urdf") {
       const std::string v = val();
       const auto eq = v.find('=');
-      if (eq == std::string::npos || eq == 0) return usage("--params needs ROBOT=FILE");
-      if (!fs::exists(v.substr(eq + 1)))
-        return usage("--params: no file '" + v.substr(eq + 1) + "'");
-      o.params[v.substr(0, eq)] = fs::absolute(v.substr(eq + 1)).string();
+      if (eq == std::string::npos || eq == 0) return usage(a + " needs ROBOT=FILE");
+      if (!fs::exists(v.substr(eq + 1))) return usage(a + ": no file '" + v.substr(eq + 1) + "'");
+      (a == "--params" ? o.params : o.urdf)[v.substr(0, eq)] =
+          fs::absolute(v.substr(eq + 1)).string();
     } else if (a == "--wbc-sim") {
       o.wbc_sim = val();
     } else if (a == "--require") {
@@ -338,6 +340,11 @@ int main(int argc, char** argv) {
       return usage("unknown option '" + a + "'");
     }
   }
+  // A file for a robot that is not run would be ignored without a word.
+  for (const auto* files : {&o.params, &o.urdf})
+    for (const auto& [robot, file] : *files)
+      if (std::find(o.robots.begin(), o.robots.end(), robot) == o.robots.end())
+        return usage("a file is given for robot '" + robot + "', which is not run (--robots)");
   if (o.wbc_sim.empty()) {
     std::error_code ec;
     const fs::path self = fs::read_symlink("/proc/self/exe", ec);
@@ -415,6 +422,10 @@ int main(int argc, char** argv) {
           if (o.params.count(robot)) {
             r.args.push_back("--params");
             r.args.push_back(o.params[robot]);
+          }
+          if (o.urdf.count(robot)) {
+            r.args.push_back("--urdf");
+            r.args.push_back(o.urdf[robot]);
           }
           r.fall_reason = text.str();  // the scenario text until it is written below
           runs.push_back(r);

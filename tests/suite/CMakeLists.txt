@@ -187,4 +187,12 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   add_test(NAME suite_bad_input
            COMMAND sh -c "out=$($<TARGET_FILE:wbc-suite> --robots cheetah 2>&1); test $? -eq 2 && echo \"$out\" | grep -q \"unknown robot 'cheetah'\"")
   set_tests_properties(suite_bad_input PROPERTIES LABELS suite)
+  # --urdf / --params name a robot that is run and a file that exists; --urdf reaches every
+  # wbc-sim command line of that robot (and only of it).
+  set(urdf_ ${PROJECT_SOURCE_DIR}/robots/hyq/hyq.urdf)
+  add_test(NAME suite_bad_input_files
+           COMMAND sh -c "out=$($<TARGET_FILE:wbc-suite> --robots hyq --urdf anymal=${urdf_} 2>&1); test $? -eq 2 && echo \"$out\" | grep -q \"robot 'anymal', which is not run\" && out=$($<TARGET_FILE:wbc-suite> --robots hyq --urdf hyq=/nonexistent.urdf 2>&1); test $? -eq 2 && echo \"$out\" | grep -q \"urdf: no file '/nonexistent.urdf'\"")
+  add_test(NAME suite_urdf_passed_to_wbc_sim
+           COMMAND sh -c "out=$($<TARGET_FILE:wbc-suite> --robots hyq,anymal --only flat --urdf hyq=${urdf_} --list) && test $(echo \"$out\" | grep -c -- '--robot hyq .*--urdf ${urdf_}') -eq 2 && test $(echo \"$out\" | grep -c -- '--urdf') -eq 2")
+  set_tests_properties(suite_bad_input_files suite_urdf_passed_to_wbc_sim PROPERTIES LABELS suite)
 endif()
