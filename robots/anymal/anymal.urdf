@@ -53,6 +53,10 @@
       <mass value="0.35"/>
       <inertia ixx="0.005" ixy="3e-05" ixz="0.0001" iyy="0.0006" iyz="-5e-05" izz="0.005"/>
     </inertial>
+    <collision>
+      <origin xyz="0.04540125270089823 -0.14585152430163556 0.009080250540179646" rpy="1.2634094205583393 1.373400766945016 0"/>
+      <geometry><cylinder radius="0.015" length="0.30604830885201006"/></geometry>
+    </collision>
   </link>
   <joint name="LF_KFE" type="revolute">
     <parent link="LF_thigh"/>
@@ -106,6 +110,10 @@
       <mass value="0.35"/>
       <inertia ixx="0.005" ixy="3e-05" ixz="-0.0001" iyy="0.0006" iyz="5e-05" izz="0.005"/>
     </inertial>
+    <collision>
+      <origin xyz="0.04540125270089823 -0.14585152430163556 -0.009080250540179646" rpy="1.2634094205583393 1.7681918866447774 0"/>
+      <geometry><cylinder radius="0.015" length="0.30604830885201006"/></geometry>
+    </collision>
   </link>
   <joint name="RF_KFE" type="revolute">
     <parent link="RF_thigh"/>
@@ -159,6 +167,10 @@
       <mass value="0.35"/>
       <inertia ixx="0.005" ixy="-3e-05" ixz="-0.0001" iyy="0.0006" iyz="-5e-05" izz="0.005"/>
     </inertial>
+    <collision>
+      <origin xyz="-0.04540125270089823 -0.14585152430163556 0.009080250540179646" rpy="1.2634094205583393 -1.373400766945016 0"/>
+      <geometry><cylinder radius="0.015" length="0.30604830885201006"/></geometry>
+    </collision>
   </link>
   <joint name="LH_KFE" type="revolute">
     <parent link="LH_thigh"/>
@@ -212,6 +224,10 @@
       <mass value="0.35"/>
       <inertia ixx="0.005" ixy="-3e-05" ixz="0.0001" iyy="0.0006" iyz="5e-05" izz="0.005"/>
     </inertial>
+    <collision>
+      <origin xyz="-0.04540125270089823 -0.14585152430163556 -0.009080250540179646" rpy="1.2634094205583393 -1.7681918866447774 0"/>
+      <geometry><cylinder radius="0.015" length="0.30604830885201006"/></geometry>
+    </collision>
   </link>
   <joint name="RH_KFE" type="revolute">
     <parent link="RH_thigh"/>

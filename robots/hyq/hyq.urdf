@@ -53,6 +53,10 @@
       <mass value="0.9"/>
       <inertia ixx="0.011" ixy="0.0001" ixz="5e-05" iyy="0.0006" iyz="-0.0001" izz="0.011"/>
     </inertial>
+    <collision>
+      <origin xyz="0.0 -0.16499999999999998 0.0" rpy="1.5707963267948966 0.0 0"/>
+      <geometry><cylinder radius="0.02" length="0.32999999999999996"/></geometry>
+    </collision>
   </link>
   <joint name="LF_KFE" type="revolute">
     <parent link="LF_thigh"/>
@@ -106,6 +110,10 @@
       <mass value="0.9"/>
       <inertia ixx="0.011" ixy="0.0001" ixz="-5e-05" iyy="0.0006" iyz="0.0001" izz="0.011"/>
     </inertial>
+    <collision>
+      <origin xyz="0.0 -0.16499999999999998 0.0" rpy="1.5707963267948966 0.0 0"/>
+      <geometry><cylinder radius="0.02" length="0.32999999999999996"/></geometry>
+    </collision>
   </link>
   <joint name="RF_KFE" type="revolute">
     <parent link="RF_thigh"/>
@@ -159,6 +167,10 @@
       <mass value="0.9"/>
       <inertia ixx="0.011" ixy="-0.0001" ixz="-5e-05" iyy="0.0006" iyz="-0.0001" izz="0.011"/>
     </inertial>
+    <collision>
+      <origin xyz="0.0 -0.16499999999999998 0.0" rpy="1.5707963267948966 0.0 0"/>
+      <geometry><cylinder radius="0.02" length="0.32999999999999996"/></geometry>
+    </collision>
   </link>
   <joint name="LH_KFE" type="revolute">
     <parent link="LH_thigh"/>
@@ -212,6 +224,10 @@
       <mass value="0.9"/>
       <inertia ixx="0.011" ixy="-0.0001" ixz="5e-05" iyy="0.0006" iyz="0.0001" izz="0.011"/>
     </inertial>
+    <collision>
+      <origin xyz="0.0 -0.16499999999999998 0.0" rpy="1.5707963267948966 0.0 0"/>
+      <geometry><cylinder radius="0.02" length="0.32999999999999996"/></geometry>
+    </collision>
   </link>
   <joint name="RH_KFE" type="revolute">
     <parent link="RH_thigh"/>
