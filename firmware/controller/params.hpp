@@ -345,6 +345,17 @@ struct ControllerParams {
   Scalar step_up_threshold = 0.0;
   Scalar step_up_clearance = 0.04;
   Scalar step_up_rise = 0.0;
+  /// Riser re-plan [m] (0 = off): a swing adapted to a riser read ahead of it (a front
+  /// foot's climb or slide, above) that touches down between a quarter and three quarters of
+  /// the read height above its lift-off, on the ground (H_slip, as the climb), stopped on
+  /// neither the low ground nor the step: a knees-in robot's hind shank, its knee pointing
+  /// forward, rests on the riser's edge while the foot hangs 7-11 cm short of the face (README
+  /// "Shank collisions and the riser re-plan"). The swing is then re-planned from where the
+  /// foot is, as the swing collision reflex's (swing_reflex_backoff, _duration, _rise), once
+  /// per riser read (re-planned every adapted swing, the trot on rough ground stalled): its
+  /// apex the adapted one, its foothold this much further along the command, so that it lands
+  /// past the edge (within foothold_workspace_radius and max_step_length).
+  Scalar step_up_replan_reach = 0.0;
   int step_up_swings = 6;
   /// A front stance foot's slide off an edge also adapts the other front leg's next swing
   /// (a riser spans the path; read as it happens, during the stance) [-] (false = off).

@@ -199,6 +199,7 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
             other.step_up_height =
                 other.step_up_left > 0 ? std::fmax(other.step_up_height, sink) : sink;
             other.step_up_left = std::max(other.step_up_left, 1);
+            other.replan_armed = true;
             l.slide_read = true;
           } else if (other.step_up_left > 0) {
             other.step_up_height = std::fmax(other.step_up_height, sink);
@@ -231,6 +232,8 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
         if (p.rough_crawl_step_height > gp.step_height && out.schedule.gait == Gait::kCrawl)
           l.step_height += rough_s * (p.rough_crawl_step_height - gp.step_height);
         l.reflexes = 0;
+        l.reach = 0;
+        l.adapted_height = 0;
         l.t_contact = 0;  // the touch-down hold counts this swing's contact only
         // Rough-ground rise (rough_swing_rise): the trot swing rises before it advances.
         l.rise =
@@ -256,15 +259,21 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
             hind.step_up_height =
                 hind.step_up_left > 0 ? std::fmax(hind.step_up_height, stood) : stood;
             hind.step_up_left = p.step_up_swings;
+            hind.replan_armed = true;  // one riser re-plan per riser read
           }
           if (i >= 2 && stood > p.step_up_threshold) l.step_up_left = 0;  // it is up
+          // The riser re-plan is for a riser read ahead of the foot (a front foot's climb or
+          // slide), not for this foot's own slide (behind it, and on rough ground most often).
+          Scalar h_ahead = 0;
           if (l.step_up_left > 0) {
+            h_ahead = l.step_up_height;
             h = std::fmax(h, l.step_up_height);
             --l.step_up_left;
           }
           if (h > 0) {
             l.step_height = std::fmax(l.step_height, h + p.step_up_clearance);
             l.rise = std::fmax(l.rise, p.step_up_rise);
+            l.adapted_height = h_ahead;
           }
         }
         l.climb = 0;
@@ -314,6 +323,28 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       // tick of tolerance so that a hold of n ticks is n ticks whatever the rounding of dt.
       l.t_contact = in.contact[i] ? l.t_contact + in.dt : Scalar(0);
       const bool touched = in.contact[i] && l.t_contact + in.dt / 2 >= p.touchdown_hold_time;
+      // Riser re-plan (params.hpp step_up_replan_reach): an adapted swing stopped between the
+      // low ground and the riser's top (its shank on the edge) goes once more, over the edge.
+      if (detect && touched && p.step_up_replan_reach > 0 && l.adapted_height > 0 && l.reach == 0 &&
+          l.replan_armed) {
+        const Scalar up = heightOffPlane(l.H_slip, in.H_n_terrain);  // since lift-off [m]
+        if (up > l.adapted_height / 4 && up < 3 * l.adapted_height / 4) {
+          l.reach = p.step_up_replan_reach;
+          l.replan_armed = false;
+          // The apex stays the adapted one (at least the read height plus step_up_clearance
+          // above the first lift-off); the re-planned swing starts where the foot is.
+          l.H_p_liftoff = base.H_p_foot[i];
+          l.H_p_liftoff.head<2>() -= p.swing_reflex_backoff * l.H_u_step;
+          l.step_height = std::fmax(gp.step_height, l.H_z_apex - l.H_p_liftoff.z());
+          l.t_swing = 0;
+          l.t_contact = 0;
+          l.f_sw = l.f_sw_liftoff / p.swing_reflex_duration;
+          l.rise = std::fmax(l.rise, p.swing_reflex_rise);
+          l.state = LegState::kSwingUp;
+          q_des_.segment<3>(3 * i) = q_measured.segment<3>(3 * i);
+          continue;
+        }
+      }
       if ((detect && touched) || give_up) {
         out.blind_touchdown[i] = give_up && !in.contact[i];
         // Roughness: this foothold's height off the terrain plane (normal H_n_terrain)
@@ -545,8 +576,11 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       // the capture-point gain; the corrected foothold stays inside the leg workspace.
       const Scalar k_eff =
           pushFootholdGain(k_v, p.push_gain_scale * tau_lip_, dv.norm(), p.push_velocity_threshold);
+      // Riser re-plan (params.hpp step_up_replan_reach): past the edge, along the command.
+      const Vec2 H_reach =
+          v_cmd_norm > Scalar(1e-3) ? Vec2(l.reach * v_cmd / v_cmd_norm) : Vec2::Zero();
       const Vec2 H_vf =
-          boundToWorkspace(H_p_vf[i] - Vec2(0, lat_sway_touchdown[i]) + k_eff * dv +
+          boundToWorkspace(H_p_vf[i] + H_reach - Vec2(0, lat_sway_touchdown[i]) + k_eff * dv +
                                p.foothold_mean_velocity_gain * dv_mean_ + (neutral - T_sw) * v_des,
                            H_p_vf[i], p.foothold_workspace_radius);
       const Foothold fh =

@@ -103,6 +103,9 @@ class WalkingPatternGenerator {
     int reflexes = 0;                 ///< collision reflexes in this swing
     Scalar rise = 0;                  ///< swingPoint's rise of this swing, set at lift-off [-]
     Scalar lead = 0;                  ///< swingPoint's lead of this swing, set at lift-off [-]
+    Scalar reach = 0;                 ///< foothold moved along the command (riser re-plan) [m]
+    Scalar adapted_height = 0;        ///< riser read ahead (front climb) it is adapted to [m]
+    bool replan_armed = false;        ///< the riser re-plan left for the riser read last
     Scalar t_contact = 0;             ///< time eq. 18 has read contact without a break [s]
     // Step-up adaptation (params.hpp step_up_*):
     Vec3 H_slip = Vec3::Zero();    ///< stance: moved relative to the other stance feet since

@@ -30,6 +30,7 @@ ControllerParams stepUpOn() {
   p.step_up_clearance = 0.04;
   p.step_up_rise = 0.15;
   p.step_up_swings = 6;
+  p.step_up_replan_reach = 0;  // the riser re-plan has its own tests below
   return p;
 }
 
@@ -229,6 +230,89 @@ TEST(StepUp, AFootSinkingStraightDownOrTheBaseMovingAdaptsNothing) {
     for (std::size_t k = 0; k < sb.apex[i].size(); ++k)
       EXPECT_EQ(sb.apex[i][k], p.trot.step_height) << i << " " << k;
   }
+}
+
+/// The riser re-plan (params.hpp step_up_replan_reach): LF climbs 10 cm (lfStepsUp), so LH's
+/// next swings are adapted; during the first of them LH's measured foot rises `hang` m and
+/// stays there (0.05: its shank on the riser's edge, the foot in the air). Counts LH's
+/// re-plans (back to SwingUp from a descent, with no stance between) and records the x of its
+/// reference on the last tick of the first re-planned swing [m] (at the touch-down the reference
+/// restarts at the measured foot). LH's contact comes at the end of each swing, at its foothold.
+struct Replans {
+  int count = 0;
+  double x_touchdown = 0;
+};
+
+Replans lhHangs(const ControllerParams& p, double hang, bool every_adapted_swing = false) {
+  test::NominalWpg rig;
+  if (!test::makeNominalWpg("hyq", p, rig)) return {};
+  BaseState& base = rig.base;
+  const std::array<Vec3, kNFeet> nominal = base.H_p_foot;
+  WpgInput wi;
+  wi.dt = 0.001;
+  wi.gait = Gait::kTrot;
+  wi.H_v_des = Vec2(0.25, 0);
+  wi.H_v_kin = wi.H_v_des;
+  wi.height_des = p.nominal_height;
+  WpgOutput out;
+  std::array<Vec3, kNFeet> d;
+  d.fill(Vec3::Zero());
+  Script lf = lfStepsUp();
+  Replans r;
+  LegState prev = LegState::kStance;
+  double x_prev = 0;
+  int lh_phase = 0;  // 0 before its first adapted swing, 1 in it, 2 after
+  for (int k = 0; k < 4000; ++k) {
+    lf(k * wi.dt, out, d);
+    const bool lh_swinging = out.state[kLH] != LegState::kStance;
+    if (lh_phase == 0 && lh_swinging && out.swing_height[kLH] >= 0.1 + p.step_up_clearance - 1e-3)
+      lh_phase = 1;
+    if (lh_phase == 1 && !lh_swinging) lh_phase = 2;
+    if (lh_phase == 1) d[kLH].z() = std::fmin(Scalar(hang), d[kLH].z() + Scalar(0.002));
+    // Every adapted swing: after each touch-down the foot falls back to the ground, and the
+    // next adapted swing hangs again.
+    if (every_adapted_swing && lh_phase == 2) {
+      d[kLH].z() = 0;
+      if (lh_swinging && out.swing_height[kLH] >= 0.1 + p.step_up_clearance - 1e-3) lh_phase = 1;
+    }
+    for (int i = 0; i < kNFeet; ++i) {
+      base.H_p_foot[i] = nominal[i] + d[i];
+      wi.contact[i] = out.state[i] == LegState::kSwingDown || out.state[i] == LegState::kReaching;
+    }
+    // LH touches down at the end of its swing (kReaching), where its reference is the foothold.
+    wi.contact[kLH] = out.state[kLH] == LegState::kReaching;
+    rig.wpg.update(wi, base, rig.kin, p.q_nominal, out);
+    const LegState now = out.state[kLH];
+    if ((prev == LegState::kSwingDown || prev == LegState::kReaching) && now == LegState::kSwingUp)
+      ++r.count;
+    if (prev != LegState::kStance && now == LegState::kStance && r.count == 1 && r.x_touchdown == 0)
+      r.x_touchdown = x_prev;
+    prev = now;
+    x_prev = out.W_p_foot_des[kLH].x();
+  }
+  return r;
+}
+
+TEST(StepUp, AnAdaptedSwingStoppedHalfWayUpIsReplannedOnceFurtherForward) {
+  ControllerParams p = stepUpOn();
+  p.step_up_replan_reach = 0.08;
+  const Replans on = lhHangs(p, 0.05);
+  EXPECT_EQ(on.count, 1);  // once: the re-planned swing's own touch-down is not re-planned
+  // The same with the smallest reach: the re-planned foothold is `reach` further forward.
+  ControllerParams tiny = p;
+  tiny.step_up_replan_reach = 0.001;
+  const Replans ref = lhHangs(tiny, 0.05);
+  ASSERT_EQ(ref.count, 1);
+  EXPECT_NEAR(on.x_touchdown - ref.x_touchdown, 0.08 - 0.001, 0.005);
+  // Off, or a touch-down on the low ground (0 m) or on the step (0.1 m): no re-plan.
+  p.step_up_replan_reach = 0;
+  EXPECT_EQ(lhHangs(p, 0.05).count, 0);
+  p.step_up_replan_reach = 0.08;
+  EXPECT_EQ(lhHangs(p, 0.0).count, 0);
+  EXPECT_EQ(lhHangs(p, 0.1).count, 0);
+  // One re-plan per riser read: LF's one climb, so LH's later adapted swings hanging again are
+  // not re-planned.
+  EXPECT_EQ(lhHangs(p, 0.05, true).count, 1);
 }
 
 }  // namespace

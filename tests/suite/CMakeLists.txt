@@ -117,13 +117,13 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   # HyQ's 10 cm step up with the riser at 24 positions (x0 = 0.775 + 0.025 seed m; README
   # "Shank collisions"): since session 20 the shanks collide, and a hind shank on the
   # riser's edge stops its foot 7-11 cm short of the face: the crawl 23/24 -> 14/24, the
-  # trot 24/24 -> 2/24 (a target miss, explained in the README). Asserted at their floors
-  # (crawl 11, trot 1) so that a further regression shows; before the shanks: the crawl
-  # 13/24 before the lateral crawl sway (session 17), 23/24 with it, the trot 24/24 since
-  # the trailing-leg governor (16/24 before).
+  # trot 24/24 -> 2/24; with the riser re-plan (step_up_replan_reach) trot 21/24, crawl
+  # 17/24 (its 7 failures short by at most 6 cm). Asserted at trot 17 (P(<= 16) ~ 0.7 % at
+  # a rate of 0.875), crawl 13 (P(<= 12) ~ 2.5 % at 0.71; the rate without the re-plan would
+  # pass ~27 % of the time, the trot's ~0).
   wbc_suite_test(suite_steps_x_hyq suite_steps_x_hyq 600
                  --seeds 24 --jobs 2 --robots hyq --gaits trot,crawl --only step_x_up_10cm
-                 --require step_x_up_10cm/hyq/crawl>=11 --require step_x_up_10cm/hyq/trot>=1)
+                 --require step_x_up_10cm/hyq/crawl>=13 --require step_x_up_10cm/hyq/trot>=17)
 
   # The other 10 cm (ANYmal 8 cm) cells with the riser at a position per seed: ANYmal up, and
   # down for both robots and gaits, 10/10 each on the suite's seeds (session 18's table and
@@ -176,13 +176,13 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   # The 10 cm steps (8 cm for ANYmal) up and down, both robots and gaits (README "Step-up
   # adaptation"): up 0/1 before the step-up adaptation for HyQ trot ("short" 2.92 m), ANYmal
   # trot (a fall at 1.11 m) and ANYmal crawl ("short" 2.87 m), 1/1 with it; HyQ crawl up and
-  # every step down 1/1 before and after. HyQ's trot up is 0/1 again since the shanks
-  # collide (session 20, "short" 2.67 m: README "Shank collisions"), so not required here;
-  # its riser positions are asserted in suite_steps_x_hyq.
+  # every step down 1/1 before and after. HyQ's trot up went 1/1 -> 0/1 ("short" 2.67 m)
+  # when the shanks began to collide, and back to 1/1 (3.17 m) with the riser re-plan
+  # (session 20, README "Shank collisions").
   wbc_suite_test(suite_steps_10cm suite_steps_10cm 600
                  --jobs 2 --robots hyq,anymal --gaits trot,crawl
                  --only step_up_10cm,step_down_10cm
-                 --require step_up_10cm/hyq/crawl>=1
+                 --require step_up_10cm/hyq/trot>=1 --require step_up_10cm/hyq/crawl>=1
                  --require step_up_10cm/anymal/trot>=1 --require step_up_10cm/anymal/crawl>=1
                  --require step_down_10cm/hyq/trot>=1 --require step_down_10cm/anymal/trot>=1
                  --require step_down_10cm/anymal/crawl>=1)
