@@ -12,7 +12,7 @@
 //     the URDF inertias exactly);
 //  2. mj_loadXML + mj_saveLastXML give the robot as MJCF text;
 //  3. the MJCF is edited as text: <option>, contact defaults for the robot's
-//     collision geoms (foot spheres, trunk box), an IMU site and sensors,
+//     collision geoms (foot spheres, shank cylinders, trunk box), an IMU site and sensors,
 //     terrain, one torque motor per joint (gear 1, ctrlrange = URDF effort);
 //  4. that MJCF is compiled by mj_loadXML into the final model.
 //

@@ -324,9 +324,11 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       l.t_contact = in.contact[i] ? l.t_contact + in.dt : Scalar(0);
       const bool touched = in.contact[i] && l.t_contact + in.dt / 2 >= p.touchdown_hold_time;
       // Riser re-plan (params.hpp step_up_replan_reach): an adapted swing stopped between the
-      // low ground and the riser's top (its shank on the edge) goes once more, over the edge.
-      if (detect && touched && p.step_up_replan_reach > 0 && l.adapted_height > 0 && l.reach == 0 &&
-          l.replan_armed) {
+      // low ground and the riser's top (its shank on the edge) goes once more, over the edge;
+      // only while walking along a command (the reach is along it).
+      const bool walking = out.schedule.gait != Gait::kStand && in.H_v_des.norm() > Scalar(1e-3);
+      if (detect && touched && walking && p.step_up_replan_reach > 0 && l.adapted_height > 0 &&
+          l.reach == 0 && l.replan_armed) {
         const Scalar up = heightOffPlane(l.H_slip, in.H_n_terrain);  // since lift-off [m]
         if (up > l.adapted_height / 4 && up < 3 * l.adapted_height / 4) {
           l.reach = p.step_up_replan_reach;

@@ -105,7 +105,7 @@ class WalkingPatternGenerator {
     Scalar lead = 0;                  ///< swingPoint's lead of this swing, set at lift-off [-]
     Scalar reach = 0;                 ///< foothold moved along the command (riser re-plan) [m]
     Scalar adapted_height = 0;        ///< riser read ahead (front climb) it is adapted to [m]
-    bool replan_armed = false;        ///< the riser re-plan left for the riser read last
+    bool replan_armed = false;        ///< a re-plan is still allowed for the latest riser read
     Scalar t_contact = 0;             ///< time eq. 18 has read contact without a break [s]
     // Step-up adaptation (params.hpp step_up_*):
     Vec3 H_slip = Vec3::Zero();    ///< stance: moved relative to the other stance feet since

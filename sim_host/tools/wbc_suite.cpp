@@ -342,9 +342,14 @@ int main(int argc, char** argv) {
   }
   // A file for a robot that is not run would be ignored without a word.
   for (const auto* files : {&o.params, &o.urdf})
-    for (const auto& [robot, file] : *files)
+    for (const auto& [robot, file] : *files) {
+      if (std::none_of(std::begin(kRobots), std::end(kRobots), [&](const RobotInfo& k) {
+            return k.name == robot && (kHavePublished || !k.published);
+          }))
+        return usage("a file is given for unknown robot '" + robot + "' (known: " + known + ")");
       if (std::find(o.robots.begin(), o.robots.end(), robot) == o.robots.end())
         return usage("a file is given for robot '" + robot + "', which is not run (--robots)");
+    }
   if (o.wbc_sim.empty()) {
     std::error_code ec;
     const fs::path self = fs::read_symlink("/proc/self/exe", ec);

@@ -241,6 +241,7 @@ TEST(StepUp, AFootSinkingStraightDownOrTheBaseMovingAdaptsNothing) {
 struct Replans {
   int count = 0;
   double x_touchdown = 0;
+  double x_next = 0;  ///< the same for LH's next swing (its foothold as planned again) [m]
 };
 
 Replans lhHangs(const ControllerParams& p, double hang, bool every_adapted_swing = false) {
@@ -285,8 +286,12 @@ Replans lhHangs(const ControllerParams& p, double hang, bool every_adapted_swing
     const LegState now = out.state[kLH];
     if ((prev == LegState::kSwingDown || prev == LegState::kReaching) && now == LegState::kSwingUp)
       ++r.count;
-    if (prev != LegState::kStance && now == LegState::kStance && r.count == 1 && r.x_touchdown == 0)
-      r.x_touchdown = x_prev;
+    if (prev != LegState::kStance && now == LegState::kStance && r.count == 1) {
+      if (r.x_touchdown == 0)
+        r.x_touchdown = x_prev;
+      else if (r.x_next == 0)
+        r.x_next = x_prev;
+    }
     prev = now;
     x_prev = out.W_p_foot_des[kLH].x();
   }
@@ -304,12 +309,20 @@ TEST(StepUp, AnAdaptedSwingStoppedHalfWayUpIsReplannedOnceFurtherForward) {
   const Replans ref = lhHangs(tiny, 0.05);
   ASSERT_EQ(ref.count, 1);
   EXPECT_NEAR(on.x_touchdown - ref.x_touchdown, 0.08 - 0.001, 0.005);
+  // The reach is that swing's only: LH's next foothold is planned as without it.
+  ASSERT_NE(on.x_next, 0);
+  EXPECT_NEAR(on.x_next, ref.x_next, 0.005);
   // Off, or a touch-down on the low ground (0 m) or on the step (0.1 m): no re-plan.
   p.step_up_replan_reach = 0;
   EXPECT_EQ(lhHangs(p, 0.05).count, 0);
   p.step_up_replan_reach = 0.08;
   EXPECT_EQ(lhHangs(p, 0.0).count, 0);
   EXPECT_EQ(lhHangs(p, 0.1).count, 0);
+  // The band: a quarter to three quarters of the read height (LF's 0.1 m).
+  EXPECT_EQ(lhHangs(p, 0.02).count, 0);
+  EXPECT_EQ(lhHangs(p, 0.03).count, 1);
+  EXPECT_EQ(lhHangs(p, 0.07).count, 1);
+  EXPECT_EQ(lhHangs(p, 0.08).count, 0);
   // One re-plan per riser read: LF's one climb, so LH's later adapted swings hanging again are
   // not re-planned.
   EXPECT_EQ(lhHangs(p, 0.05, true).count, 1);

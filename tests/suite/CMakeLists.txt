@@ -119,8 +119,9 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   # riser's edge stops its foot 7-11 cm short of the face: the crawl 23/24 -> 14/24, the
   # trot 24/24 -> 2/24; with the riser re-plan (step_up_replan_reach) trot 21/24, crawl
   # 17/24 (its 7 failures short by at most 6 cm). Asserted at trot 17 (P(<= 16) ~ 0.7 % at
-  # a rate of 0.875), crawl 13 (P(<= 12) ~ 2.5 % at 0.71; the rate without the re-plan would
-  # pass ~27 % of the time, the trot's ~0).
+  # a rate of 0.875), crawl 13 (P(<= 12) ~ 2.5 % at 0.71). Without the re-plan the trot's
+  # floor fails (P(>= 17) ~ 0 at 2/24); the crawl's would still pass ~73 % of the time at
+  # 14/24, so only the trot's guards the re-plan.
   wbc_suite_test(suite_steps_x_hyq suite_steps_x_hyq 600
                  --seeds 24 --jobs 2 --robots hyq --gaits trot,crawl --only step_x_up_10cm
                  --require step_x_up_10cm/hyq/crawl>=13 --require step_x_up_10cm/hyq/trot>=17)
@@ -195,7 +196,7 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   # wbc-sim command line of that robot (and only of it).
   set(urdf_ ${PROJECT_SOURCE_DIR}/robots/hyq/hyq.urdf)
   add_test(NAME suite_bad_input_files
-           COMMAND sh -c "out=$($<TARGET_FILE:wbc-suite> --robots hyq --urdf anymal=${urdf_} 2>&1); test $? -eq 2 && echo \"$out\" | grep -q \"robot 'anymal', which is not run\" && out=$($<TARGET_FILE:wbc-suite> --robots hyq --urdf hyq=/nonexistent.urdf 2>&1); test $? -eq 2 && echo \"$out\" | grep -q \"urdf: no file '/nonexistent.urdf'\"")
+           COMMAND sh -c "out=$($<TARGET_FILE:wbc-suite> --robots hyq --urdf anymal=${urdf_} 2>&1); test $? -eq 2 && echo \"$out\" | grep -q \"robot 'anymal', which is not run\" && out=$($<TARGET_FILE:wbc-suite> --robots hyq --urdf hyq=/nonexistent.urdf 2>&1); test $? -eq 2 && echo \"$out\" | grep -q \"urdf: no file '/nonexistent.urdf'\" && out=$($<TARGET_FILE:wbc-suite> --params hqy=${urdf_} 2>&1); test $? -eq 2 && echo \"$out\" | grep -q \"unknown robot 'hqy'\"")
   add_test(NAME suite_urdf_passed_to_wbc_sim
            COMMAND sh -c "out=$($<TARGET_FILE:wbc-suite> --robots hyq,anymal --only flat --urdf hyq=${urdf_} --list) && test $(echo \"$out\" | grep -c -- '--robot hyq .*--urdf ${urdf_}') -eq 2 && test $(echo \"$out\" | grep -c -- '--urdf') -eq 2")
   set_tests_properties(suite_bad_input_files suite_urdf_passed_to_wbc_sim PROPERTIES LABELS suite)
