@@ -209,6 +209,20 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
     }
   }
 
+  // A swing re-planned from where the foot is (collision reflex, riser re-plan): the same
+  // foothold, eq. 19-25 re-plan it from the new lift-off, backed off along the travel
+  // direction, up to the swing's apex H_z_apex, in swing_reflex_duration of its T_sw; the
+  // reference restarts at the measured leg (it stops pushing into the obstacle).
+  const auto replanSwing = [&](Leg& l, int i) {
+    l.H_p_liftoff = base.H_p_foot[i];
+    l.H_p_liftoff.head<2>() -= p.swing_reflex_backoff * l.H_u_step;
+    l.step_height = std::fmax(gp.step_height, l.H_z_apex - l.H_p_liftoff.z());
+    l.t_swing = 0;
+    l.f_sw = l.f_sw_liftoff / p.swing_reflex_duration;
+    l.state = LegState::kSwingUp;
+    q_des_.segment<3>(3 * i) = q_measured.segment<3>(3 * i);
+  };
+
   // ---- per-leg state machine (Fig. 5) with haptic touch-down (§3.3, §4.3) ----
   for (int i = 0; i < kNFeet; ++i) {
     Leg& l = legs_[i];
@@ -301,17 +315,8 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
           out.swing_back_force[i] > p.swing_reflex_force &&
           out.swing_back_force[i] > p.swing_reflex_ratio * H_F.dot(in.H_n_terrain)) {
         ++l.reflexes;
-        // Re-plan from where the foot is (same foothold, eq. 19-25 re-plan it from the new
-        // lift-off): back off along the travel direction, apex raised above the last one.
-        l.H_p_liftoff = base.H_p_foot[i];
-        l.H_p_liftoff.head<2>() -= p.swing_reflex_backoff * l.H_u_step;
-        l.H_z_apex += p.swing_reflex_height;
-        l.step_height = std::fmax(gp.step_height, l.H_z_apex - l.H_p_liftoff.z());
-        l.t_swing = 0;
-        l.f_sw = l.f_sw_liftoff / p.swing_reflex_duration;
-        l.state = LegState::kSwingUp;
-        // Stop pushing into the obstacle: the reference restarts at the measured leg.
-        q_des_.segment<3>(3 * i) = q_measured.segment<3>(3 * i);
+        l.H_z_apex += p.swing_reflex_height;  // apex raised above the last one
+        replanSwing(l, i);
         continue;
       }
       const bool detect = l.state == LegState::kSwingDown || l.state == LegState::kReaching;
@@ -326,24 +331,17 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       // Riser re-plan (params.hpp step_up_replan_reach): an adapted swing stopped between the
       // low ground and the riser's top (its shank on the edge) goes once more, over the edge;
       // only while walking along a command (the reach is along it).
-      const bool walking = out.schedule.gait != Gait::kStand && in.H_v_des.norm() > Scalar(1e-3);
-      if (detect && touched && walking && p.step_up_replan_reach > 0 && l.adapted_height > 0 &&
-          l.reach == 0 && l.replan_armed) {
+      if (detect && touched && p.step_up_replan_reach > 0 && l.adapted_height > 0 && l.reach == 0 &&
+          l.replan_armed && out.schedule.gait != Gait::kStand && in.H_v_des.norm() > Scalar(1e-3)) {
         const Scalar up = heightOffPlane(l.H_slip, in.H_n_terrain);  // since lift-off [m]
         if (up > l.adapted_height / 4 && up < 3 * l.adapted_height / 4) {
           l.reach = p.step_up_replan_reach;
           l.replan_armed = false;
           // The apex stays the adapted one (at least the read height plus step_up_clearance
-          // above the first lift-off); the re-planned swing starts where the foot is.
-          l.H_p_liftoff = base.H_p_foot[i];
-          l.H_p_liftoff.head<2>() -= p.swing_reflex_backoff * l.H_u_step;
-          l.step_height = std::fmax(gp.step_height, l.H_z_apex - l.H_p_liftoff.z());
-          l.t_swing = 0;
+          // above the first lift-off).
           l.t_contact = 0;
-          l.f_sw = l.f_sw_liftoff / p.swing_reflex_duration;
           l.rise = std::fmax(l.rise, p.swing_reflex_rise);
-          l.state = LegState::kSwingUp;
-          q_des_.segment<3>(3 * i) = q_measured.segment<3>(3 * i);
+          replanSwing(l, i);
           continue;
         }
       }

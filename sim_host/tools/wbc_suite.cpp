@@ -271,6 +271,13 @@ pid_t start(Run& r) {
   return rc == 0 ? pid : -1;
 }
 
+/// A robot this wbc-suite can run (the published descriptions only when built with them).
+bool knownRobot(const std::string& name) {
+  return std::any_of(std::begin(kRobots), std::end(kRobots), [&](const RobotInfo& k) {
+    return k.name == name && (kHavePublished || !k.published);
+  });
+}
+
 int usage(const std::string& msg) {
   std::cerr << "wbc-suite: error: " << msg
             << "\nusage: wbc-suite [--out DIR] [--jobs N] [--seeds N] [--robots A,B] "
@@ -307,10 +314,7 @@ int main(int argc, char** argv) {
     } else if (a == "--robots") {
       o.robots = split(val(), ',');
       for (const auto& r : o.robots)
-        if (std::none_of(std::begin(kRobots), std::end(kRobots), [&](const RobotInfo& k) {
-              return k.name == r && (kHavePublished || !k.published);
-            }))
-          return usage("unknown robot '" + r + "' (known: " + known + ")");
+        if (!knownRobot(r)) return usage("unknown robot '" + r + "' (known: " + known + ")");
     } else if (a == "--gaits") {
       o.gaits = split(val(), ',');
       for (const auto& g : o.gaits)
@@ -343,9 +347,7 @@ int main(int argc, char** argv) {
   // A file for a robot that is not run would be ignored without a word.
   for (const auto* files : {&o.params, &o.urdf})
     for (const auto& [robot, file] : *files) {
-      if (std::none_of(std::begin(kRobots), std::end(kRobots), [&](const RobotInfo& k) {
-            return k.name == robot && (kHavePublished || !k.published);
-          }))
+      if (!knownRobot(robot))
         return usage("a file is given for unknown robot '" + robot + "' (known: " + known + ")");
       if (std::find(o.robots.begin(), o.robots.end(), robot) == o.robots.end())
         return usage("a file is given for robot '" + robot + "', which is not run (--robots)");

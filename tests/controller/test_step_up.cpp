@@ -46,6 +46,17 @@ struct Swings {
   std::array<std::vector<double>, kNFeet> advance;
 };
 
+/// The WPG's input of a trot at 0.25 m/s (command = measured velocity), 1 ms ticks.
+WpgInput trotInput(const ControllerParams& p) {
+  WpgInput wi;
+  wi.dt = 0.001;
+  wi.gait = Gait::kTrot;
+  wi.H_v_des = Vec2(0.25, 0);
+  wi.H_v_kin = wi.H_v_des;
+  wi.height_des = p.nominal_height;
+  return wi;
+}
+
 /// HyQ trotting at 0.25 m/s (command = measured velocity), touch-down as soon as detection is
 /// on; `script` moves the measured feet. Runs `seconds` and records every swing.
 Swings trot(const ControllerParams& p, const Script& script, double seconds) {
@@ -55,12 +66,7 @@ Swings trot(const ControllerParams& p, const Script& script, double seconds) {
   const ModelKinematics& kin = rig.kin;
   BaseState& base = rig.base;
   const std::array<Vec3, kNFeet> nominal = base.H_p_foot;
-  WpgInput wi;
-  wi.dt = 0.001;
-  wi.gait = Gait::kTrot;
-  wi.H_v_des = Vec2(0.25, 0);
-  wi.H_v_kin = wi.H_v_des;
-  wi.height_des = p.nominal_height;
+  WpgInput wi = trotInput(p);
   WpgOutput out;
   Swings s;
   std::array<double, kNFeet> t_lift{};
@@ -249,12 +255,7 @@ Replans lhHangs(const ControllerParams& p, double hang, bool every_adapted_swing
   if (!test::makeNominalWpg("hyq", p, rig)) return {};
   BaseState& base = rig.base;
   const std::array<Vec3, kNFeet> nominal = base.H_p_foot;
-  WpgInput wi;
-  wi.dt = 0.001;
-  wi.gait = Gait::kTrot;
-  wi.H_v_des = Vec2(0.25, 0);
-  wi.H_v_kin = wi.H_v_des;
-  wi.height_des = p.nominal_height;
+  WpgInput wi = trotInput(p);
   WpgOutput out;
   std::array<Vec3, kNFeet> d;
   d.fill(Vec3::Zero());
