@@ -177,6 +177,8 @@ ControllerParams read(const Reader& r) {
   p.rough_step_height = r.number("gait.rough_step_height", 0, 0.5);
   p.rough_crawl_step_height = r.number("gait.rough_crawl_step_height", 0, 0.5);
   p.rough_swing_rise = r.number("gait.rough_swing_rise", 0, 0.9);
+  p.crawl_speed_gain = r.number("gait.crawl_speed_gain", 0, 10);
+  p.crawl_speed_boost_max = r.number("gait.crawl_speed_boost_max", 0, 1);
   p.swing_lead = r.number("gait.swing_lead", 0, 0.5);
   // At most 0.7: above it the WPG treats a gait as three-legged (crawl neutral point and
   // sway), which a trot is not.

@@ -120,6 +120,11 @@ struct ControllerParams {
   /// Trot swing on rough ground: x of eq. 26 starts after this fraction of T_sw (rise
   /// first, swingPoint's `rise`) at roughness_high, interpolated like the apex [-] (0 = off).
   Scalar rough_swing_rise = 0;
+  /// Crawl speed loop: integral gain on v_cmd - v_kin (stance-leg kinematics, no base
+  /// velocity estimate) added to the crawl's v_d [1/s] (0 = off), and its bound as a
+  /// fraction of |v_cmd| [-].
+  Scalar crawl_speed_gain = 0;
+  Scalar crawl_speed_boost_max = Scalar(0.2);
   /// Every swing (faded out on slopes, slope_lead_pitch_*): x of eq. 26 completes this
   /// fraction of T_sw early and the rest of the descent is along z of the swing frame alone
   /// (swingPoint's `lead`), set at each lift-off [-] (0 = eq. 26). A foot meeting the ground

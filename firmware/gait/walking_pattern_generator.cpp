@@ -81,6 +81,7 @@ void WalkingPatternGenerator::reset(const VecJ& q_measured) {
   trot_hold_time_ = 0;
   v_scale_ = 1;
   dv_mean_.setZero();
+  crawl_boost_.setZero();
   p_prev_valid_ = false;
   scheduler_.setTrotTiming(params_->trot.swing_frequency, params_->trot.duty_factor);
 }
@@ -484,7 +485,23 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   }
   constexpr Scalar kVScaleTime = Scalar(0.1);  // full range in this time [s]
   v_scale_ += clamp(v_scale_target - v_scale_, -in.dt / kVScaleTime, in.dt / kVScaleTime);
-  const Vec2 v_des = v_scale_ * v_cmd;
+  // Crawl speed loop (params.hpp crawl_speed_gain): three feet carry the base, and the stance
+  // references pulled towards the measured feet (stance_tracking_gain) give way to the lag
+  // they meet, so the crawl walks short of v_d (HyQ 6 % on flat). The integral of the speed
+  // error from the stance legs' kinematics (the lateral sway's commanded rate taken out) is
+  // added to the velocity the sweep carries and the footholds plan for, bounded by
+  // crawl_speed_boost_max |v_cmd|; outside the walking crawl it is dropped.
+  if (p.crawl_speed_gain > 0 && three_legged && out.schedule.gait == Gait::kCrawl &&
+      v_cmd_norm > Scalar(1e-3)) {
+    crawl_boost_ += in.dt * p.crawl_speed_gain * (v_cmd - (in.H_v_kin - lat_sway_rate));
+    const Scalar bound = p.crawl_speed_boost_max * v_cmd_norm;
+    const Scalar n = crawl_boost_.norm();
+    if (n > bound) crawl_boost_ *= bound / n;
+  } else {
+    crawl_boost_.setZero();
+  }
+  out.crawl_boost = crawl_boost_;
+  const Vec2 v_des = v_scale_ * v_cmd + crawl_boost_;
   out.v_scale = v_scale_;
   // Speed error from the stance legs' kinematics (the foothold corrections below).
   // The lateral sway is commanded motion, not a speed error.

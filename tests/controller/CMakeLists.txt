@@ -138,3 +138,5 @@ wbc_wpg_test(test_trail_governor)
 wbc_wpg_test(test_height_rise)
 
 wbc_wpg_test(test_foothold_mean_velocity)
+
+wbc_wpg_test(test_crawl_speed_loop)

@@ -111,6 +111,9 @@ TEST(CrawlSway, StanceReferencesCarryTheSwayRate) {
   // 0.04 of a cycle; x, z untouched.
   ControllerParams off = hyqParams();
   off.crawl_lateral_sway = 0;
+  // The speed loop off: the rig's base does not sway, so the loop would integrate the sway
+  // rate as a speed error and move the references by it.
+  off.crawl_speed_gain = 0;
   ControllerParams on = off;
   const double A = 0.02;
   on.crawl_lateral_sway = A;
@@ -156,7 +159,8 @@ TEST(CrawlSway, FootholdsArePlannedForTheSwayAtTouchDown) {
       ControllerParams off = hyqParams();
       off.crawl_velocity_gain = k;
       off.crawl_lateral_sway = 0;
-      off.load_ramp_time = 0;  // the clock holds for a lift-off this far ahead: none
+      off.crawl_speed_gain = 0;  // the unswayed rig reads the sway rate as a speed error
+      off.load_ramp_time = 0;    // the clock holds for a lift-off this far ahead: none
       ControllerParams on = off;
       const double A = 0.02;
       on.crawl_lateral_sway = A;

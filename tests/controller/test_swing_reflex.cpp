@@ -360,8 +360,12 @@ TEST(SwingLead, TheSwingIsAtItsFootholdBeforeItsEndExceptOnSlopes) {
 }
 
 TEST(RoughCrawlStepHeight, InterpolatedOverTheRoughnessBandAndIndependentOfTheTrotKey) {
+  // The key's own values (HyQ used 0.1 -> 0.12 m until session 21; its committed crawl apex
+  // 0.14 m now leaves the key at 0, off): the mechanism, not a committed setting.
   ControllerParams p = hyqParams();
-  ASSERT_GT(p.rough_crawl_step_height, p.crawl.step_height);
+  p.crawl.step_height = 0.1;
+  p.rough_crawl_step_height = 0.12;
+  p.crawl_speed_gain = 0;   // the rig's v_kin is v_d: no speed error to integrate
   p.rough_step_height = 0;  // the trot's key does not touch the crawl
   // Crawl at 0.15 m/s with the LF-RH feet `dz` above RF-LH: every touch-down then reads
   // |2 dz / 3| off the plane through the three feet down, the filtered roughness tends to
