@@ -280,6 +280,7 @@ ControllerParams read(const Reader& r) {
   p.step_up_clearance = r.number("gait.step_up_clearance", 0, 0.5);
   p.step_up_rise = r.number("gait.step_up_rise", 0, 0.9);
   p.step_up_replan_reach = r.number("gait.step_up_replan_reach", 0, 0.3);
+  p.step_up_replan_retry = r.boolean("gait.step_up_replan_retry");
   p.step_up_swings = static_cast<int>(r.number("gait.step_up_swings", 0, 100));
   p.step_up_across = r.boolean("gait.step_up_across");
   return p;

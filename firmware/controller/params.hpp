@@ -361,6 +361,12 @@ struct ControllerParams {
   /// apex the adapted one, its foothold this much further along the command, so that it lands
   /// past the edge (within foothold_workspace_radius and max_step_length).
   Scalar step_up_replan_reach = 0.0;
+  /// Riser re-plan retry: a re-planned hind swing that stops in the same band again, while
+  /// the other hind leg is adapted too (both front feet climbed: a riser across the path),
+  /// arms the re-plan for that leg's next adapted swing (at most step_up_swings per riser
+  /// read). Re-arming every adapted swing cost HyQ +-6 cm passes (README "The riser re-plan's
+  /// retry").
+  bool step_up_replan_retry = false;
   int step_up_swings = 6;
   /// A front stance foot's slide off an edge also adapts the other front leg's next swing
   /// (a riser spans the path; read as it happens, during the stance) [-] (false = off).

@@ -332,10 +332,19 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       // Riser re-plan (params.hpp step_up_replan_reach): an adapted swing stopped between the
       // low ground and the riser's top (its shank on the edge) goes once more, over the edge;
       // only while walking along a command (the reach is along it).
+      const Scalar up = heightOffPlane(l.H_slip, in.H_n_terrain);  // since lift-off [m]
+      const bool in_band = up > l.adapted_height / 4 && up < 3 * l.adapted_height / 4;
+      // Retry (step_up_replan_retry): a re-planned hind swing stopped in the band again, while
+      // the other hind leg is adapted too (both front feet climbed: a riser across the path,
+      // not one high spot of rough ground), arms the re-plan for this leg's next adapted swing.
+      const int other_hind = i >= 2 ? 5 - i : i;  // LH <-> RH (unused for a front leg)
+      if (i >= 2 && detect && touched && p.step_up_replan_retry && l.reach > 0 &&
+          l.adapted_height > 0 && in_band &&
+          (legs_[other_hind].adapted_height > 0 || legs_[other_hind].step_up_left > 0))
+        l.replan_armed = true;
       if (detect && touched && p.step_up_replan_reach > 0 && l.adapted_height > 0 && l.reach == 0 &&
           l.replan_armed && out.schedule.gait != Gait::kStand && in.H_v_des.norm() > Scalar(1e-3)) {
-        const Scalar up = heightOffPlane(l.H_slip, in.H_n_terrain);  // since lift-off [m]
-        if (up > l.adapted_height / 4 && up < 3 * l.adapted_height / 4) {
+        if (in_band) {
           l.reach = p.step_up_replan_reach;
           l.replan_armed = false;
           // The apex stays the adapted one (at least the read height plus step_up_clearance

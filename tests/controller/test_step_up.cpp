@@ -30,7 +30,8 @@ ControllerParams stepUpOn() {
   p.step_up_clearance = 0.04;
   p.step_up_rise = 0.15;
   p.step_up_swings = 6;
-  p.step_up_replan_reach = 0;  // the riser re-plan has its own tests below
+  p.step_up_replan_reach = 0;  // the riser re-plan and its retry have their own tests below
+  p.step_up_replan_retry = false;
   return p;
 }
 
@@ -250,7 +251,22 @@ struct Replans {
   double x_next = 0;  ///< the same for LH's next swing (its foothold as planned again) [m]
 };
 
-Replans lhHangs(const ControllerParams& p, double hang, bool every_adapted_swing = false) {
+/// LF climbs 10 cm during its first swing (lfStepsUp); with `rf_too`, RF as well during its own
+/// first swing (a riser across the path: both hind legs are then adapted).
+Script frontsStepUp(bool rf_too) {
+  return [lf = lfStepsUp(), rf_too, phase = 0](double t, const WpgOutput& out,
+                                               std::array<Vec3, kNFeet>& d) mutable {
+    lf(t, out, d);
+    if (!rf_too) return;
+    const bool swinging = out.state[kRF] != LegState::kStance;
+    if (phase == 0 && swinging) phase = 1;
+    if (phase == 1 && !swinging) phase = 2;
+    if (phase == 1) d[kRF].z() = std::fmin(0.1, d[kRF].z() + 0.002);
+  };
+}
+
+Replans lhHangs(const ControllerParams& p, double hang, bool every_adapted_swing = false,
+                bool rf_climbs = false) {
   test::NominalWpg rig;
   if (!test::makeNominalWpg("hyq", p, rig)) return {};
   BaseState& base = rig.base;
@@ -259,7 +275,7 @@ Replans lhHangs(const ControllerParams& p, double hang, bool every_adapted_swing
   WpgOutput out;
   std::array<Vec3, kNFeet> d;
   d.fill(Vec3::Zero());
-  Script lf = lfStepsUp();
+  Script lf = frontsStepUp(rf_climbs);
   Replans r;
   LegState prev = LegState::kStance;
   double x_prev = 0;
@@ -327,6 +343,25 @@ TEST(StepUp, AnAdaptedSwingStoppedHalfWayUpIsReplannedOnceFurtherForward) {
   // One re-plan per riser read: LF's one climb, so LH's later adapted swings hanging again are
   // not re-planned.
   EXPECT_EQ(lhHangs(p, 0.05, true).count, 1);
+  EXPECT_EQ(lhHangs(p, 0.05, true, true).count, 1);  // RF climbing too: the same, retry off
+}
+
+TEST(StepUp, TheRetryReplansAgainOnlyWhenBothFrontFeetClimbed) {
+  ControllerParams p = stepUpOn();
+  p.step_up_replan_reach = 0.08;
+  p.step_up_replan_retry = true;
+  // LH hangs in every adapted swing, both front feet up (RH adapted too): the re-planned
+  // swing stopped in the band again arms the next adapted swing's re-plan, and so on while
+  // LH's adapted swings last (step_up_swings = 6; the re-planned ones count as one each).
+  const int both = lhHangs(p, 0.05, true, true).count;
+  EXPECT_GE(both, 3);
+  EXPECT_LE(both, p.step_up_swings);
+  // LF alone climbed (one high spot, RH not adapted): once, as without the retry.
+  EXPECT_EQ(lhHangs(p, 0.05, true, false).count, 1);
+  // A re-planned swing landing on the step (0.1 m) or back on the low ground: no hang, no
+  // retry; one hang only (the next adapted swings on the step): one re-plan.
+  EXPECT_EQ(lhHangs(p, 0.1, true, true).count, 0);
+  EXPECT_EQ(lhHangs(p, 0.05, false, true).count, 1);
 }
 
 }  // namespace

@@ -115,16 +115,16 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
                  --require step_down_10cm/hyq/crawl>=1)
 
   # HyQ's 10 cm step up with the riser at 24 positions (x0 = 0.775 + 0.025 seed m; README
-  # "Shank collisions"): since session 20 the shanks collide, and a hind shank on the
-  # riser's edge stops its foot 7-11 cm short of the face: the crawl 23/24 -> 14/24, the
-  # trot 24/24 -> 2/24; with the riser re-plan (step_up_replan_reach) trot 21/24, crawl
-  # 17/24 (its 7 failures short by at most 6 cm). Asserted at trot 17 (P(<= 16) ~ 0.7 % at
-  # a rate of 0.875), crawl 13 (P(<= 12) ~ 2.5 % at 0.71). Without the re-plan the trot's
-  # floor fails (P(>= 17) ~ 0 at 2/24); the crawl's would still pass ~73 % of the time at
-  # 14/24, so only the trot's guards the re-plan.
+  # "Shank collisions", "HyQ's crawl over a riser", "The riser re-plan's retry"): since
+  # session 20 the shanks collide, and a hind shank on the riser's edge stops its foot 7-11 cm
+  # short of the face (trot 24/24 -> 2/24, crawl 23/24 -> 14/24); with the riser re-plan trot
+  # 21/24, crawl 17/24; session 21, with the crawl speed loop and apex 0.14 m, crawl 24/24
+  # (96/96 over 96 positions 6.25 mm apart), with the re-plan's retry trot 24/24 (93/96).
+  # Asserted at trot 22 (P(<= 21) ~ 4 % at a rate of 0.97; without the retry 21/24 here) and
+  # crawl 22 (P(<= 21) < 1 % at 0.99; without the speed loop and apex 17/24 here).
   wbc_suite_test(suite_steps_x_hyq suite_steps_x_hyq 600
                  --seeds 24 --jobs 2 --robots hyq --gaits trot,crawl --only step_x_up_10cm
-                 --require step_x_up_10cm/hyq/crawl>=13 --require step_x_up_10cm/hyq/trot>=17)
+                 --require step_x_up_10cm/hyq/crawl>=22 --require step_x_up_10cm/hyq/trot>=22)
 
   # The other 10 cm (ANYmal 8 cm) cells with the riser at a position per seed: ANYmal up, and
   # down for both robots and gaits, 10/10 each on the suite's seeds (session 18's table and

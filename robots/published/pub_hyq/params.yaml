@@ -81,6 +81,7 @@ gait:
   step_up_clearance: 0.04     # adapted apex: at least the read height + this above lift-off [m]
   step_up_rise: 0.15           # adapted swing rises first for this fraction of T_sw [-]
   step_up_replan_reach: 0.08  # riser re-plan: an adapted swing stopped half-way up goes over, foothold this much further, 0 = off [m]
+  step_up_replan_retry: true   # ... a re-planned hind swing stopped half-way up again, the other hind adapted too: the next adapted swing re-plans as well (README "The riser re-plan's retry") [-]
   step_up_swings: 6           # the same-side hind leg's swings adapted after a front foot climbed [-]
   step_up_across: false       # true: a front foot's slide off an edge also adapts the other front leg's next swing [-]
   # HyQ: a four-feet phase at each diagonal switch on rough ground, faded out on slopes
