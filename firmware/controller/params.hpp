@@ -120,9 +120,10 @@ struct ControllerParams {
   /// Trot swing on rough ground: x of eq. 26 starts after this fraction of T_sw (rise
   /// first, swingPoint's `rise`) at roughness_high, interpolated like the apex [-] (0 = off).
   Scalar rough_swing_rise = 0;
-  /// Crawl speed loop: integral gain on v_cmd - v_kin (stance-leg kinematics, no base
-  /// velocity estimate) added to the crawl's v_d [1/s] (0 = off), and its bound as a
-  /// fraction of |v_cmd| [-].
+  /// Crawl speed loop, in the walking crawl only: integral gain on v_cmd - v_kin (stance-leg
+  /// kinematics with the lateral sway's commanded rate taken out; no base velocity estimate)
+  /// added to the crawl's v_d [1/s] (0 = off), and its bound as a fraction of |v_cmd| [-].
+  /// Faded out over 0.1 s outside the walking crawl, dropped standing.
   Scalar crawl_speed_gain = 0;
   Scalar crawl_speed_boost_max = Scalar(0.2);
   /// Every swing (faded out on slopes, slope_lead_pitch_*): x of eq. 26 completes this
@@ -357,7 +358,8 @@ struct ControllerParams {
   /// forward, rests on the riser's edge while the foot hangs 7-11 cm short of the face (README
   /// "Shank collisions and the riser re-plan"). The swing is then re-planned from where the
   /// foot is, as the swing collision reflex's (swing_reflex_backoff, _duration, _rise), once
-  /// per riser read (re-planned every adapted swing, the trot on rough ground stalled): its
+  /// per riser read (re-planned every adapted swing, the trot on rough ground stalled; see
+  /// step_up_replan_retry for the one exception): its
   /// apex the adapted one, its foothold this much further along the command, so that it lands
   /// past the edge (within foothold_workspace_radius and max_step_length).
   Scalar step_up_replan_reach = 0.0;

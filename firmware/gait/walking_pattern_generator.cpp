@@ -274,7 +274,7 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
             hind.step_up_height =
                 hind.step_up_left > 0 ? std::fmax(hind.step_up_height, stood) : stood;
             hind.step_up_left = p.step_up_swings;
-            hind.replan_armed = true;  // one riser re-plan per riser read
+            hind.replan_armed = true;  // one riser re-plan per riser read (and retries)
           }
           if (i >= 2 && stood > p.step_up_threshold) l.step_up_left = 0;  // it is up
           // The riser re-plan is for a riser read ahead of the foot (a front foot's climb or
@@ -330,7 +330,8 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       l.t_contact = in.contact[i] ? l.t_contact + in.dt : Scalar(0);
       const bool touched = in.contact[i] && l.t_contact + in.dt / 2 >= p.touchdown_hold_time;
       // Riser re-plan (params.hpp step_up_replan_reach): an adapted swing stopped between the
-      // low ground and the riser's top (its shank on the edge) goes once more, over the edge;
+      // low ground and the riser's top (its shank on the edge) goes once more, over the edge
+      // (once per riser read, again after a failed one with step_up_replan_retry);
       // only while walking along a command (the reach is along it).
       const Scalar up = heightOffPlane(l.H_slip, in.H_n_terrain);  // since lift-off [m]
       const bool in_band = up > l.adapted_height / 4 && up < 3 * l.adapted_height / 4;
@@ -496,18 +497,28 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   v_scale_ += clamp(v_scale_target - v_scale_, -in.dt / kVScaleTime, in.dt / kVScaleTime);
   // Crawl speed loop (params.hpp crawl_speed_gain): three feet carry the base, and the stance
   // references pulled towards the measured feet (stance_tracking_gain) give way to the lag
-  // they meet, so the crawl walks short of v_d (HyQ 6 % on flat). The integral of the speed
-  // error from the stance legs' kinematics (the lateral sway's commanded rate taken out) is
-  // added to the velocity the sweep carries and the footholds plan for, bounded by
-  // crawl_speed_boost_max |v_cmd|; outside the walking crawl it is dropped.
-  if (p.crawl_speed_gain > 0 && three_legged && out.schedule.gait == Gait::kCrawl &&
-      v_cmd_norm > Scalar(1e-3)) {
+  // they meet, so the crawl walks short of v_d (HyQ 8 % on flat: 3.32 m of 3.6 m). The
+  // integral of the speed error from the stance legs' kinematics (the lateral sway's
+  // commanded rate taken out) is added to the velocity the sweep carries and the footholds
+  // plan for (their feedback dv below then reads v_kin against the boosted v_d), bounded by
+  // crawl_speed_boost_max |v_cmd|. It integrates while the clock waits for a late touch-down
+  // too: the crawl makes up the wait (held there, HyQ's flat crawl 3.63 -> 3.43 m of 3.6 m).
+  // Outside the walking crawl (a switch to the trot, a zero command) it fades out over
+  // kVScaleTime like the governor's share, so v_d does not jump, and standing it is dropped
+  // at once (nothing sweeps a robot that does not step).
+  if (!stepping) {
+    crawl_boost_.setZero();
+  } else if (p.crawl_speed_gain > 0 && three_legged && out.schedule.gait == Gait::kCrawl &&
+             v_cmd_norm > Scalar(1e-3)) {
     crawl_boost_ += in.dt * p.crawl_speed_gain * (v_cmd - (in.H_v_kin - lat_sway_rate));
     const Scalar bound = p.crawl_speed_boost_max * v_cmd_norm;
     const Scalar n = crawl_boost_.norm();
-    if (n > bound) crawl_boost_ *= bound / n;
+    if (n > bound)
+      crawl_boost_ *= bound / n;
+    else if (!(n <= bound))
+      crawl_boost_.setZero();  // not finite (a non-finite v_kin): dropped, not kept
   } else {
-    crawl_boost_.setZero();
+    crawl_boost_ *= std::fmax(Scalar(0), 1 - in.dt / kVScaleTime);
   }
   out.crawl_boost = crawl_boost_;
   const Vec2 v_des = v_scale_ * v_cmd + crawl_boost_;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <type_traits>
 
+#include "gait/crawl_sway.hpp"
 #include "gait/walking_pattern_generator.hpp"
 #include "wpg_rig.hpp"
 
@@ -18,12 +19,20 @@ constexpr double kVx = 0.15;  // the suite's crawl speed [m/s]
 
 /// HyQ (feet fixed, test::WalkingWpg) walking `gait` at kVx for `seconds`, the stance legs'
 /// kinematics reading v_cmd + `dv` [m/s]; the lateral sway off, so that v_kin is the speed
-/// error alone. Returns the last tick's crawl boost [m/s].
-Vec2 boostAfter(ControllerParams p, Gait gait, const Vec2& dv, double seconds) {
+/// error alone. The last tick's crawl boost [m/s] and, in `n_integrating`, the ticks that
+/// integrated (those the scheduler crawled, a held clock included: the crawl makes up the
+/// wait).
+Vec2 boostAfter(ControllerParams p, Gait gait, const Vec2& dv, double seconds,
+                int* n_integrating = nullptr) {
   p.crawl_lateral_sway = 0;
   test::WalkingWpg w("hyq", p, gait, Scalar(kVx));
   w.wi.H_v_kin = w.wi.H_v_des + dv;
-  for (int k = 0; k < static_cast<int>(std::lround(seconds / 0.001)); ++k) w.tick();
+  int n = 0;
+  for (int k = 0; k < static_cast<int>(std::lround(seconds / 0.001)); ++k) {
+    w.tick();
+    if (w.out.schedule.gait == Gait::kCrawl) ++n;
+  }
+  if (n_integrating != nullptr) *n_integrating = n;
   return w.out.crawl_boost;
 }
 
@@ -38,8 +47,8 @@ TEST(CrawlSpeedLoop, CommittedOnForHyqOffForAnymal) {
   const ControllerParams h = test::hyqParams();
   EXPECT_GT(h.crawl_speed_gain, 0);
   EXPECT_GT(h.crawl_speed_boost_max, 0);
-  // With the loop HyQ's crawl apex is 0.14 m (README "HyQ's crawl over a riser": at 0.12 the
-  // faster crawl fell at 23 of 72 riser positions).
+  // With the loop HyQ's crawl apex is 0.14 m (README "HyQ's crawl over a riser": at 0.12 m the
+  // faster crawl fell at 15 of 48 riser positions).
   EXPECT_NEAR(h.crawl.step_height, 0.14, 1e-6);
   EXPECT_EQ(test::robotParams("anymal").crawl_speed_gain, 0);
 }
@@ -47,19 +56,45 @@ TEST(CrawlSpeedLoop, CommittedOnForHyqOffForAnymal) {
 TEST(CrawlSpeedLoop, TheBoostIsTheIntegralOfTheSpeedError) {
   const Vec2 dv(-0.02, 0.01);  // 0.02 m/s slow, drifting left [m/s]
   const double k = 0.5;
-  // The crawl walks from the first tick: between two times the boost grows by k (-dv) dt.
-  const Vec2 b1 = boostAfter(hyqWith(k, 1.0), Gait::kCrawl, dv, 1.0);
-  const Vec2 b2 = boostAfter(hyqWith(k, 1.0), Gait::kCrawl, dv, 2.0);
-  // [m/s]: an Euler sum of a constant is exact up to rounding (1000 additions of 1e-5).
+  // Over the ticks that integrate (the walking crawl's) the boost grows by k (-dv) dt each:
+  // an Euler sum of a constant, exact up to rounding.
+  int n = 0;
+  const Vec2 b = boostAfter(hyqWith(k, 1.0), Gait::kCrawl, dv, 2.0, &n);
+  ASSERT_GT(n, 1000);  // most of the 2 s
   constexpr double kTol = std::is_same_v<Scalar, float> ? 1e-5 : 1e-9;
-  EXPECT_NEAR((b2 - b1).x(), -k * dv.x() * 1.0, kTol);
-  EXPECT_NEAR((b2 - b1).y(), -k * dv.y() * 1.0, kTol);
-  EXPECT_GT(b1.x(), 0);  // it has been integrating since the start, not from t = 1 s
+  EXPECT_NEAR(b.x(), -k * dv.x() * n * 0.001, kTol);
+  EXPECT_NEAR(b.y(), -k * dv.y() * n * 0.001, kTol);
   // Twice the gain, twice the boost.
-  const Vec2 b1k = boostAfter(hyqWith(2 * k, 1.0), Gait::kCrawl, dv, 1.0);
-  EXPECT_NEAR(b1k.x(), 2 * b1.x(), kTol);
+  const Vec2 b2 = boostAfter(hyqWith(2 * k, 1.0), Gait::kCrawl, dv, 2.0);
+  EXPECT_NEAR(b2.x(), 2 * b.x(), kTol);
   // No error, no boost.
   EXPECT_EQ(boostAfter(hyqWith(k, 1.0), Gait::kCrawl, Vec2::Zero(), 2.0), Vec2::Zero());
+}
+
+TEST(CrawlSpeedLoop, TheLateralSwayIsNotASpeedError) {
+  // HyQ's committed lateral sway on; the rig's base does not sway (v_kin = v_cmd), so the
+  // loop reads the sway's commanded rate (not taken out: it is the whole of v_cmd - (v_kin -
+  // rate)) as the error: the boost's y is k times the sway offset's change, y(phi_end) -
+  // y(phi_start) (crawl_sway.hpp, at the clock's phase plus the lead), its x zero. Adding the
+  // rate instead of subtracting it flips the sign.
+  ControllerParams p = hyqWith(0.5, 1.0);
+  ASSERT_GT(p.crawl_lateral_sway, 0);
+  test::WalkingWpg w("hyq", p, Gait::kCrawl, Scalar(kVx));
+  const auto sway = [&](double phase) {
+    Scalar y = 0, dy = 0;
+    EXPECT_TRUE(
+        crawlSway(p.crawl, Scalar(phase + p.crawl_lateral_sway_lead), p.crawl_lateral_sway, y, dy));
+    return double(y);
+  };
+  w.tick();
+  const double y0 = sway(w.out.schedule.phase);
+  const Vec2 b0 = w.out.crawl_boost;
+  for (int k = 0; k < 300; ++k) w.tick();
+  const double dy = sway(w.out.schedule.phase) - y0;
+  ASSERT_GT(std::fabs(dy), 0.01);  // the sway moved by more than 1 cm [m]
+  // [m/s]: the rate's Euler sum against the offset's change, 1e-3 of dy here.
+  EXPECT_NEAR(w.out.crawl_boost.y() - b0.y(), 0.5 * dy, 2e-5);
+  EXPECT_NEAR(w.out.crawl_boost.x(), 0, 1e-9);
 }
 
 TEST(CrawlSpeedLoop, TheBoostIsBoundedByAFractionOfTheCommand) {
@@ -77,25 +112,56 @@ TEST(CrawlSpeedLoop, NotInTheTrotNorStanding) {
   EXPECT_EQ(boostAfter(hyqWith(0, 1.0), Gait::kCrawl, dv, 2.0), Vec2::Zero());
 }
 
-TEST(CrawlSpeedLoop, ResetAndAStopDropTheBoost) {
+TEST(CrawlSpeedLoop, LeavingTheCrawlFadesTheBoostOutAndStandingOrAResetDropsIt) {
   ControllerParams p = hyqWith(0.5, 1.0);
   p.crawl_lateral_sway = 0;
   test::WalkingWpg w("hyq", p, Gait::kCrawl, Scalar(kVx));
   w.wi.H_v_kin = w.wi.H_v_des + Vec2(-0.02, 0);
   for (int k = 0; k < 1000; ++k) w.tick();
-  ASSERT_GT(w.out.crawl_boost.x(), 0);
-  // A zero command (the crawl stepping in place): nothing to boost along.
+  const double b = w.out.crawl_boost.x();
+  ASSERT_GT(b, 0);
+  // A zero command (the crawl stepping in place): nothing to boost along; it fades out with
+  // the governor's 0.1 s (1 - dt / 0.1 per tick), v_d does not jump.
   w.wi.H_v_des.setZero();
   w.tick();
-  EXPECT_EQ(w.out.crawl_boost, Vec2::Zero());
-  // Walking again it starts over; a reset drops it as well (the controller resets the WPG at
-  // each stand-up).
+  EXPECT_NEAR(w.out.crawl_boost.x(), b * (1 - 0.001 / 0.1), 1e-9);
+  for (int k = 0; k < 999; ++k) w.tick();
+  EXPECT_LT(w.out.crawl_boost.x(), 1e-4 * b);
+  // A switch to the trot: the same fade once the scheduler trots.
   w.wi.H_v_des = Vec2(kVx, 0);
-  for (int k = 0; k < 500; ++k) w.tick();
+  for (int k = 0; k < 1000; ++k) w.tick();
+  const double b_crawl = w.out.crawl_boost.x();
+  ASSERT_GT(b_crawl, 0);
+  w.wi.gait = Gait::kTrot;
+  double last = b_crawl;
+  int trot_ticks = 0;
+  for (int k = 0; k < 3000 && trot_ticks < 500; ++k) {
+    w.tick();
+    const double now = w.out.crawl_boost.x();
+    EXPECT_GE(now, last * (1 - 0.001 / 0.1) - 1e-12) << k;  // never faster than the fade
+    if (w.out.schedule.gait == Gait::kTrot) {
+      ++trot_ticks;
+      EXPECT_LE(now, last + 1e-12) << k;  // not integrating in the trot
+    }
+    last = now;
+  }
+  ASSERT_EQ(trot_ticks, 500);
+  EXPECT_LT(last, 1e-2 * b_crawl);
+  // Standing: dropped at once (the stance references do not sweep under a robot that does not
+  // step); a reset as well (the controller resets the WPG at each stand-up).
+  w.wi.gait = Gait::kCrawl;
+  for (int k = 0; k < 3000; ++k) w.tick();
   ASSERT_GT(w.out.crawl_boost.x(), 0);
   w.r.wpg.reset(p.q_nominal);
   w.wi.H_v_kin = w.wi.H_v_des;  // no error after the reset: a fresh WPG's boost stays 0
   w.tick();
+  EXPECT_EQ(w.out.crawl_boost, Vec2::Zero());
+  w.wi.H_v_kin = w.wi.H_v_des + Vec2(-0.02, 0);
+  for (int k = 0; k < 1000; ++k) w.tick();
+  ASSERT_GT(w.out.crawl_boost.x(), 0);
+  w.wi.gait = Gait::kStand;
+  for (int k = 0; k < 3000 && w.out.schedule.gait != Gait::kStand; ++k) w.tick();
+  ASSERT_EQ(w.out.schedule.gait, Gait::kStand);
   EXPECT_EQ(w.out.crawl_boost, Vec2::Zero());
 }
 

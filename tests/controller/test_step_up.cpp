@@ -265,8 +265,10 @@ Script frontsStepUp(bool rf_too) {
   };
 }
 
+/// `replanned_at` >= 0: the re-planned swing of a hang rises to this height instead [m] (0.1:
+/// it lands on the step).
 Replans lhHangs(const ControllerParams& p, double hang, bool every_adapted_swing = false,
-                bool rf_climbs = false) {
+                bool rf_climbs = false, double replanned_at = -1) {
   test::NominalWpg rig;
   if (!test::makeNominalWpg("hyq", p, rig)) return {};
   BaseState& base = rig.base;
@@ -279,14 +281,19 @@ Replans lhHangs(const ControllerParams& p, double hang, bool every_adapted_swing
   Replans r;
   LegState prev = LegState::kStance;
   double x_prev = 0;
-  int lh_phase = 0;  // 0 before its first adapted swing, 1 in it, 2 after
+  int lh_phase = 0;          // 0 before its first adapted swing, 1 in it, 2 after
+  int replans_in_swing = 0;  // re-plans of LH's current swing (since its last stance)
   for (int k = 0; k < 4000; ++k) {
     lf(k * wi.dt, out, d);
     const bool lh_swinging = out.state[kLH] != LegState::kStance;
     if (lh_phase == 0 && lh_swinging && out.swing_height[kLH] >= 0.1 + p.step_up_clearance - 1e-3)
       lh_phase = 1;
     if (lh_phase == 1 && !lh_swinging) lh_phase = 2;
-    if (lh_phase == 1) d[kLH].z() = std::fmin(Scalar(hang), d[kLH].z() + Scalar(0.002));
+    if (lh_phase == 1) {
+      const bool replanned = out.state[kLH] != LegState::kStance && replans_in_swing > 0;
+      const double z = replanned && replanned_at >= 0 ? replanned_at : hang;
+      d[kLH].z() = std::fmin(Scalar(z), d[kLH].z() + Scalar(0.002));
+    }
     // Every adapted swing: after each touch-down the foot falls back to the ground, and the
     // next adapted swing hangs again.
     if (every_adapted_swing && lh_phase == 2) {
@@ -301,8 +308,12 @@ Replans lhHangs(const ControllerParams& p, double hang, bool every_adapted_swing
     wi.contact[kLH] = out.state[kLH] == LegState::kReaching;
     rig.wpg.update(wi, base, rig.kin, p.q_nominal, out);
     const LegState now = out.state[kLH];
-    if ((prev == LegState::kSwingDown || prev == LegState::kReaching) && now == LegState::kSwingUp)
+    if ((prev == LegState::kSwingDown || prev == LegState::kReaching) &&
+        now == LegState::kSwingUp) {
       ++r.count;
+      ++replans_in_swing;
+    }
+    if (now == LegState::kStance) replans_in_swing = 0;
     if (prev != LegState::kStance && now == LegState::kStance && r.count == 1) {
       if (r.x_touchdown == 0)
         r.x_touchdown = x_prev;
@@ -352,14 +363,16 @@ TEST(StepUp, TheRetryReplansAgainOnlyWhenBothFrontFeetClimbed) {
   p.step_up_replan_retry = true;
   // LH hangs in every adapted swing, both front feet up (RH adapted too): the re-planned
   // swing stopped in the band again arms the next adapted swing's re-plan, and so on while
-  // LH's adapted swings last (step_up_swings = 6; the re-planned ones count as one each).
-  const int both = lhHangs(p, 0.05, true, true).count;
-  EXPECT_GE(both, 3);
-  EXPECT_LE(both, p.step_up_swings);
+  // LH's adapted swings last (step_up_swings = 6, a swing and its re-plan counting as one):
+  // 3 re-plans in the rig's 4 s (1 without the retry, the test above).
+  EXPECT_EQ(lhHangs(p, 0.05, true, true).count, 3);
   // LF alone climbed (one high spot, RH not adapted): once, as without the retry.
   EXPECT_EQ(lhHangs(p, 0.05, true, false).count, 1);
-  // A re-planned swing landing on the step (0.1 m) or back on the low ground: no hang, no
-  // retry; one hang only (the next adapted swings on the step): one re-plan.
+  // The re-planned swing lands on the step (0.1 m, out of the band): no retry, though LH's
+  // later adapted swings hang again.
+  EXPECT_EQ(lhHangs(p, 0.05, true, true, 0.1).count, 1);
+  // A first adapted swing on the step (0.1 m): nothing to re-plan, nor to retry; one hang
+  // only, the later adapted swings on the ground: one re-plan.
   EXPECT_EQ(lhHangs(p, 0.1, true, true).count, 0);
   EXPECT_EQ(lhHangs(p, 0.05, false, true).count, 1);
 }

@@ -365,7 +365,7 @@ TEST(RoughCrawlStepHeight, InterpolatedOverTheRoughnessBandAndIndependentOfTheTr
   ControllerParams p = hyqParams();
   p.crawl.step_height = 0.1;
   p.rough_crawl_step_height = 0.12;
-  p.crawl_speed_gain = 0;   // the rig's v_kin is v_d: no speed error to integrate
+  p.crawl_speed_gain = 0;   // the unswayed rig reads HyQ's sway rate as a speed error
   p.rough_step_height = 0;  // the trot's key does not touch the crawl
   // Crawl at 0.15 m/s with the LF-RH feet `dz` above RF-LH: every touch-down then reads
   // |2 dz / 3| off the plane through the three feet down, the filtered roughness tends to

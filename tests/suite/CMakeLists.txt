@@ -120,8 +120,10 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   # short of the face (trot 24/24 -> 2/24, crawl 23/24 -> 14/24); with the riser re-plan trot
   # 21/24, crawl 17/24; session 21, with the crawl speed loop and apex 0.14 m, crawl 24/24
   # (96/96 over 96 positions 6.25 mm apart), with the re-plan's retry trot 24/24 (93/96).
-  # Asserted at trot 22 (P(<= 21) ~ 4 % at a rate of 0.97; without the retry 21/24 here) and
-  # crawl 22 (P(<= 21) < 1 % at 0.99; without the speed loop and apex 17/24 here).
+  # Asserted at trot 22 (P(<= 21) ~ 4 % at a rate of 0.97; without the retry 21/24 here, but
+  # at its rate of 0.906 over positions another 24 would pass 22 ~ 61 % of the time, so this
+  # floor guards the retry weakly) and crawl 22 (P(<= 21) < 1 % at 0.99; without the speed
+  # loop and apex 17/24 here, and at their 0.74 over positions 22 passes ~3 % of the time).
   wbc_suite_test(suite_steps_x_hyq suite_steps_x_hyq 600
                  --seeds 24 --jobs 2 --robots hyq --gaits trot,crawl --only step_x_up_10cm
                  --require step_x_up_10cm/hyq/crawl>=22 --require step_x_up_10cm/hyq/trot>=22)

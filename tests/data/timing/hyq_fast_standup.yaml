@@ -41,7 +41,7 @@ wbc:
   load_ramp_time: 0.05      # smooth (un)loading of F_z bounds (§4.2, §6) [s]
 gait:
   trot:  {swing_frequency: 2.0, duty_factor: 0.5,  liftoff_phase: [0.0, 0.5, 0.5, 0.0],   step_height: 0.1}
-  crawl: {swing_frequency: 2.5, duty_factor: 0.75, liftoff_phase: [0.25, 0.75, 0.0, 0.5], step_height: 0.14}  # crawl apex 0.14 with crawl_speed_gain (README "HyQ's crawl over a riser")
+  crawl: {swing_frequency: 2.5, duty_factor: 0.75, liftoff_phase: [0.25, 0.75, 0.0, 0.5], step_height: 0.14}  # [m]; 0.10 until session 21: the front feet clipped a 10 cm riser's edge (with crawl_speed_gain, README "HyQ's crawl over a riser")
   clik_gain: 10             # Table 2 P [1/s]
   height_rise_rate_max: 0.0        # bound on eq. 32's correction clik_gain (h_d - h) raising the base [m/s], 0 = unbounded (the paper)
   contact_threshold: 50     # §4.3 [N]
@@ -54,7 +54,7 @@ gait:
   rough_step_height: 0.12      # trot swing apex on rough ground (same roughness band), 0 = off [m] (README: +-6 cm 3 -> 7/10, 0.13: 4/10, 0.15: 0/10)
   rough_crawl_step_height: 0.0   # crawl swing apex on rough ground (same roughness band), 0 = off [m] (0.12 until session 21, README: 10 cm up crawl 0 -> 1/1, 5/6 step positions; below crawl.step_height 0.14 it does nothing)
   rough_swing_rise: 0.0        # trot swing rises first for this fraction of T_sw on rough ground (same band), 0 = off [-]
-  crawl_speed_gain: 0.5        # crawl speed loop: integral gain on v_cmd - v_kin added to v_d, 0 = off [1/s] (HyQ: flat crawl 3.32 -> 3.64 m of the suite's 3.6 commanded)
+  crawl_speed_gain: 0.5        # crawl speed loop: integral gain on v_cmd - v_kin added to v_d, 0 = off [1/s] (HyQ: flat crawl 3.32 -> 3.63 m of the suite's 3.6 commanded, with the 0.14 m apex)
   crawl_speed_boost_max: 0.2   # ... bounded at this fraction of |v_cmd| [-]
   swing_lead: 0.0              # every swing (not on slopes, slope.lead_pitch_*): x of eq. 26 completes this fraction of T_sw early, the rest of the descent along z of S, 0 = eq. 26 [-]
   # Riser memory (issue 8 session 6, README "Step-up adaptation"): 10 cm up trot 0/1 (short,
