@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # tests/can_vm — boots Debian 12's own kernel (linux-image-amd64) under
-# qemu-system-x86_64 (TCG; KVM when /dev/kvm is usable) with a busybox-static
+# qemu-system-x86_64 (TCG; KVM when /dev/kvm is writable and the CPU shows vmx / svm,
+# WBC_VM_ACCEL=tcg|kvm to choose) with a busybox-static
 # initramfs, brings up vcan0 (CAN FD, MTU 72) and vcan1 (classic, MTU 16), loads
 # uinput + joydev (virtual joysticks appear as /dev/input/js*), runs
 # every statically linked guest test given on the command line inside the guest
@@ -174,7 +175,16 @@ initrd="$work/initrd.cpio.gz"
 # ---- boot ----
 log="$work/console.log"
 accel=(-accel tcg)
-if [ -w /dev/kvm ]; then accel=(-accel kvm -accel tcg); fi
+# KVM only where the CPU shows hardware virtualisation (vmx / svm): a machine of this
+# workplace had a writable /dev/kvm whose vCPU never ran (qemu spun 240 s in the kernel, no
+# console output); TCG boots there. WBC_VM_ACCEL=tcg|kvm overrides the choice.
+if [ -w /dev/kvm ] && grep -qwE 'vmx|svm' /proc/cpuinfo; then accel=(-accel kvm -accel tcg); fi
+case "${WBC_VM_ACCEL:-}" in
+  "") ;;
+  tcg) accel=(-accel tcg) ;;
+  kvm) accel=(-accel kvm) ;;
+  *) echo "run_can_vm: WBC_VM_ACCEL must be tcg or kvm, got '${WBC_VM_ACCEL}'" >&2; exit 1 ;;
+esac
 echo "run_can_vm: booting (${accel[*]}), console log $log"
 start=$(date +%s.%N)
 set +e
