@@ -122,9 +122,11 @@ TEST(CrawlSpeedLoop, LeavingTheCrawlFadesTheBoostOutAndStandingOrAResetDropsIt) 
   ASSERT_GT(b, 0);
   // A zero command (the crawl stepping in place): nothing to boost along; it fades out with
   // the governor's 0.1 s (1 - dt / 0.1 per tick), v_d does not jump.
+  // Relative rounding of one tick's product [-]: float's epsilon with margin, or double's.
+  const double rel = std::is_same_v<Scalar, float> ? 1e-6 : 1e-12;
   w.wi.H_v_des.setZero();
   w.tick();
-  EXPECT_NEAR(w.out.crawl_boost.x(), b * (1 - 0.001 / 0.1), 1e-9);
+  EXPECT_NEAR(w.out.crawl_boost.x(), b * (1 - 0.001 / 0.1), rel * b);
   for (int k = 0; k < 999; ++k) w.tick();
   EXPECT_LT(w.out.crawl_boost.x(), 1e-4 * b);
   // A switch to the trot: the same fade once the scheduler trots.
@@ -138,10 +140,10 @@ TEST(CrawlSpeedLoop, LeavingTheCrawlFadesTheBoostOutAndStandingOrAResetDropsIt) 
   for (int k = 0; k < 3000 && trot_ticks < 500; ++k) {
     w.tick();
     const double now = w.out.crawl_boost.x();
-    EXPECT_GE(now, last * (1 - 0.001 / 0.1) - 1e-12) << k;  // never faster than the fade
+    EXPECT_GE(now, last * (1 - 0.001 / 0.1) * (1 - rel)) << k;  // never faster than the fade
     if (w.out.schedule.gait == Gait::kTrot) {
       ++trot_ticks;
-      EXPECT_LE(now, last + 1e-12) << k;  // not integrating in the trot
+      EXPECT_LE(now, last * (1 + rel)) << k;  // not integrating in the trot
     }
     last = now;
   }
