@@ -164,8 +164,8 @@ class WbcSimController final : public SimController {
     if (i < 4) return double(t.swing_height[leg(i)]);
     i -= 4;
     if (i == 0) return double(t.v_scale);          // trailing-leg governor
-    if (i == 1) return double(t.crawl_boost.x());  // crawl speed loop
-    if (i == 2) return double(t.crawl_boost.y());
+    if (i == 1) return double(t.speed_boost.x());  // speed loop (crawl, trot)
+    if (i == 2) return double(t.speed_boost.y());
     return 0.0;
   }
 
@@ -196,7 +196,7 @@ class WbcSimController final : public SimController {
       "qp_viol_force_N",   "wpg_support_dx",   "wpg_support_dy",
       "wpg_trot_hold",     "swing_h_LF",       "swing_h_RF",
       "swing_h_LH",        "swing_h_RH",       "wpg_v_scale",
-      "wpg_crawl_boost_x", "wpg_crawl_boost_y"};
+      "wpg_speed_boost_x", "wpg_speed_boost_y"};
 
   ControllerParams params_{};
   Controller ctrl_{};

@@ -179,6 +179,8 @@ ControllerParams read(const Reader& r) {
   p.rough_swing_rise = r.number("gait.rough_swing_rise", 0, 0.9);
   p.crawl_speed_gain = r.number("gait.crawl_speed_gain", 0, 10);
   p.crawl_speed_boost_max = r.number("gait.crawl_speed_boost_max", 0, 1);
+  p.trot_speed_gain = r.number("gait.trot_speed_gain", 0, 10);
+  p.trot_speed_boost_max = r.number("gait.trot_speed_boost_max", 0, 1);
   p.swing_lead = r.number("gait.swing_lead", 0, 0.5);
   // At most 0.7: above it the WPG treats a gait as three-legged (crawl neutral point and
   // sway), which a trot is not.

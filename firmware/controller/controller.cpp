@@ -399,7 +399,7 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
   tel_.support_offset = wpg_out_.support_offset;
   tel_.trot_hold = wpg_out_.trot_hold;
   tel_.v_scale = wpg_out_.v_scale;
-  tel_.crawl_boost = wpg_out_.crawl_boost;
+  tel_.speed_boost = wpg_out_.speed_boost;
   tel_.swing_back_force = wpg_out_.swing_back_force;
   tel_.reflexes = wpg_out_.reflexes;
   tel_.swing_height = wpg_out_.swing_height;

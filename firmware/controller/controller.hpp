@@ -87,7 +87,7 @@ struct ControllerTelemetry {
   Vec2 support_offset = Vec2::Zero();  ///< trot: CoM to the next support line, H xy [m]
   bool trot_hold = false;              ///< trot: a lift-off waits for that offset
   Scalar v_scale = 1;                  ///< trailing-leg governor's share of v_d [-]
-  Vec2 crawl_boost = Vec2::Zero();     ///< crawl speed loop's addition to v_d, H xy [m/s]
+  Vec2 speed_boost = Vec2::Zero();     ///< speed loop's addition to v_d, H xy [m/s]
   /// Swing reflex: eq. 18's force against the travel direction of each leg's current or
   /// last swing [N], and the reflexes of that swing.
   std::array<Scalar, kNFeet> swing_back_force{};

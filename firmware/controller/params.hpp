@@ -120,12 +120,18 @@ struct ControllerParams {
   /// Trot swing on rough ground: x of eq. 26 starts after this fraction of T_sw (rise
   /// first, swingPoint's `rise`) at roughness_high, interpolated like the apex [-] (0 = off).
   Scalar rough_swing_rise = 0;
-  /// Crawl speed loop, in the walking crawl only: integral gain on v_cmd - v_kin (stance-leg
+  /// Speed loop, in the walking crawl: integral gain on v_cmd - v_kin (stance-leg
   /// kinematics with the lateral sway's commanded rate taken out; no base velocity estimate)
   /// added to the crawl's v_d [1/s] (0 = off), and its bound as a fraction of |v_cmd| [-].
-  /// Faded out over 0.1 s outside the walking crawl, dropped standing.
+  /// Faded out over 0.1 s in a gait without its loop, and down to a lowered bound (a smaller
+  /// command, the other gait's bound) over the same 0.1 s; dropped standing.
   Scalar crawl_speed_gain = 0;
   Scalar crawl_speed_boost_max = Scalar(0.2);
+  /// The same loop in the walking trot (the same integral, its own gain [1/s] and bound [-]),
+  /// both scaled by the rough share (roughness_low/high, slope_timing_pitch_*): off on flat
+  /// ground.
+  Scalar trot_speed_gain = 0;
+  Scalar trot_speed_boost_max = Scalar(0.2);
   /// Every swing (faded out on slopes, slope_lead_pitch_*): x of eq. 26 completes this
   /// fraction of T_sw early and the rest of the descent is along z of the swing frame alone
   /// (swingPoint's `lead`), set at each lift-off [-] (0 = eq. 26). A foot meeting the ground

@@ -81,7 +81,7 @@ void WalkingPatternGenerator::reset(const VecJ& q_measured) {
   trot_hold_time_ = 0;
   v_scale_ = 1;
   dv_mean_.setZero();
-  crawl_boost_.setZero();
+  speed_boost_.setZero();
   p_prev_valid_ = false;
   scheduler_.setTrotTiming(params_->trot.swing_frequency, params_->trot.duty_factor);
 }
@@ -495,33 +495,54 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   }
   constexpr Scalar kVScaleTime = Scalar(0.1);  // full range in this time [s]
   v_scale_ += clamp(v_scale_target - v_scale_, -in.dt / kVScaleTime, in.dt / kVScaleTime);
-  // Crawl speed loop (params.hpp crawl_speed_gain): three feet carry the base, and the stance
-  // references pulled towards the measured feet (stance_tracking_gain) give way to the lag
-  // they meet, so the crawl walks short of v_d (HyQ 8 % on flat: 3.32 m of 3.6 m). The
-  // integral of the speed error from the stance legs' kinematics (the lateral sway's
-  // commanded rate taken out) is added to the velocity the sweep carries and the footholds
-  // plan for (their feedback dv below then reads v_kin against the boosted v_d), bounded by
-  // crawl_speed_boost_max |v_cmd|. It integrates while the clock waits for a late touch-down
-  // too: the crawl makes up the wait (held there, HyQ's flat crawl 3.63 -> 3.43 m of 3.6 m).
-  // Outside the walking crawl (a switch to the trot, a zero command) it fades out over
-  // kVScaleTime like the governor's share, so v_d does not jump, and standing it is dropped
-  // at once (nothing sweeps a robot that does not step).
+  // Speed loop (params.hpp crawl_speed_gain, trot_speed_gain): in the crawl three feet carry
+  // the base, and the stance references pulled towards the measured feet
+  // (stance_tracking_gain) give way to the lag they meet, so the crawl walks short of v_d
+  // (HyQ 8 % on flat: 3.32 m of 3.6 m); the trot on rough ground loses speed to its slipping
+  // feet and short steps (HyQ +-6 cm: 10 of 300 runs short of 3 m, README "HyQ's trot speed
+  // loop"). The integral of the speed error from the stance legs' kinematics (the crawl's
+  // lateral sway's commanded rate taken out) is added to the velocity the sweep carries and
+  // the footholds plan for (their feedback dv below then reads v_kin against the boosted
+  // v_d), bounded by the gait's *_speed_boost_max |v_cmd|. The error is against v_cmd, not
+  // the governor's v_scale v_cmd: the loop makes up what the governor held back, and a
+  // governor at 0 leaves the plan at most the bound. It integrates while the clock waits for
+  // a late touch-down too: the crawl makes up the wait (held there, HyQ's flat crawl 3.63 ->
+  // 3.43 m of 3.6 m). A lower bound than the last tick's (a switch between the gaits, a
+  // smaller command, rough then flat ground) and every gait without its loop (a zero
+  // command) fade the boost over kVScaleTime like the governor's share, so v_d does not
+  // jump; standing drops it at once (nothing sweeps a robot that does not step).
+  const bool walking = stepping && v_cmd_norm > Scalar(1e-3);
+  const bool crawl_loop =
+      walking && p.crawl_speed_gain > 0 && three_legged && out.schedule.gait == Gait::kCrawl;
+  const bool trot_loop =
+      walking && p.trot_speed_gain > 0 && !three_legged && out.schedule.gait == Gait::kTrot;
+  const Scalar fade = std::fmax(Scalar(0), 1 - in.dt / kVScaleTime);
   if (!stepping) {
-    crawl_boost_.setZero();
-  } else if (p.crawl_speed_gain > 0 && three_legged && out.schedule.gait == Gait::kCrawl &&
-             v_cmd_norm > Scalar(1e-3)) {
-    crawl_boost_ += in.dt * p.crawl_speed_gain * (v_cmd - (in.H_v_kin - lat_sway_rate));
-    const Scalar bound = p.crawl_speed_boost_max * v_cmd_norm;
-    const Scalar n = crawl_boost_.norm();
-    if (n > bound)
-      crawl_boost_ *= bound / n;
-    else if (!(n <= bound))
-      crawl_boost_.setZero();  // not finite (a non-finite v_kin): dropped, not kept
+    speed_boost_.setZero();
+  } else if (crawl_loop || trot_loop) {
+    const Scalar n_prev = speed_boost_.norm();
+    // The trot's loop takes the rough share (rough ground or a steep slope, like its timing
+    // and apex): on flat ground the trot walks at v_d (HyQ 0.005 m/s off), and a boost there
+    // only winds up in the trot's start (HyQ's 0.5 m/s trot fell with it); going from rough
+    // to flat ground the bound shrinks and the fade takes the boost down.
+    const Scalar share = crawl_loop ? Scalar(1) : rough_s;
+    speed_boost_ += in.dt * share * (crawl_loop ? p.crawl_speed_gain : p.trot_speed_gain) *
+                    (v_cmd - (in.H_v_kin - lat_sway_rate));
+    const Scalar bound =
+        share * (crawl_loop ? p.crawl_speed_boost_max : p.trot_speed_boost_max) * v_cmd_norm;
+    // At most the bound, or (above it: a lower bound than the last tick's) the last norm
+    // faded, so the boost comes down to a new bound over kVScaleTime.
+    const Scalar allowed = std::fmax(bound, fade * n_prev);
+    const Scalar n = speed_boost_.norm();
+    if (!std::isfinite(n) || !std::isfinite(allowed))
+      speed_boost_.setZero();  // not finite (a non-finite v_kin): dropped, not kept
+    else if (n > allowed)
+      speed_boost_ *= allowed / n;
   } else {
-    crawl_boost_ *= std::fmax(Scalar(0), 1 - in.dt / kVScaleTime);
+    speed_boost_ *= fade;
   }
-  out.crawl_boost = crawl_boost_;
-  const Vec2 v_des = v_scale_ * v_cmd + crawl_boost_;
+  out.speed_boost = speed_boost_;
+  const Vec2 v_des = v_scale_ * v_cmd + speed_boost_;
   out.v_scale = v_scale_;
   // Speed error from the stance legs' kinematics (the foothold corrections below).
   // The lateral sway is commanded motion, not a speed error.

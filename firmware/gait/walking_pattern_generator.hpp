@@ -76,9 +76,9 @@ struct WpgOutput {
   bool trot_hold = false;
   /// Trailing-leg governor: share of the velocity command the WPG plans with [-].
   Scalar v_scale = 1;
-  /// Crawl speed loop's velocity added to the commanded one, in H (params.hpp
-  /// crawl_speed_gain) [m/s].
-  Vec2 crawl_boost = Vec2::Zero();
+  /// Speed loop's velocity added to the commanded one, in H (params.hpp crawl_speed_gain,
+  /// trot_speed_gain) [m/s].
+  Vec2 speed_boost = Vec2::Zero();
 };
 
 class WalkingPatternGenerator {
@@ -139,7 +139,7 @@ class WalkingPatternGenerator {
   Scalar trot_hold_time_ = 0;              ///< time the current trot lift-off has been held [s]
   Scalar v_scale_ = 1;                     ///< trailing-leg governor's velocity share [-]
   Vec2 dv_mean_ = Vec2::Zero();            ///< low-passed v_kin - v_des (trot) [m/s]
-  Vec2 crawl_boost_ = Vec2::Zero();        ///< crawl speed loop's integral, added to v_d [m/s]
+  Vec2 speed_boost_ = Vec2::Zero();        ///< speed loop's integral, added to v_d [m/s]
   bool p_prev_valid_ = false;              ///< Leg::H_p_prev holds last tick's feet [-]
   VecJ q_des_ = VecJ::Zero();
   ModelInput ref_in_{};

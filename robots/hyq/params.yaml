@@ -54,6 +54,8 @@ gait:
   rough_swing_rise: 0.0        # trot swing rises first for this fraction of T_sw on rough ground (same band), 0 = off [-]
   crawl_speed_gain: 0.5        # crawl speed loop: integral gain on v_cmd - v_kin added to v_d, 0 = off [1/s] (HyQ: flat crawl 3.32 -> 3.63 m of the suite's 3.6 commanded, with the 0.14 m apex)
   crawl_speed_boost_max: 0.2   # ... bounded at this fraction of |v_cmd| [-]
+  trot_speed_gain: 1.0         # trot speed loop: the same on the trot's v_d, gain and bound times the rough share, 0 = off [1/s] (HyQ +-6 cm, seeds 1-600: 551 -> 569 of 600, runs short 18 -> 11, falls 31 -> 20; README "HyQ's trot speed loop")
+  trot_speed_boost_max: 0.2    # ... bounded at this fraction of |v_cmd| [-]
   swing_lead: 0.0              # every swing (not on slopes, slope.lead_pitch_*): x of eq. 26 completes this fraction of T_sw early, the rest of the descent along z of S, 0 = eq. 26 [-]
   # Riser memory (issue 8 session 6, README "Step-up adaptation"): 10 cm up trot 0/1 (short,
   # RH against the riser face) -> 1/1, six step positions 3/6 -> 5/6, +-6 cm 7/10 as before.

@@ -139,4 +139,4 @@ wbc_wpg_test(test_height_rise)
 
 wbc_wpg_test(test_foothold_mean_velocity)
 
-wbc_wpg_test(test_crawl_speed_loop)
+wbc_wpg_test(test_speed_loop)

@@ -88,6 +88,8 @@ gait:
   rough_swing_rise: 0.0        # trot swing rises first for this fraction of T_sw on rough ground (same band), 0 = off [-]
   crawl_speed_gain: 0.0        # crawl speed loop: integral gain on v_cmd - v_kin added to v_d, 0 = off [1/s]
   crawl_speed_boost_max: 0.2   # ... bounded at this fraction of |v_cmd| [-]
+  trot_speed_gain: 0.0         # trot speed loop: the same on the trot's v_d, gain and bound times the rough share, 0 = off [1/s] (ANYmal: foothold_mean_velocity_gain instead)
+  trot_speed_boost_max: 0.2    # ... bounded at this fraction of |v_cmd| [-]
   swing_lead: 0.15             # ANYmal: every swing at its foothold x by 0.85 T_sw (README "ANYmal's swing lead": +-6 cm 394 -> 442 of 480 seeds with foothold_mean_velocity_time 3 s; the lead alone at 1 s: 202 -> 202 of 240), not on slopes [-]
   # Riser memory (issue 8 session 6, README "Step-up adaptation"): 8 cm up trot 0/1 (fall) -> 1/1,
   # crawl 0/1 (short) -> 1/1, six step positions trot 0/6 -> 5/6, crawl 2/6 -> 6/6; cobbles crawl
