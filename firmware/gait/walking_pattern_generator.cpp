@@ -523,8 +523,9 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
     const Scalar n_prev = speed_boost_.norm();
     // The trot's loop takes the rough share (rough ground or a steep slope, like its timing
     // and apex): on flat ground the trot walks at v_d (HyQ 0.005 m/s off), and a boost there
-    // only winds up in the trot's start (HyQ's 0.5 m/s trot fell with it); going from rough
-    // to flat ground the bound shrinks and the fade takes the boost down.
+    // pushes a fast trot past what it can walk (HyQ's 0.5 m/s trot fell with it: 0.461 m/s
+    // walked without); going from rough to flat ground the bound shrinks and the fade takes
+    // the boost down.
     const Scalar share = crawl_loop ? Scalar(1) : rough_s;
     speed_boost_ += in.dt * share * (crawl_loop ? p.crawl_speed_gain : p.trot_speed_gain) *
                     (v_cmd - (in.H_v_kin - lat_sway_rate));
