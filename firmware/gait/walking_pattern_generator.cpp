@@ -338,10 +338,10 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
       // Retry (step_up_replan_retry): a re-planned hind swing stopped in the band again, while
       // the other hind leg is adapted too (both front feet climbed: a riser across the path,
       // not one high spot of rough ground), arms the re-plan for this leg's next adapted swing.
-      const int other_hind = i >= 2 ? 5 - i : i;  // LH <-> RH (unused for a front leg)
-      if (i >= 2 && detect && touched && p.step_up_replan_retry && l.reach > 0 &&
-          l.adapted_height > 0 && in_band &&
-          (legs_[other_hind].adapted_height > 0 || legs_[other_hind].step_up_left > 0))
+      // in_band holds only for an adapted swing (adapted_height > 0); legs_[5 - i] is the
+      // other hind leg (LH <-> RH).
+      if (i >= 2 && detect && touched && p.step_up_replan_retry && l.reach > 0 && in_band &&
+          (legs_[5 - i].adapted_height > 0 || legs_[5 - i].step_up_left > 0))
         l.replan_armed = true;
       if (detect && touched && p.step_up_replan_reach > 0 && l.adapted_height > 0 && l.reach == 0 &&
           l.replan_armed && out.schedule.gait != Gait::kStand && in.H_v_des.norm() > Scalar(1e-3)) {

@@ -119,7 +119,8 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   # session 20 the shanks collide, and a hind shank on the riser's edge stops its foot 7-11 cm
   # short of the face (trot 24/24 -> 2/24, crawl 23/24 -> 14/24); with the riser re-plan trot
   # 21/24, crawl 17/24; session 21, with the crawl speed loop and apex 0.14 m, crawl 24/24
-  # (96/96 over 96 positions 6.25 mm apart), with the re-plan's retry trot 24/24 (93/96).
+  # (96/96 over 96 positions 6.25 mm apart), with the re-plan's retry trot 24/24 (93/96);
+  # session 22, with the trot speed loop, trot 23/24 (94/96; "HyQ's trot speed loop").
   # Asserted at trot 22 (P(<= 21) ~ 4 % at a rate of 0.97; without the retry 21/24 here, but
   # at its rate of 0.906 over positions another 24 would pass 22 ~ 61 % of the time, so this
   # floor guards the retry weakly) and crawl 22 (P(<= 21) < 1 % at 0.99; without the speed
