@@ -131,7 +131,8 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
 
   # The other 10 cm (ANYmal 8 cm) cells with the riser at a position per seed: ANYmal up, and
   # down for both robots and gaits, 10/10 each on the suite's seeds (session 18's table and
-  # 19's); asserted at 8 of 10 (P(<= 7) ~ 1 % at a rate of 0.95).
+  # 19's); asserted at 8 of 10 (P(<= 7) ~ 1 % at a rate of 0.95). Session 23, with ANYmal's
+  # touch-down threshold 40 N: ANYmal up, trot, 9/10 (91/96 over 96 positions, 96 before).
   wbc_suite_test(suite_steps_x_anymal suite_steps_x_anymal 600
                  --seeds 10 --jobs 2 --robots anymal --gaits trot,crawl --only step_x_
                  --require step_x_up_10cm/anymal/trot>=8 --require step_x_up_10cm/anymal/crawl>=8
@@ -164,9 +165,12 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
   # 171 -> 223 of 260 seeds; asserted at 44: P(<= 43) ~ 0.6 % at a rate of 0.85.
   # Session 17, with ANYmal's swing lead (README "ANYmal's swing lead"): 54 -> 56/60, 394 ->
   # 442 of 480 seeds; asserted at 48: P(<= 47) ~ 0.1 % at a rate of 0.92.
+  # Session 23, with ANYmal's touch-down threshold 40 N (README "ANYmal's touch-down
+  # threshold"): 56 -> 59/60, 551 -> 569 of 600 seeds; asserted at 51: P(<= 50) ~ 0.1 % at a
+  # rate of 0.948, while the rate of 0.918 before it would pass ~98 % of the time.
   wbc_suite_test(suite_rough_terrain_anymal_6cm suite_anymal_6cm 900
                  --seeds 60 --jobs 2 --robots anymal --gaits trot --only rough_6cm
-                 --require rough_6cm/anymal/trot>=48)
+                 --require rough_6cm/anymal/trot>=51)
 
   # ANYmal's crawl on cobbles over the suite's 10 seeds (README "ANYmal's rough-ground crawl
   # apex"): measured 10/10 with rough_crawl_step_height 0.08 and crawl_velocity_gain 0 (0/10

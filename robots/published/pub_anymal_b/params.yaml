@@ -63,11 +63,19 @@ gait:
   # ANYmal: 0.1 m/s (issue 8 session 15, README "ANYmal's slope lean and bounded height rise"): at least
   # v_d tan(20 deg); the +-6 cm falls and the 20 deg climb's stall came from the jumps.
   height_rise_rate_max: 0.1        # bound on eq. 32's correction clik_gain (h_d - h) raising the base [m/s], 0 = unbounded (the paper)
-  contact_threshold: 30     # ANYmal: 30 N (a third of the HyQ load per leg)
+  # ANYmal: 40 N (session 23, README "ANYmal's touch-down threshold"; 30 N before, a third
+  # of HyQ's load per leg): on rough ground eq. 18 reads up to 30-70 N on a swinging foot in
+  # the air (the leg accelerations it neglects, footnote 12), and at 30 N some of those were
+  # touch-downs. +-6 cm 551 -> 569 of 600 seeds (falls 31 -> 14), cobbles trot 98 -> 100/100,
+  # 20 deg down with sensor noise 9 -> 10/10; the 8 cm riser at 96 positions, trot, 96 -> 91
+  # (a foot pressed on the riser's face at 25-37 N no longer reads as a touch-down).
+  contact_threshold: 40
   # ANYmal: 3 ms (issue 8 session 9, README "Touch-down hold"): +-6 cm 46 -> 68 of 260 seeds,
   # cobbles trot 169 -> 174 of 200; HyQ measured without effect (120 / 117 of 200).
   touchdown_hold_time: 0.003   # haptic touch-down once eq. 18 has read contact this long [s], 0 = first tick (§3.3)
   # ANYmal: 0 (README "Eq. 18 with its inertial term"): at 2 cobbles trot 360 -> 318 of 400.
+  # Session 23 (README "ANYmal's touch-down threshold"): at 2 +-6 cm 551 -> 574 of 600, but
+  # 20 deg down with sensor noise 9 -> 0/10 (the fall of "Eq. 18 with its inertial term").
   contact_accel_window: 0    # eq. 18 with its inertial term, measured qdd differenced over this many ticks (1-8), 0 = neglected (footnote 12) [ticks]
   # ANYmal: rough-terrain trot timing on (issue 8, §7; README "Rough terrain"): from 3 to
   # 5 mm of measured roughness (flat 1.2-1.8 mm, 10 deg slopes 7-25 mm, +-3 cm 14 mm) the
