@@ -64,7 +64,7 @@ gait:
   # v_d tan(20 deg); the +-6 cm falls and the 20 deg climb's stall came from the jumps.
   height_rise_rate_max: 0.1        # bound on eq. 32's correction clik_gain (h_d - h) raising the base [m/s], 0 = unbounded (the paper)
   # ANYmal: 40 N (session 23, README "ANYmal's touch-down threshold"; 30 N before, a third
-  # of HyQ's load per leg): on rough ground eq. 18 reads up to 30-70 N on a swinging foot in
+  # of HyQ's load per leg): on rough ground eq. 18 reads up to 29-70 N on a swinging foot in
   # the air (the leg accelerations it neglects, footnote 12), and at 30 N some of those were
   # touch-downs. +-6 cm 551 -> 569 of 600 seeds (falls 31 -> 14), cobbles trot 98 -> 100/100,
   # 20 deg down with sensor noise 9 -> 10/10; the 8 cm riser at 96 positions, trot, 96 -> 91
