@@ -527,10 +527,10 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
     // walked without); going from rough to flat ground the bound shrinks and the fade takes
     // the boost down.
     const Scalar share = crawl_loop ? Scalar(1) : rough_s;
-    speed_boost_ += in.dt * share * (crawl_loop ? p.crawl_speed_gain : p.trot_speed_gain) *
-                    (v_cmd - (in.H_v_kin - lat_sway_rate));
-    const Scalar bound =
-        share * (crawl_loop ? p.crawl_speed_boost_max : p.trot_speed_boost_max) * v_cmd_norm;
+    const Scalar gain = crawl_loop ? p.crawl_speed_gain : p.trot_speed_gain;
+    const Scalar boost_max = crawl_loop ? p.crawl_speed_boost_max : p.trot_speed_boost_max;
+    speed_boost_ += in.dt * share * gain * (v_cmd - (in.H_v_kin - lat_sway_rate));
+    const Scalar bound = share * boost_max * v_cmd_norm;
     // At most the bound, or (above it: a lower bound than the last tick's) the last norm
     // faded, so the boost comes down to a new bound over kVScaleTime.
     const Scalar allowed = std::fmax(bound, fade * n_prev);

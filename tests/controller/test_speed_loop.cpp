@@ -221,8 +221,8 @@ TEST(SpeedLoop, TheTrotsLoopIsTheSameIntegralWithItsOwnGainAndBoundOnRoughGround
 
 TEST(SpeedLoop, OnFlatGroundTheTrotsLoopDoesNothing) {
   // HyQ's committed roughness band: the rig's flat ground has the rough share 0, so neither
-  // the integral nor the bound acts (HyQ's flat trot walks at v_d; a boost there wound up in
-  // the start of a 0.5 m/s trot, which then fell: README "HyQ's trot speed loop").
+  // the integral nor the bound acts (HyQ's flat trot walks at v_d; a boost there pushed a
+  // 0.5 m/s trot past what HyQ walks, and it fell: README "HyQ's trot speed loop").
   const ControllerParams p = hyqWith(0, 1.0, 1.0, 1.0);
   ASSERT_GT(p.roughness_low, 0);
   EXPECT_EQ(boostAfter(p, Gait::kTrot, Vec2(-0.05, 0.02), 2.0), Vec2::Zero());
