@@ -80,8 +80,8 @@ struct ControllerParams {
   /// rate of the stance references [m/s] (0 = unbounded, the paper; the other terms of the
   /// stance z rate are not bounded). Eq. 17's h steps when the stance set changes over uneven
   /// ground; unbounded, each step down of h becomes a jump of the base that the stance feet
-  /// stop by unloading (README "ANYmal's slope lean and bounded height rise"). It must be
-  /// about the climb rate v_d tan(slope) or more: 0.09 m/s was the smallest to pass the
+  /// stop by unloading (tests/suite/README.md "ANYmal's slope lean and bounded height rise"). It
+  /// must be about the climb rate v_d tan(slope) or more: 0.09 m/s was the smallest to pass the
   /// suite's 20 deg up at 0.25 m/s. Faster uphill (ANYmal's vx_max 0.6 m/s is 0.22 m/s of
   /// climb on 20 deg, 0.11 on 10 deg) the base sinks until eq. 32 is at the bound.
   /// Lowering stays unbounded.
@@ -91,14 +91,14 @@ struct ControllerParams {
   /// contact_threshold for this long [s] (0 = the first tick above it, the paper's rule).
   /// Against one-tick spikes in the air: an ANYmal foot read 44 N for one tick 3.5 cm above
   /// the ground as the opposite foot slid off a cell edge, and that leg was then taken as
-  /// support (README "Touch-down hold").
+  /// support (tests/suite/README.md "Touch-down hold").
   Scalar touchdown_hold_time = 0;
   /// Eq. 18 with its inertial term (0 = neglected, the paper's footnote 12): the leg rows of
   /// M times the measured generalized acceleration, joint rates and gyro differenced over
   /// this many ticks, the accelerometer averaged over them (MeasuredAcceleration) [ticks].
   /// Without it a swing leg's own acceleration reads as a ground force: an ANYmal front leg
   /// reaching down a 20 deg edge, its knee near straight, read 28-30 N in the air and was
-  /// taken as support (README "Eq. 18 with its inertial term").
+  /// taken as support (tests/suite/README.md "Eq. 18 with its inertial term").
   int contact_accel_window = 0;
   /// Rough-terrain trot timing (issue 8; §7 "the posture may need tuning per terrain"): the
   /// trot's swing frequency rises from trot.swing_frequency to rough_trot_frequency [Hz]
@@ -190,7 +190,7 @@ struct ControllerParams {
   /// into foothold errors; a small one leaves the robot walking slower than v_des (the
   /// correction is proportional, so some speed error remains). The low-passed error is the
   /// mean speed error over a few strides: it corrects the walking speed without the jumps. It
-  /// starts from 0 at each trot start (zero while standing and in the crawl). README
+  /// starts from 0 at each trot start (zero while standing and in the crawl). tests/suite/README.md
   /// "ANYmal's foothold gains", "ANYmal's swing lead".
   Scalar foothold_mean_velocity_gain = 0;
   /// Its time constant [s]: ANYmal's 3 s is about three trot cycles, the 2 Hz touch-down
@@ -268,8 +268,9 @@ struct ControllerParams {
   /// diagonal that carries the next swing, at this gain [1/s] (0 = off), the offset bounded
   /// to trot_sway_max [m] after a dead band of trot_sway_deadband [m] (a nominal trot is
   /// 1-4 cm off by the foothold planner's neutral point; a foot that slid off a box edge
-  /// leaves 7-14 cm, README); and a diagonal's lift-off waits while that offset exceeds
-  /// trot_hold_offset [m] (0 = off), at most trot_hold_max [s] per lift-off.
+  /// leaves 7-14 cm, tests/suite/README.md "ANYmal trot: the next support line in the four-feet
+  /// phase"); and a diagonal's lift-off waits while that offset exceeds trot_hold_offset [m] (0 =
+  /// off), at most trot_hold_max [s] per lift-off.
   Scalar trot_sway_gain = 0.0;
   Scalar trot_sway_max = 0.1;
   Scalar trot_sway_deadband = 0.0;
@@ -322,7 +323,7 @@ struct ControllerParams {
   /// slope_duty_pitch_high [rad] (high <= low = off: the roughness share alone). A slope's
   /// entry reads as rough (the plane lags its footholds: 25-40 mm on HyQ's 20 deg): with no
   /// fade HyQ lost both 20 deg cells, faded over 0.2-0.25 rad its 20 deg down probe went
-  /// 9/10 -> 5/10 (README "HyQ's rough duty 0.6").
+  /// 9/10 -> 5/10 (tests/suite/README.md "HyQ's rough duty 0.6").
   Scalar slope_duty_pitch_low = 0.0;
   Scalar slope_duty_pitch_high = 0.0;
   /// swing_lead is for flat and rough ground: scaled by 1 at |theta| <= slope_lead_pitch_low
@@ -333,8 +334,9 @@ struct ControllerParams {
   /// Slope lean (the paper's footnote 9: lean forward when climbing a ramp): all four
   /// virtual footholds x_f^0 move downhill along x of H by slope_lean * (|theta| -
   /// slope_lean_start) [m/rad] (0 = off), uphill and downhill alike. On ANYmal's 20 deg up
-  /// each trot diagonal took over with the CoM 3 cm behind its line (README "ANYmal's slope
-  /// lean and bounded height rise"): the two-feet phase slowed the climb until it stopped.
+  /// each trot diagonal took over with the CoM 3 cm behind its line (tests/suite/README.md
+  /// "ANYmal's slope lean and bounded height rise"): the two-feet phase slowed the climb until it
+  /// stopped.
   Scalar slope_lean = 0.0;
   Scalar slope_lean_start = 0.1;  ///< [rad]
 
@@ -353,7 +355,7 @@ struct ControllerParams {
   /// as much itself. An adapted swing has its apex at least the height plus step_up_clearance
   /// [m] above lift-off and rises first for step_up_rise x T_sw (swingPoint's `rise`) [-]: a
   /// hind foot standing at the riser's foot otherwise presses into its face from the lift-off
-  /// (README, HyQ 10 cm up).
+  /// (tests/suite/README.md "Step-up adaptation", HyQ 10 cm up).
   Scalar step_up_threshold = 0.0;
   Scalar step_up_clearance = 0.04;
   Scalar step_up_rise = 0.0;
@@ -361,19 +363,19 @@ struct ControllerParams {
   /// foot's climb or slide, above) that touches down between a quarter and three quarters of
   /// the read height above its lift-off, on the ground (H_slip, as the climb), stopped on
   /// neither the low ground nor the step: a knees-in robot's hind shank, its knee pointing
-  /// forward, rests on the riser's edge while the foot hangs 7-11 cm short of the face (README
-  /// "Shank collisions and the riser re-plan"). The swing is then re-planned from where the
-  /// foot is, as the swing collision reflex's (swing_reflex_backoff, _duration, _rise), once
-  /// per riser read (re-planned every adapted swing, the trot on rough ground stalled; see
-  /// step_up_replan_retry for the one exception): its
-  /// apex the adapted one, its foothold this much further along the command, so that it lands
-  /// past the edge (within foothold_workspace_radius and max_step_length).
+  /// forward, rests on the riser's edge while the foot hangs 7-11 cm short of the face
+  /// (tests/suite/README.md "Shank collisions and the riser re-plan"). The swing is then re-planned
+  /// from where the foot is, as the swing collision reflex's (swing_reflex_backoff, _duration,
+  /// _rise), once per riser read (re-planned every adapted swing, the trot on rough ground stalled;
+  /// see step_up_replan_retry for the one exception): its apex the adapted one, its foothold this
+  /// much further along the command, so that it lands past the edge (within
+  /// foothold_workspace_radius and max_step_length).
   Scalar step_up_replan_reach = 0.0;
   /// Riser re-plan retry: a re-planned hind swing that stops in the same band again, while
   /// the other hind leg is adapted too (both front feet climbed: a riser across the path),
   /// arms the re-plan for that leg's next adapted swing (at most step_up_swings per riser
-  /// read). Re-arming every adapted swing cost HyQ +-6 cm passes (README "The riser re-plan's
-  /// retry").
+  /// read). Re-arming every adapted swing cost HyQ +-6 cm passes (tests/suite/README.md "The riser
+  /// re-plan's retry").
   bool step_up_replan_retry = false;
   int step_up_swings = 6;
   /// A front stance foot's slide off an edge also adapts the other front leg's next swing

@@ -2,7 +2,7 @@
 //
 // Room: firmware core (tick path). Header-only pure function, no heap, no exceptions.
 // In a crawl every support triangle has the nominal CoM on one of its edges (a diagonal),
-// so the base balances on that diagonal and tips towards the swinging corner (README
+// so the base balances on that diagonal and tips towards the swinging corner (tests/suite/README.md
 // "Rough-ground crawl apex"). The CoM cannot be moved into the triangle after the lift-off:
 // to accelerate away from the edge the centre of pressure must lie on the far side of the
 // CoM, outside the triangle. A periodic sway can: for a CoM moving as y = -A sin(2 pi phi)

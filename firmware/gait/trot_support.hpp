@@ -3,8 +3,8 @@
 // Room: firmware core (tick path). Header-only pure functions, no heap, no exceptions.
 // Each two-feet stance of a trot is an inverted pendulum across its diagonal: the contact
 // forces have no moment about the support line, so once a diagonal has lifted off the
-// base's offset from the line of the other one can only grow (README "Rough-terrain trot
-// timing"). A trot with a four-feet phase (rough_trot_duty > 0.5) can still move the base
+// base's offset from the line of the other one can only grow (tests/suite/README.md "Rough-terrain
+// trot timing"). A trot with a four-feet phase (rough_trot_duty > 0.5) can still move the base
 // while all four feet are down; these functions give the offset to remove then, from leg
 // kinematics only (feet in H from the base origin, eq. 16; no ground truth, no base
 // position estimate). Frames: H is W rotated by the base yaw, origin at the base.

@@ -241,7 +241,8 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
         l.H_p_liftoff = base.H_p_foot[i];
         l.step_height = gp.step_height;
         // Rough ground (the same roughness scale as the trot timing): a higher trot apex,
-        // and in the crawl its own (rough_crawl_step_height; README: 10 cm riser).
+        // and in the crawl its own (rough_crawl_step_height; tests/suite/README.md "Rough-ground
+        // crawl apex and the crawl's foothold feedback": 10 cm riser).
         if (p.rough_step_height > gp.step_height && out.schedule.gait == Gait::kTrot)
           l.step_height += rough_s * (p.rough_step_height - gp.step_height);
         if (p.rough_crawl_step_height > gp.step_height && out.schedule.gait == Gait::kCrawl)
@@ -477,7 +478,8 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   // that neither jumps. The plan: touch-down at the neutral point v_d tau tanh(T_st / 2 tau)
   // ahead of x_f^0 (eq. 19 with the foothold correction below), then the sweep at -v_d for
   // t_stance (at most T_st; the four-feet phase holds a leg down longer). Not in the crawl:
-  // three feet carry the base there (README: 10 cm up, crawl, more runs short of 3 m).
+  // three feet carry the base there (tests/suite/README.md "The trailing-leg governor": 10 cm up,
+  // crawl, more runs short of 3 m).
   Scalar v_scale_target = 1;
   const Scalar v_cmd_norm = v_cmd.norm();
   if (p.trail_slow_stop > p.trail_slow_start && v_cmd_norm > Scalar(1e-3) && !three_legged &&
@@ -499,9 +501,9 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
   // the base, and the stance references pulled towards the measured feet
   // (stance_tracking_gain) give way to the lag they meet, so the crawl walks short of v_d
   // (HyQ 8 % on flat: 3.32 m of 3.6 m); the trot on rough ground loses speed to its slipping
-  // feet and short steps (HyQ +-6 cm: 10 of 300 runs short of 3 m, README "HyQ's trot speed
-  // loop"). The integral of the speed error from the stance legs' kinematics (the crawl's
-  // lateral sway's commanded rate taken out) is added to the velocity the sweep carries and
+  // feet and short steps (HyQ +-6 cm: 10 of 300 runs short of 3 m, tests/suite/README.md "HyQ's
+  // trot speed loop"). The integral of the speed error from the stance legs' kinematics (the
+  // crawl's lateral sway's commanded rate taken out) is added to the velocity the sweep carries and
   // the footholds plan for (their feedback dv below then reads v_kin against the boosted
   // v_d), bounded by the gait's *_speed_boost_max |v_cmd|. The error is against v_cmd, not
   // the governor's v_scale v_cmd: the loop makes up what the governor held back, and a

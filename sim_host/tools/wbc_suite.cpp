@@ -93,7 +93,7 @@ std::vector<Scenario> suite() {
       {"step_up_10cm", "step 10 cm", "step:%H,1.0", 0.10, false, TC, 0, 0.8, false, 0.9},
       {"step_down_10cm", "step 10 cm", "step:-%H,1.0", 0.10, false, TC, 0, 0.8, false, 0.9},
       // The 10 cm steps with the riser at a position per seed (the cells above: one position,
-      // where a gait's footfalls land is one draw; README "HyQ's crawl sway").
+      // where a gait's footfalls land is one draw; tests/suite/README.md "HyQ's crawl sway").
       {"step_x_up_10cm", "step 10 cm", "step:%H,%X", 0.10, true, TC, 0, 0.8, false, 0.9},
       {"step_x_down_10cm", "step 10 cm", "step:-%H,%X", 0.10, true, TC, 0, 0.8, false, 0.9},
       {"slope_up_10deg", "slope 10 deg", "ramp:10,0.8,4", 0, false, T, 0, 0.8, false, 1.0},

@@ -64,8 +64,9 @@ TEST(FootholdMeanVelocity, CommittedOnForAnymalOnly) {
   EXPECT_EQ(h.foothold_mean_velocity_gain, 0);
   const ControllerParams a = test::robotParams("anymal");
   EXPECT_GT(a.foothold_mean_velocity_gain, 0);
-  // The instantaneous gain is the smaller part on ANYmal (README "ANYmal's foothold gains"),
-  // and the mean is over several strides (3 s, README "ANYmal's swing lead").
+  // The instantaneous gain is the smaller part on ANYmal (tests/suite/README.md "ANYmal's foothold
+  // gains"), and the mean is over several strides (3 s, tests/suite/README.md "ANYmal's swing
+  // lead").
   EXPECT_LT(a.foothold_velocity_gain, a.foothold_mean_velocity_gain);
   EXPECT_GE(a.foothold_mean_velocity_time, 2.0);
 }

@@ -36,7 +36,8 @@ TEST(HeightRise, CommittedOnForAnymalOnlyAndAboveItsClimbRate) {
   EXPECT_EQ(test::hyqParams().height_rise_rate_max, 0);
   const ControllerParams a = test::robotParams("anymal");
   // At least 0.09 m/s, the smallest bound that passed the suite's 20 deg up at 0.25 m/s
-  // (climb rate v_d tan(20 deg) = 0.091 m/s; README).
+  // (climb rate v_d tan(20 deg) = 0.091 m/s; tests/suite/README.md "ANYmal's slope lean and
+  // bounded height rise").
   EXPECT_GE(a.height_rise_rate_max, 0.09);
 }
 

@@ -129,7 +129,8 @@ TEST(Params, ContactAccelWindowIsChecked) {
               "gait.contact_accel_window");
   ControllerParams p;
   ASSERT_TRUE(loadParams(kHyq, p).ok);
-  EXPECT_EQ(p.contact_accel_window, 2);  // HyQ: README "Eq. 18 with its inertial term"
+  EXPECT_EQ(p.contact_accel_window,
+            2);  // HyQ: tests/suite/README.md "Eq. 18 with its inertial term"
 }
 
 TEST(Params, MalformedYaml) { expectError("wbc: [1, 2", "malformed YAML"); }

@@ -197,7 +197,7 @@ TEST(RoughTrot, AnymalUnevenFootholdsSwitchFrequencyDutyAndTracking) {
 }
 
 TEST(RoughTrot, HyqFourFeetPhaseOnRoughGroundFadesOutOnSlopes) {
-  // HyQ's rough duty (README "HyQ's rough duty 0.6", session 9) is for rough ground;
+  // HyQ's rough duty (tests/suite/README.md "HyQ's rough duty 0.6", session 9) is for rough ground;
   // slope.duty_pitch_low/high fade it out by the estimated terrain pitch, while the faster
   // timing stays (the slope timing keeps its share at least |pitch|-scaled).
   const ControllerParams p = hyqParams();
@@ -256,8 +256,8 @@ LegState lfAfterContactSpike(const char* robot, const ControllerParams& p, int s
 }
 
 TEST(TouchDownHold, AnymalTakesAContactOnlyAfterItLasted) {
-  // ANYmal's 3 ms hold (README "Touch-down hold"): a one- or two-tick reading of eq. 18 in
-  // the swing-down is not a touch-down, three ticks are; at 0 (the paper's rule, HyQ) one is.
+  // ANYmal's 3 ms hold (tests/suite/README.md "Touch-down hold"): a one- or two-tick reading of eq.
+  // 18 in the swing-down is not a touch-down, three ticks are; at 0 (the paper's rule, HyQ) one is.
   const ControllerParams p = anymalParams();
   ASSERT_GT(p.touchdown_hold_time, 0.0025);
   ASSERT_LT(p.touchdown_hold_time, 0.0035);

@@ -185,10 +185,10 @@ TEST(SlopeLean, EveryFootholdMovesDownhillByTheExcess) {
 }
 
 TEST(RoughSwingRise, HindTrotSwingsRiseBeforeTheyAdvanceOnRoughGround) {
-  // gait.rough_swing_rise (off in robots/hyq/params.yaml; README "Slope posture": HyQ's
-  // 10 cm step, a hind foot against the riser face): with the rough share at 1 (here from
-  // the slope timing on 20 deg up) a hind swing's x stays at its lift-off for rise x T_sw,
-  // while a front swing advances from its start (eq. 26).
+  // gait.rough_swing_rise (off in robots/hyq/params.yaml; tests/suite/README.md "Slope posture":
+  // HyQ's 10 cm step, a hind foot against the riser face): with the rough share at 1 (here from the
+  // slope timing on 20 deg up) a hind swing's x stays at its lift-off for rise x T_sw, while a
+  // front swing advances from its start (eq. 26).
   ControllerParams p = hyqParams();
   EXPECT_EQ(p.rough_swing_rise, 0);
   ControllerParams on = p;

@@ -85,12 +85,12 @@ TEST(SpeedLoop, CommittedOnForHyqOffForAnymal) {
   const ControllerParams h = test::hyqParams();
   EXPECT_GT(h.crawl_speed_gain, 0);
   EXPECT_GT(h.crawl_speed_boost_max, 0);
-  // With the loop HyQ's crawl apex is 0.14 m (README "HyQ's crawl over a riser": at 0.12 m the
-  // faster crawl fell at 15 of 48 riser positions).
+  // With the loop HyQ's crawl apex is 0.14 m (tests/suite/README.md "HyQ's crawl over a riser": at
+  // 0.12 m the faster crawl fell at 15 of 48 riser positions).
   EXPECT_NEAR(h.crawl.step_height, 0.14, 1e-6);
   EXPECT_EQ(test::robotParams("anymal").crawl_speed_gain, 0);
-  // The trot's loop (README "HyQ's trot speed loop"): on for HyQ, off for ANYmal (its
-  // foothold_mean_velocity_gain instead).
+  // The trot's loop (tests/suite/README.md "HyQ's trot speed loop"): on for HyQ, off for ANYmal
+  // (its foothold_mean_velocity_gain instead).
   EXPECT_GT(h.trot_speed_gain, 0);
   EXPECT_GT(h.trot_speed_boost_max, 0);
   EXPECT_EQ(test::robotParams("anymal").trot_speed_gain, 0);
@@ -222,7 +222,7 @@ TEST(SpeedLoop, TheTrotsLoopIsTheSameIntegralWithItsOwnGainAndBoundOnRoughGround
 TEST(SpeedLoop, OnFlatGroundTheTrotsLoopDoesNothing) {
   // HyQ's committed roughness band: the rig's flat ground has the rough share 0, so neither
   // the integral nor the bound acts (HyQ's flat trot walks at v_d; a boost there pushed a
-  // 0.5 m/s trot past what HyQ walks, and it fell: README "HyQ's trot speed loop").
+  // 0.5 m/s trot past what HyQ walks, and it fell: tests/suite/README.md "HyQ's trot speed loop").
   const ControllerParams p = hyqWith(0, 1.0, 1.0, 1.0);
   ASSERT_GT(p.roughness_low, 0);
   EXPECT_EQ(boostAfter(p, Gait::kTrot, Vec2(-0.05, 0.02), 2.0), Vec2::Zero());
@@ -293,8 +293,8 @@ TEST(SpeedLoop, RoughThenFlatGroundFadesTheTrotsBoostOut) {
 
 TEST(SpeedLoop, TheErrorIsAgainstTheCommandNotTheGovernorsShare) {
   // The trailing-leg governor at 0 (its band below 0: every stance foot is past its start):
-  // v_scale -> 0, and the loop still integrates v_cmd - v_kin (README "HyQ's trot speed
-  // loop": it makes up what the governor holds back), not v_scale v_cmd - v_kin.
+  // v_scale -> 0, and the loop still integrates v_cmd - v_kin (tests/suite/README.md "HyQ's trot
+  // speed loop": it makes up what the governor holds back), not v_scale v_cmd - v_kin.
   ControllerParams p = roughWith(0, 1.0, 1.0, 1.0);
   p.trail_slow_start = -1;
   p.trail_slow_stop = Scalar(-0.5);

@@ -1,6 +1,7 @@
 # tests/suite: the shortened rough-terrain suite of issue 8 (wbc-suite, trot and crawl, seeds 1-2,
 # both robots) with asserted pass counts, so a regression shows. The full suite and its
-# table: README "Rough terrain". Runs 32 wbc-sim runs (26 trot, 6 crawl at 0.15 m/s) on 2 jobs
+# table: README "Rough terrain"; the measurements behind every rough-terrain parameter: README.md
+# in this folder. Runs 32 wbc-sim runs (26 trot, 6 crawl at 0.15 m/s) on 2 jobs
 # (about 40 s on the shared dev machine), plus 32 (16 per robot) with the published descriptions.
 # Counts are the measured ones (README table, seeds 1-2); scenarios that miss the issue's
 # targets are left out here (they would only assert a failure). HyQ +-6 cm and cobbles trot
@@ -65,19 +66,19 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
 
   # HyQ's rough trot cells. Cobbles over the suite's 10 seeds at 9 (measured 10/10 with the
   # rough-ground trot apex rough_step_height 0.12, also at 0.13 and 0.15, and after every
-  # solver change since; 91 -> 95/100 with the rough duty 0.6). +-6 cm (target 90 %, missed:
-  # README says why) over 60 seeds: its outcomes reshuffle per seed with any change (seeds
+  # solver change since; 91 -> 95/100 with the rough duty 0.6). +-6 cm (target 90 %, missed on the suite's seeds 1-10,
+  # met over seeds: README "Rough terrain") over 60 seeds: its outcomes reshuffle per seed with any change (seeds
   # 1-10 read 7/10, then 4/10 after a change that only moved rounding), so 10 seeds assert a
   # coin flip. With the rough duty 0.6 (session 9) 37/60 and 61/100, against 26/60 and
   # 39/100 at duty 0.5. Asserted at 28 of 60: P(<= 27) ~ 1.3 % at a rate of 0.6, while the
   # duty-0.5 rate of 0.4 would pass it only ~17 % of the time. Session 11, with eq. 18's
-  # inertial term (README "Eq. 18 with its inertial term"): 37 -> 44/60, 329 -> 393 of 600 on
+  # inertial term (tests/suite/README.md "Eq. 18 with its inertial term"): 37 -> 44/60, 329 -> 393 of 600 on
   # seeds 101-700; asserted at 32: P(<= 31) ~ 1.3 % at a rate of 0.66. Session 12, with
-  # HyQ's torque rows (README "HyQ's torque rows"): 44 -> 49/60, 136 -> 160/200 on seeds
+  # HyQ's torque rows (tests/suite/README.md "HyQ's torque rows"): 44 -> 49/60, 136 -> 160/200 on seeds
   # 101-300; asserted at 40: P(<= 39) ~ 0.3 % at a rate of 0.8. Session 14, with HyQ's
-  # trailing-leg governor (README "The trailing-leg governor"): 44 -> 55/60, 567 -> 622 of
+  # trailing-leg governor (tests/suite/README.md "The trailing-leg governor"): 44 -> 55/60, 567 -> 622 of
   # 660 seeds; asserted at 50: P(<= 49) ~ 0.1 % at a rate of 0.94, while the rate of 0.86
-  # before it would pass ~79 % of the time (a ~8 % regression shows only in the README sweep).
+  # before it would pass ~79 % of the time (a ~8 % regression shows only in a sweep over seeds).
   wbc_suite_test(suite_rough_terrain_hyq suite_hyq 600
                  --seeds 10 --jobs 2 --robots hyq --gaits trot --only cobbles_8cm
                  --require cobbles_8cm/hyq/trot>=9)
@@ -85,17 +86,17 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
                  --seeds 60 --jobs 2 --robots hyq --gaits trot --only rough_6cm
                  --require rough_6cm/hyq/trot>=50)
 
-  # HyQ's 20 deg slopes (README "Slope posture"): up 0/1 before the slope posture (short,
+  # HyQ's 20 deg slopes (tests/suite/README.md "Slope posture"): up 0/1 before the slope posture (short,
   # 2.51 m: the front HFE at its limit), 1/1 with it; down 1/1 before and after. Also
   # measured with the suite's sensor noise on seeds 1-10: up 0 -> 9/10, down 8 -> 9/10.
   wbc_suite_test(suite_slopes_hyq suite_slopes_hyq 600
                  --jobs 2 --robots hyq --gaits trot --only slope_up_20deg,slope_down_20deg
                  --require slope_up_20deg/hyq/trot>=1 --require slope_down_20deg/hyq/trot>=1)
 
-  # ANYmal's slopes (README "ANYmal's slope lean and bounded height rise"): 20 deg up 0/1
+  # ANYmal's slopes (tests/suite/README.md "ANYmal's slope lean and bounded height rise"): 20 deg up 0/1
   # before both (a fall at 0.08 m), 1/1 with them (3.69 m; 8/10 with the suite's sensor
   # noise; 10/10 since session 16); the 10 deg cells 1/1 before and after (10 deg up 3.02 ->
-  # 3.25 m). 20 deg down passes its cell since session 16 (README "ANYmal's foothold gains": 3.27
+  # 3.25 m). 20 deg down passes its cell since session 16 (tests/suite/README.md "ANYmal's foothold gains": 3.27
   # m; 6/10 with the suite's sensor noise then, 9/10 since ANYmal's swing lead, session 17):
   # asserted since session 19 (the cell itself has no noise: one deterministic run).
   wbc_suite_test(suite_slopes_anymal suite_slopes_anymal 600
@@ -104,7 +105,7 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
                  --require slope_up_10deg/anymal/trot>=1 --require slope_down_10deg/anymal/trot>=1
                  --require slope_up_20deg/anymal/trot>=1 --require slope_down_20deg/anymal/trot>=1)
 
-  # HyQ's crawl on rough ground (10 seeds of cobbles, the 10 cm steps; README "Rough-ground
+  # HyQ's crawl on rough ground (10 seeds of cobbles, the 10 cm steps; tests/suite/README.md "Rough-ground
   # crawl apex"): measured cobbles 9/10 (6/10 before the crawl apex and crawl_velocity_gain
   # 0.05), asserted at 8 for the reshuffling of a 90 % cell (20 seeds: 18/20); 10 cm up and
   # down 1/1 (0/1 before).
@@ -114,7 +115,7 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
                  --require cobbles_8cm/hyq/crawl>=8 --require step_up_10cm/hyq/crawl>=1
                  --require step_down_10cm/hyq/crawl>=1)
 
-  # HyQ's 10 cm step up with the riser at 24 positions (x0 = 0.775 + 0.025 seed m; README
+  # HyQ's 10 cm step up with the riser at 24 positions (x0 = 0.775 + 0.025 seed m; tests/suite/README.md
   # "Shank collisions", "HyQ's crawl over a riser", "The riser re-plan's retry"): since
   # session 20 the shanks collide, and a hind shank on the riser's edge stops its foot 7-11 cm
   # short of the face (trot 24/24 -> 2/24, crawl 23/24 -> 14/24); with the riser re-plan trot
@@ -144,7 +145,7 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
 
   # ANYmal's +-3 cm trot over the suite's 10 seeds, at the issue's 100 % target (measured
   # 10/10 with the rough-terrain trot timing on; 9/10 before it), and its cobbles trot
-  # (README "ANYmal trot: the next support line", "ANYmal's rough trot apex"): measured 7/10
+  # (tests/suite/README.md "ANYmal trot: the next support line", "ANYmal's rough trot apex"): measured 7/10
   # with the four-feet sway (4/10 without), 8/10 with the touch-down hold and with the rough
   # apex 0.10 (179/200 on seeds 101-300), asserted at 6 (P(<= 5) ~ 0.2 % at 0.9). Session
   # 16, with ANYmal's foothold gains: 9/10, 99/100 on seeds 101-200; asserted at 7 (P(<= 6)
@@ -153,26 +154,26 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
                  --seeds 10 --jobs 2 --robots anymal --gaits trot --only rough_3cm,cobbles_8cm
                  --require rough_3cm/anymal/trot>=10 --require cobbles_8cm/anymal/trot>=7)
 
-  # ANYmal's +-6 cm trot (target 90 %, missed: README) over 60 seeds: 15/60 before the rough
-  # trot apex 0.10 (session 10, README "ANYmal's rough trot apex"), 26/60 with it (and 38 ->
+  # ANYmal's +-6 cm trot (target 90 %, met since session 17) over 60 seeds: 15/60 before the rough
+  # trot apex 0.10 (session 10, tests/suite/README.md "ANYmal's rough trot apex"), 26/60 with it (and 38 ->
   # 87 of 200 on seeds 101-300). Asserted at 17: P(<= 16) ~ 0.6 % at a rate of 0.435.
-  # Session 14, with the trailing-leg governor (README "The trailing-leg governor"): 26 ->
+  # Session 14, with the trailing-leg governor (tests/suite/README.md "The trailing-leg governor"): 26 ->
   # 28/60, 113 -> 138 of 260 seeds; asserted at 21: P(<= 20) ~ 0.2 % at a rate of 0.53.
-  # Session 15, with the bounded height rise and the slope lean (README "ANYmal's slope lean
+  # Session 15, with the bounded height rise and the slope lean (tests/suite/README.md "ANYmal's slope lean
   # and bounded height rise"): 28 -> 41/60, 138 -> 171 of 260 seeds; asserted at 30:
   # P(<= 29) ~ 0.4 % at a rate of 0.658.
-  # Session 16, with ANYmal's foothold gains (README "ANYmal's foothold gains"): 41 -> 54/60,
+  # Session 16, with ANYmal's foothold gains (tests/suite/README.md "ANYmal's foothold gains"): 41 -> 54/60,
   # 171 -> 223 of 260 seeds; asserted at 44: P(<= 43) ~ 0.6 % at a rate of 0.85.
-  # Session 17, with ANYmal's swing lead (README "ANYmal's swing lead"): 54 -> 56/60, 394 ->
+  # Session 17, with ANYmal's swing lead (tests/suite/README.md "ANYmal's swing lead"): 54 -> 56/60, 394 ->
   # 442 of 480 seeds; asserted at 48: P(<= 47) ~ 0.1 % at a rate of 0.92.
-  # Session 23, with ANYmal's touch-down threshold 40 N (README "ANYmal's touch-down
+  # Session 23, with ANYmal's touch-down threshold 40 N (tests/suite/README.md "ANYmal's touch-down
   # threshold"): 56 -> 59/60, 551 -> 569 of 600 seeds; asserted at 51: P(<= 50) ~ 0.1 % at a
   # rate of 0.948, while the rate of 0.918 before it would pass ~98 % of the time.
   wbc_suite_test(suite_rough_terrain_anymal_6cm suite_anymal_6cm 900
                  --seeds 60 --jobs 2 --robots anymal --gaits trot --only rough_6cm
                  --require rough_6cm/anymal/trot>=51)
 
-  # ANYmal's crawl on cobbles over the suite's 10 seeds (README "ANYmal's rough-ground crawl
+  # ANYmal's crawl on cobbles over the suite's 10 seeds (tests/suite/README.md "ANYmal's rough-ground crawl
   # apex"): measured 10/10 with rough_crawl_step_height 0.08 and crawl_velocity_gain 0 (0/10
   # before: "short" x9, the 6 cm apex stubbing box sides), 9/10 with the step-up adaptation
   # (session 6), asserted at 8 for the reshuffling of a 90 % cell; 10 cm down 1/1 as before.
@@ -181,12 +182,12 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
                  --only cobbles_8cm,step_down_10cm
                  --require cobbles_8cm/anymal/crawl>=8 --require step_down_10cm/anymal/crawl>=1)
 
-  # The 10 cm steps (8 cm for ANYmal) up and down, both robots and gaits (README "Step-up
+  # The 10 cm steps (8 cm for ANYmal) up and down, both robots and gaits (tests/suite/README.md "Step-up
   # adaptation"): up 0/1 before the step-up adaptation for HyQ trot ("short" 2.92 m), ANYmal
   # trot (a fall at 1.11 m) and ANYmal crawl ("short" 2.87 m), 1/1 with it; HyQ crawl up and
   # every step down 1/1 before and after. HyQ's trot up went 1/1 -> 0/1 ("short" 2.67 m)
   # when the shanks began to collide, and back to 1/1 (3.17 m) with the riser re-plan
-  # (session 20, README "Shank collisions").
+  # (session 20, tests/suite/README.md "Shank collisions").
   wbc_suite_test(suite_steps_10cm suite_steps_10cm 600
                  --jobs 2 --robots hyq,anymal --gaits trot,crawl
                  --only step_up_10cm,step_down_10cm

@@ -33,7 +33,7 @@ wbc:
   qdd_limit_horizon: 0.05   # T [s] (0 = off)
   # Addition to eq. 4/10-12 (issue 8; the paper's QP has no torque rows): the actuated rows
   # of eq. 3 bounded by +-fraction x tau_max (URDF effort) inside the QP (0 = off). HyQ: 1.0
-  # (issue 8 session 12, README "HyQ's torque rows"): +-6 cm 136 -> 160/200 (seeds 101-300),
+  # (issue 8 session 12, tests/suite/README.md "HyQ's torque rows"): +-6 cm 136 -> 160/200 (seeds 101-300),
   # cobbles crawl 43 -> 50/50, omnidirectional rough trot 35 -> 37/40 seeds; 0.95 the same
   # within a seed or two but its suite cells 10 cm up 0/1. A bound-active tick at 1.0 counts
   # toward torque_limit_time as the drive's clipping did with the rows off.
@@ -41,35 +41,35 @@ wbc:
   load_ramp_time: 0.05      # smooth (un)loading of F_z bounds (§4.2, §6) [s]
 gait:
   trot:  {swing_frequency: 2.0, duty_factor: 0.5,  liftoff_phase: [0.0, 0.5, 0.5, 0.0],   step_height: 0.1}
-  crawl: {swing_frequency: 2.5, duty_factor: 0.75, liftoff_phase: [0.25, 0.75, 0.0, 0.5], step_height: 0.14}  # [m]; 0.10 until session 21: the front feet clipped a 10 cm riser's edge (with crawl_speed_gain, README "HyQ's crawl over a riser")
+  crawl: {swing_frequency: 2.5, duty_factor: 0.75, liftoff_phase: [0.25, 0.75, 0.0, 0.5], step_height: 0.14}  # [m]; 0.10 until session 21: the front feet clipped a 10 cm riser's edge (with crawl_speed_gain, tests/suite/README.md "HyQ's crawl over a riser")
   clik_gain: 10             # Table 2 P [1/s]
   height_rise_rate_max: 0.0        # bound on eq. 32's correction clik_gain (h_d - h) raising the base [m/s], 0 = unbounded (the paper)
   contact_threshold: 50     # §4.3 [N]
   touchdown_hold_time: 0.0   # haptic touch-down once eq. 18 has read contact this long [s], 0 = first tick (§3.3)
-  # HyQ: 2 (issue 8 session 11, README "Eq. 18 with its inertial term"): +-6 cm 329 -> 393 of
+  # HyQ: 2 (issue 8 session 11, tests/suite/README.md "Eq. 18 with its inertial term"): +-6 cm 329 -> 393 of
   # 600 seeds (101-700), cobbles trot 93 -> 96/100, cobbles crawl 41 -> 43/50 (seeds 11-60;
   # 9 -> 8/10 on the suite's 1-10), every other suite cell as before.
   contact_accel_window: 2    # eq. 18 with its inertial term, measured qdd differenced over this many ticks (1-8), 0 = neglected (footnote 12) [ticks]
   rough_trot_frequency: 3.0    # trot f_sw on rough ground, 0 = off (issue 8, §7) [Hz]
-  rough_step_height: 0.12      # trot swing apex on rough ground (same roughness band), 0 = off [m] (README: +-6 cm 3 -> 7/10, 0.13: 4/10, 0.15: 0/10)
-  rough_crawl_step_height: 0.0   # crawl swing apex on rough ground (same roughness band), 0 = off [m] (0.12 until session 21, README: 10 cm up crawl 0 -> 1/1, 5/6 step positions; below crawl.step_height 0.14 it does nothing)
+  rough_step_height: 0.12      # trot swing apex on rough ground (same roughness band), 0 = off [m] (tests/suite/README.md "Rough-ground trot apex and a swing collision reflex": +-6 cm 3 -> 7/10, 0.13: 4/10, 0.15: 0/10)
+  rough_crawl_step_height: 0.0   # crawl swing apex on rough ground (same roughness band), 0 = off [m] (0.12 until session 21, tests/suite/README.md "Rough-ground crawl apex and the crawl's foothold feedback": 10 cm up crawl 0 -> 1/1, 5/6 step positions; below crawl.step_height 0.14 it does nothing)
   rough_swing_rise: 0.0        # trot swing rises first for this fraction of T_sw on rough ground (same band), 0 = off [-]
   crawl_speed_gain: 0.5        # crawl speed loop: integral gain on v_cmd - v_kin added to v_d, 0 = off [1/s] (HyQ: flat crawl 3.32 -> 3.63 m of the suite's 3.6 commanded, with the 0.14 m apex)
   crawl_speed_boost_max: 0.2   # ... bounded at this fraction of |v_cmd| [-]
-  trot_speed_gain: 1.0         # trot speed loop: the same on the trot's v_d, gain and bound times the rough share, 0 = off [1/s] (HyQ +-6 cm, seeds 1-600: 551 -> 569 of 600, runs short 18 -> 11, falls 31 -> 20; README "HyQ's trot speed loop")
+  trot_speed_gain: 1.0         # trot speed loop: the same on the trot's v_d, gain and bound times the rough share, 0 = off [1/s] (HyQ +-6 cm, seeds 1-600: 551 -> 569 of 600, runs short 18 -> 11, falls 31 -> 20; tests/suite/README.md "HyQ's trot speed loop")
   trot_speed_boost_max: 0.2    # ... bounded at this fraction of |v_cmd| [-]
   swing_lead: 0.0              # every swing (not on slopes, slope.lead_pitch_*): x of eq. 26 completes this fraction of T_sw early, the rest of the descent along z of S, 0 = eq. 26 [-]
-  # Riser memory (issue 8 session 6, README "Step-up adaptation"): 10 cm up trot 0/1 (short,
+  # Riser memory (issue 8 session 6, tests/suite/README.md "Step-up adaptation"): 10 cm up trot 0/1 (short,
   # RH against the riser face) -> 1/1, six step positions 3/6 -> 5/6, +-6 cm 7/10 as before.
   step_up_threshold: 0.07      # riser memory: a stance foot sinking / a front foot climbing more than this adapts the next swings, 0 = off (issue 8) [m]
   step_up_clearance: 0.04     # adapted apex: at least the read height + this above lift-off [m]
   step_up_rise: 0.15           # adapted swing rises first for this fraction of T_sw [-]
   step_up_replan_reach: 0.08  # riser re-plan: an adapted swing stopped half-way up goes over, foothold this much further, 0 = off [m]
-  step_up_replan_retry: true   # ... a re-planned hind swing stopped half-way up again, the other hind adapted too: the next adapted swing re-plans as well (README "The riser re-plan's retry") [-]
+  step_up_replan_retry: true   # ... a re-planned hind swing stopped half-way up again, the other hind adapted too: the next adapted swing re-plans as well (tests/suite/README.md "The riser re-plan's retry") [-]
   step_up_swings: 6           # the same-side hind leg's swings adapted after a front foot climbed [-]
   step_up_across: false       # true: a front foot's slide off an edge also adapts the other front leg's next swing [-]
   # HyQ: a four-feet phase at each diagonal switch on rough ground, faded out on slopes
-  # (issue 8 session 9, README "HyQ's rough duty 0.6": 0.6, +-6 cm 39 -> 61/100 seeds);
+  # (issue 8 session 9, tests/suite/README.md "HyQ's rough duty 0.6": 0.6, +-6 cm 39 -> 61/100 seeds);
   # 0.55 with the torque rows (session 13, "HyQ's rough duty 0.55 and step budget 28"):
   # +-6 cm 535 -> 567/660.
   rough_trot_duty: 0.55        # trot duty factor at roughness_high, 0 = keep trot.duty_factor [-]
@@ -78,7 +78,7 @@ gait:
   roughness_high: 0.005        # roughness at rough_trot_frequency [m]
   roughness_filter: 0.1        # low-pass weight of each touch-down's height error [-]
   max_reach_depth: 0.12     # reaching below lift-off height (§3.3) [m]
-  swing_reflex_force: 0     # swing collision reflex: force against the travel direction [N], 0 = off (issue 8; measured worse at 35-60 N, README)
+  swing_reflex_force: 0     # swing collision reflex: force against the travel direction [N], 0 = off (issue 8; measured worse at 35-60 N, tests/suite/README.md "Rough-ground trot apex and a swing collision reflex")
   swing_reflex_start: 0.1   # reflex armed from this fraction of T_sw (lift-off transient) [-]
   swing_reflex_phase: 1.0   # ... until this fraction of T_sw [-]
   swing_reflex_ratio: 0.7   # ... and the force against the travel exceeds this x its normal part [-]
@@ -91,14 +91,14 @@ gait:
   foothold_velocity_gain: 0.25  # k (v_kin - v_des) on the virtual foothold [s] (0 = paper only)
   foothold_mean_velocity_gain: 0.0  # trot: k_mean (low-passed v_kin - v_des) on the virtual foothold [s], 0 = off (issue 8)
   foothold_mean_velocity_time: 1.0  # ... its low-pass time constant [s]
-  crawl_velocity_gain: 0.05     # the same in the crawl (three feet down) [s] (README: 0.25 drove a sideways limit cycle after the 5 cm step down)
+  crawl_velocity_gain: 0.05     # the same in the crawl (three feet down) [s] (tests/suite/README.md "Rough-ground crawl apex and the crawl's foothold feedback": 0.25 drove a sideways limit cycle after the 5 cm step down)
   crawl_neutral_fraction: 0.5  # crawl touch-down v_d * 0.5 T_st ahead of x_f^0 (kinematic neutral point) [-]
   stance_centering_gain: 0.5   # pull of stance references to the virtual footholds [1/s]
   stance_tracking_gain: [8, 8, 4]  # pull of stance references to the measured feet, x y z of H [1/s]
   min_opposite_load: 0.0      # §6: weight fraction kept on the leg opposite a crawl swing [-]
   crawl_sway: 0.0             # crawl: sway towards the next support triangle [-]
   sway_gain: 5.0              # pull of that sway [1/s]
-  # HyQ's crawl sway (issue 8 session 18, README "HyQ's crawl sway"): 10 cm up over 48 riser
+  # HyQ's crawl sway (issue 8 session 18, tests/suite/README.md "HyQ's crawl sway"): 10 cm up over 48 riser
   # positions 25 -> 45/48, cobbles crawl 202 -> 202 of 210 seeds (1-210), the crawl ~10 %
   # slower; crawl_sway above (the triangle sway) needs a four-feet phase, which the duty 0.75
   # crawl does not have.
@@ -152,7 +152,7 @@ stability:
   trot_hold_max: 0.1      # ... at most this long per lift-off [s]
   foothold_workspace_radius: 0.25 # planned foothold within this of x_f^0 in H (leg workspace) [m]
   joint_reference_margin: 0.1     # postural reference kept this far inside the joint limits [rad]
-  # Trailing-leg governor (issue 8 session 14, README "The trailing-leg governor"): +-6 cm
+  # Trailing-leg governor (issue 8 session 14, tests/suite/README.md "The trailing-leg governor"): +-6 cm
   # 567 -> 622 of 660 seeds (85.9 -> 94.2 %), 168 -> 196/200 with the suite's noise; a
   # blocked front swing that touched down short no longer leaves its leg behind at the HFE
   # torque limit.
@@ -160,7 +160,7 @@ stability:
   trail_slow_stop: 0.20       # ... to zero this far (<= start = off) [m]
 slope:
   # Slope posture (issue 8 round 6; §7 "the posture may need to be tuned per terrain"): acts
-  # on the estimated terrain pitch past spread_start only; 0 = off (README "Slope posture").
+  # on the estimated terrain pitch past spread_start only; 0 = off (tests/suite/README.md "Slope posture").
   stance_spread: 0.83       # uphill: front footholds forward, hind backward by this x (|pitch| - spread_start) [m/rad], 0 = off
   spread_start: 0.2         # [rad]
   pitch_relief: 0.23        # trunk pitch reference closer to level by this x (|pitch| - spread_start) [rad/rad], 0 = off
