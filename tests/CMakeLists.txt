@@ -10,3 +10,12 @@ foreach(dir common codegen qp hal sim controller firmware timing suite can_vm fu
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# Every paragraph citation in the code, the params files and the READMEs names a heading or
+# paragraph that exists (scripts/check_citations.py), so a renamed or moved paragraph shows.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME docs_citations
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check_citations.py ${CMAKE_SOURCE_DIR})
+  set_tests_properties(docs_citations PROPERTIES LABELS docs SKIP_RETURN_CODE 77)
+endif()
