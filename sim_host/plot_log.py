@@ -15,7 +15,8 @@ with gnuplot (Debian gnuplot-nox; python3 standard library only):
                 controller's W (origin at the base origin, inertial axes:
                 DESIGN.md), so the measured curve is the ground-truth foot
                 relative to the base origin, gt_LF_x - gt_x etc.
-  joints.png    joint angles `q_*` against the references sent `act_qref_*`.
+  joints.png    joint angles `q_*` against the postural reference `ref_q_*` (the
+                whole-body controller's q_a,d), or the references sent `act_qref_*`.
   forces.png    ground-truth vertical contact forces `gt_*_fz` [N].
 
 Only what exists in the log is plotted; a figure with nothing to show is skipped.
@@ -108,7 +109,8 @@ def main():
             for ax in "xyz"]))
     figs.append(figure("joints.png", "Joint angles vs references", [
         (f"{leg} [rad]", [s for j in JOINTS for s in (
-            (f"q_{leg}_{j}", j, "lw 1.5"), (f"act_qref_{leg}_{j}", f"{j} ref", "lw 1 dt 2"))])
+            (f"q_{leg}_{j}", j, "lw 1.5"),
+            (ref_or(f"ref_q_{leg}_{j}", f"act_qref_{leg}_{j}"), f"{j} ref", "lw 1 dt 2"))])
         for leg in LEGS]))
     figs.append(figure("forces.png", "Vertical contact forces (ground truth)", [
         ("f_z [N]", [(f"gt_{leg}_fz", leg, "lw 1.2") for leg in LEGS])]))

@@ -166,37 +166,46 @@ class WbcSimController final : public SimController {
     if (i == 0) return double(t.v_scale);          // trailing-leg governor
     if (i == 1) return double(t.speed_boost.x());  // speed loop (crawl, trot)
     if (i == 2) return double(t.speed_boost.y());
+    i -= 3;
+    // The postural reference q_a,d of eq. 9 (CLIK, §3.4), the joint angles the posture task
+    // tracks; NaN outside the whole-body mode.
+    if (i < 12) return active ? double(t.q_des[i]) : NAN;
     return 0.0;
   }
 
  private:
-  static constexpr int kCount = 2 + 2 + 4 + 4 + 4 + 4 + 3 + 2 + 12 + 3 + 8 + 3 + 4 + 4 + 8 + 4 + 3;
+  static constexpr int kCount =
+      2 + 2 + 4 + 4 + 4 + 4 + 3 + 2 + 12 + 3 + 8 + 3 + 4 + 4 + 8 + 4 + 3 + 12;
   static constexpr std::array<const char*, kCount> kNames = {
-      "wbc_mode",          "wbc_faults",       "wbc_gait",
-      "wbc_phase",         "leg_state_LF",     "leg_state_RF",
-      "leg_state_LH",      "leg_state_RH",     "est_contact_LF",
-      "est_contact_RF",    "est_contact_LH",   "est_contact_RH",
-      "est_fn_LF",         "est_fn_RF",        "est_fn_LH",
-      "est_fn_RH",         "qp_fz_LF",         "qp_fz_RF",
-      "qp_fz_LH",          "qp_fz_RH",         "ref_roll",
-      "ref_pitch",         "ref_yaw",          "ref_height",
-      "est_height",        "ref_LF_x",         "ref_LF_y",
-      "ref_LF_z",          "ref_RF_x",         "ref_RF_y",
-      "ref_RF_z",          "ref_LH_x",         "ref_LH_y",
-      "ref_LH_z",          "ref_RH_x",         "ref_RH_y",
-      "ref_RH_z",          "cmd_vx_shaped",    "cmd_vy_shaped",
-      "cmd_wz_shaped",     "qp_status",        "qp_iterations",
-      "qp_solve_us",       "tick_us",          "tau_saturations",
-      "qp_level1_us",      "qp_level2_us",     "qp_level3_us",
-      "wpg_roughness",     "wpg_trot_f_sw",    "qp_tau_rows_dropped",
-      "swing_fback_LF",    "swing_fback_RF",   "swing_fback_LH",
-      "swing_fback_RH",    "reflex_LF",        "reflex_RF",
-      "reflex_LH",         "reflex_RH",        "qp_partial",
-      "qp_viol_fric_N",    "qp_viol_tau_Nm",   "qp_viol_qdd",
-      "qp_viol_force_N",   "wpg_support_dx",   "wpg_support_dy",
-      "wpg_trot_hold",     "swing_h_LF",       "swing_h_RF",
-      "swing_h_LH",        "swing_h_RH",       "wpg_v_scale",
-      "wpg_speed_boost_x", "wpg_speed_boost_y"};
+      "wbc_mode",          "wbc_faults",        "wbc_gait",
+      "wbc_phase",         "leg_state_LF",      "leg_state_RF",
+      "leg_state_LH",      "leg_state_RH",      "est_contact_LF",
+      "est_contact_RF",    "est_contact_LH",    "est_contact_RH",
+      "est_fn_LF",         "est_fn_RF",         "est_fn_LH",
+      "est_fn_RH",         "qp_fz_LF",          "qp_fz_RF",
+      "qp_fz_LH",          "qp_fz_RH",          "ref_roll",
+      "ref_pitch",         "ref_yaw",           "ref_height",
+      "est_height",        "ref_LF_x",          "ref_LF_y",
+      "ref_LF_z",          "ref_RF_x",          "ref_RF_y",
+      "ref_RF_z",          "ref_LH_x",          "ref_LH_y",
+      "ref_LH_z",          "ref_RH_x",          "ref_RH_y",
+      "ref_RH_z",          "cmd_vx_shaped",     "cmd_vy_shaped",
+      "cmd_wz_shaped",     "qp_status",         "qp_iterations",
+      "qp_solve_us",       "tick_us",           "tau_saturations",
+      "qp_level1_us",      "qp_level2_us",      "qp_level3_us",
+      "wpg_roughness",     "wpg_trot_f_sw",     "qp_tau_rows_dropped",
+      "swing_fback_LF",    "swing_fback_RF",    "swing_fback_LH",
+      "swing_fback_RH",    "reflex_LF",         "reflex_RF",
+      "reflex_LH",         "reflex_RH",         "qp_partial",
+      "qp_viol_fric_N",    "qp_viol_tau_Nm",    "qp_viol_qdd",
+      "qp_viol_force_N",   "wpg_support_dx",    "wpg_support_dy",
+      "wpg_trot_hold",     "swing_h_LF",        "swing_h_RF",
+      "swing_h_LH",        "swing_h_RH",        "wpg_v_scale",
+      "wpg_speed_boost_x", "wpg_speed_boost_y", "ref_q_LF_HAA",
+      "ref_q_LF_HFE",      "ref_q_LF_KFE",      "ref_q_RF_HAA",
+      "ref_q_RF_HFE",      "ref_q_RF_KFE",      "ref_q_LH_HAA",
+      "ref_q_LH_HFE",      "ref_q_LH_KFE",      "ref_q_RH_HAA",
+      "ref_q_RH_HFE",      "ref_q_RH_KFE"};
 
   ControllerParams params_{};
   Controller ctrl_{};
