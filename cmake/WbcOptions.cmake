@@ -17,8 +17,8 @@ endif()
 if(WBC_MARCH)
   # The solver's kernels are fixed-length column operations over 24-30 doubles (issue 7):
   # 256-bit FMA instead of SSE2's 128-bit multiply + add takes ~25 % of the heavy ticks'
-  # instructions (README, "Deterministic figures"). Every target gets it, so the simulator's
-  # recorded logs and the replayed tick come from one build.
+  # instructions (tests/timing/README.md "Deterministic figures"). Every target gets it, so
+  # the simulator's recorded logs and the replayed tick come from one build.
   include(CheckCXXCompilerFlag)
   string(MAKE_C_IDENTIFIER "WBC_MARCH_OK_${WBC_MARCH}" _wbc_march_ok)
   check_cxx_compiler_flag("-march=${WBC_MARCH}" ${_wbc_march_ok})

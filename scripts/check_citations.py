@@ -3,7 +3,7 @@
 
 Code, params.yaml and the READMEs cite measurements by paragraph name:
   README "Timing and memory figures"          -> a heading or bold paragraph of README.md
-  tests/suite/README.md "Step-up adaptation"  -> one of tests/suite/README.md
+  tests/suite/README.md "Step-up adaptation"  -> one of tests/suite/README.md (or tests/timing/)
   the record's "X", paragraph "X" (inside those two files)    -> either of them
 A citation resolves when the quoted text (whitespace and comment markers of a wrapped line
 collapsed) is the start of a `#` heading or a `**bold**` paragraph opener of the target
@@ -17,12 +17,16 @@ import subprocess
 import sys
 
 ROOT = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), ".."))
-TARGETS = {"README.md": "README.md", "tests/suite/README.md": "tests/suite/README.md"}
+TARGETS = {
+    "README.md": "README.md",
+    "tests/suite/README.md": "tests/suite/README.md",
+    "tests/timing/README.md": "tests/timing/README.md",
+}
 
 # A quoted name may wrap onto the next line of a comment: "... the riser's\n  // retry".
 QUOTED = r'"(?P<q>(?:[^"\n]|\n\s*(?:///?|#)?\s*){1,200}?)"'
 CITATION = re.compile(
-    r"(?P<path>(?<![\w/.])README(?:\.md)?|tests/suite/README\.md|the record's|paragraph)"
+    r"(?P<path>(?<![\w/.])README(?:\.md)?|tests/(?:suite|timing)/README\.md|the record's|paragraph)"
     r",?\s*(?:\n\s*(?:///?|#)?\s*)?" + QUOTED)
 
 
@@ -58,7 +62,7 @@ def main():
         for m in CITATION.finditer(text):
             path = m.group("path")
             if path in ("the record's", "paragraph"):
-                # Inside the two READMEs only: a paragraph of either (they cite each other).
+                # Inside the READMEs only: a paragraph of any of them (they cite each other).
                 if f not in TARGETS:
                     continue
                 path = "either"
@@ -66,7 +70,7 @@ def main():
                 path = "README.md"
             quoted = " ".join(re.sub(r"\n\s*(?:///?|#)?\s*", " ", m.group("q")).split())
             checked += 1
-            pool = known["README.md"] + known["tests/suite/README.md"] if path == "either" else known[path]
+            pool = [n for v in known.values() for n in v] if path == "either" else known[path]
             if not any(n.startswith(quoted) for n in pool):
                 line = text.count("\n", 0, m.start()) + 1
                 print(f'{f}:{line}: {path} has no heading or paragraph "{quoted}"')

@@ -12,7 +12,7 @@ namespace wbc {
 ///  * kFailed: no usable solution, the last good one is held; max_failures in a row trip.
 ///  * kPartial (step budget reached): the last optimal solution is held, as for a failure
 ///    (the GI iterate violates the rows not yet entered by hundreds of N in the recorded
-///    logs, README "Timing and memory figures"), but it is not a failure on its own (a
+///    logs, tests/timing/README.md "Deterministic figures"), but it is not a failure on its own (a
 ///    rough-terrain touch-down may need two or three ticks to converge): the failure count
 ///    is kept, and max_unconverged ticks in a row without an optimal QP trip.
 ///  * kOk / kFallback: both counters restart.

@@ -12,7 +12,8 @@
 // cost [T; I]^T H [T; I], every inequality row c^T x = (c_b^T T + c_y^T) y + c_b^T t, and the
 // base-acceleration bounds of eq. 12 become 6 general rows T y in [lb_b - t, ub_b - t]. The
 // active-set solver then works on 24 instead of 30 variables, with no equality rows to
-// enter on every tick (measured: README "Timing and memory figures").
+// enter on every tick (measured: tests/timing/README.md
+// "Session 6: S1 without its equality block").
 #pragma once
 
 #include "qp/qp_shapes.hpp"

@@ -192,7 +192,8 @@ void WbcStack::solveS3(const WbcTasks& t, const ControllerParams& p, VecX& x, Wb
   info.torque_rows_dropped = false;
   // S3 is not bounded (yet): each level re-enters 6 + up to 15 priority equalities, one
   // step each, so an S1-sized budget would cut nearly every level; the timing logs and
-  // the budget's measurements are S1 (README "Timing and memory figures").
+  // the budget's measurements are S1 (tests/timing/README.md "Deterministic
+  // figures").
   settings_.step_budget = 0;
   clearViolations(info);
   solveS3Levels(t, p, info.torque_rows, x, info);

@@ -511,10 +511,10 @@ TEST_P(WbcStatic, TorqueRowsInfeasibleFallBackToThePaperQp) {
 }
 
 TEST_P(WbcStatic, TorqueRowsInfeasibleWithABudgetConvergeOverTicks) {
-  // A step budget (14, the one measured in README "Timing and memory figures") on the same
-  // static problem: the first solves are budget-limited
-  // (kPartial), the continuation across solves must reach the infeasibility of the torque
-  // rows and the paper QP's optimum, as the unbounded solve does in one go.
+  // A step budget (14, the one measured in tests/timing/README.md "Deterministic figures") on the
+  // same static problem: the first solves are budget-limited (kPartial), the continuation across
+  // solves must reach the infeasibility of the torque rows and the paper QP's optimum, as the
+  // unbounded solve does in one go.
   Fixture f(GetParam());
   ASSERT_NE(f.model, nullptr);
   f.params.torque_limit_fraction = 1.0;
