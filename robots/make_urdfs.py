@@ -68,7 +68,8 @@ def shank_collision(foot, foot_radius, radius):
     """The shank's collision: a cylinder of `radius` from the knee (the link origin) to
     the foot sphere's surface, along the segment to the foot centre `foot` (link axes).
     Real shanks hit step edges: HyQ's hind knees point forward, so the shank reaches a
-    riser's edge before the foot reaches its face (README, issue 8)."""
+    riser's edge before the foot reaches its face (tests/suite/README.md "Shank collisions and
+    the riser re-plan", issue 8)."""
     foot = tuple(c + 0.0 for c in foot)  # no -0.0 in the file
     length = math.sqrt(sum(c * c for c in foot))
     u = [c / length for c in foot]

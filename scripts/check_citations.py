@@ -6,8 +6,8 @@ Code, params.yaml and the READMEs cite measurements by paragraph name:
   tests/suite/README.md "Step-up adaptation"  -> one of tests/suite/README.md (or tests/timing/)
   the record's "X", paragraph "X" (inside those two files)    -> either of them
 A citation resolves when the quoted text (whitespace and comment markers of a wrapped line
-collapsed) is the start of a `#` heading or a `**bold**` paragraph opener of the target
-file. Prints every citation that does not, with file and line, and exits 1 if any.
+collapsed) is a `#` heading or a `**bold**` paragraph opener of the target file, or its start
+up to a word boundary. Prints every citation that does not, with file and line, and exits 1 if any.
 
   scripts/check_citations.py [REPO_ROOT]     (exit 0 all resolve, 1 some do not, 77 not a git checkout)
 """
@@ -31,13 +31,27 @@ CITATION = re.compile(
 
 
 def names(path):
-    """Headings and bold paragraph openers of a markdown file, whitespace collapsed."""
+    """Headings and bold paragraph openers (a paragraph's or a list item's first words) of a
+    markdown file, whitespace collapsed."""
     out = []
+    prev = ""
     for line in open(os.path.join(ROOT, path), encoding="utf-8"):
-        m = re.match(r"#+\s+(.*)", line) or re.match(r"(?:- )?\*\*([^*]+)\*\*", line)
+        m = re.match(r"#+\s+(.*)", line)
+        if not m and (prev.strip() == "" or line.lstrip().startswith("- ")):
+            m = re.match(r"\s*(?:- )?\*\*([^*]+)\*\*", line)
         if m:
             out.append(" ".join(m.group(1).split()))
+        prev = line
     return out
+
+
+def resolves(quoted, name):
+    """The citation names the heading or paragraph: all of it, or its start up to a word
+    boundary (a long name may be cited by its first words)."""
+    if not name.startswith(quoted):
+        return False
+    rest = name[len(quoted):]
+    return rest == "" or not (rest[0].isalnum() or rest[0] in "'_")
 
 
 def main():
@@ -71,7 +85,7 @@ def main():
             quoted = " ".join(re.sub(r"\n\s*(?:///?|#)?\s*", " ", m.group("q")).split())
             checked += 1
             pool = [n for v in known.values() for n in v] if path == "either" else known[path]
-            if not any(n.startswith(quoted) for n in pool):
+            if not any(resolves(quoted, n) for n in pool):
                 line = text.count("\n", 0, m.start()) + 1
                 print(f'{f}:{line}: {path} has no heading or paragraph "{quoted}"')
                 bad += 1

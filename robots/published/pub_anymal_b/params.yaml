@@ -10,7 +10,7 @@
 # [-2.6, -0.05]), efforts 80 N m (ours 40).
 # Re-synced to robots/anymal/params.yaml in issue 8 session 18 (the copy had kept the
 # values of before sessions 9-17): +-3 cm 29 -> 30/30 seeds, every published cell passes
-# (README "Published descriptions"). Keep the two files equal but for the robot name.
+# (tests/suite/README.md "The published descriptions' re-runs"). Keep the two files equal but for the robot name.
 # Table 2 and §5. Units: SI, angles in rad. Every key is required.
 robot: pub_anymal_b
 posture:
@@ -30,7 +30,7 @@ wbc:
   w_orientation: 1.0e3      # eq. 8 weight
   w_posture: 1.0            # eq. 9 weight
   regularization: 1.0e-6    # Table 2 Hessian regularisation
-  qp_step_budget: 40        # GI steps per S1 solve [steps], 0 = unbounded; HyQ's until session 13 (HyQ 28 since, for the timing logs' instruction target; README "Timing and memory figures"): ANYmal ±6 cm 2/30 vs 3/30, cobbles trot 21/30 vs 21/30 unbounded
+  qp_step_budget: 40        # GI steps per S1 solve [steps], 0 = unbounded; HyQ's until session 13 (HyQ 28 since, for the timing logs' instruction target; tests/timing/README.md "Session 13: the step budget 28 meets the instruction target again"): ANYmal ±6 cm 2/30 vs 3/30, cobbles trot 21/30 vs 21/30 unbounded
   kp_orientation: [1000, 1000, 1000]   # §5 [1/s^2]
   kd_orientation: [100, 100, 100]      # §5 [1/s]
   posture_swing:  {kp: [75, 75, 75], kd: [2, 3, 1.25]}     # ANYmal: HyQ's /4 (legs ~4x lighter; N m/rad with inertia scaling); 300 clips swing joints

@@ -15,7 +15,7 @@ wbc:
   w_orientation: 1.0e3      # eq. 8 weight
   w_posture: 1.0            # eq. 9 weight
   regularization: 1.0e-6    # Table 2 Hessian regularisation
-  qp_step_budget: 28        # GI steps per S1 solve [steps], 0 = unbounded; 28 keeps the worst counted tick of the timing logs at 0.29 M instructions with WBC_MARCH=x86-64-v3 with the torque rows (40: 0.33 M; issue 7's target 0.30 M); +-6 cm with the suite's noise 172 / 168 / 159 of 200 at 40 / 28 / 25, without 176 at 28 (README timing, session 13)
+  qp_step_budget: 28        # GI steps per S1 solve [steps], 0 = unbounded; 28 keeps the worst counted tick of the timing logs at 0.29 M instructions with WBC_MARCH=x86-64-v3 with the torque rows (40: 0.33 M; issue 7's target 0.30 M); +-6 cm with the suite's noise 172 / 168 / 159 of 200 at 40 / 28 / 25, without 176 at 28 (tests/timing/README.md "Session 13: the step budget 28 meets the instruction target again")
   kp_orientation: [1000, 1000, 1000]   # §5 [1/s^2]
   kd_orientation: [100, 100, 100]      # §5 [1/s]
   posture_swing:  {kp: [300, 300, 300], kd: [8, 12, 5]}     # §5
