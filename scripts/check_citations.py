@@ -4,7 +4,7 @@
 Code, params.yaml and the READMEs cite measurements by paragraph name:
   README "Timing and memory figures"          -> a heading or bold paragraph of README.md
   tests/suite/README.md "Step-up adaptation"  -> one of tests/suite/README.md (or tests/timing/)
-  the record's "X", paragraph "X" (inside those two files)    -> either of them
+  the record's "X", paragraph "X" (inside the three READMEs) -> any of them
 A citation resolves when the quoted text (whitespace and comment markers of a wrapped line
 collapsed) is a `#` heading or a `**bold**` paragraph opener of the target file, or its start
 up to a word boundary. Prints every citation that does not, with file and line, and exits 1 if any.
@@ -16,18 +16,16 @@ import re
 import subprocess
 import sys
 
-ROOT = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), ".."))
-TARGETS = {
-    "README.md": "README.md",
-    "tests/suite/README.md": "tests/suite/README.md",
-    "tests/timing/README.md": "tests/timing/README.md",
-}
+ROOT = os.path.abspath(
+    sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), ".."))
+TARGETS = ("README.md", "tests/suite/README.md", "tests/timing/README.md")
 
-# A quoted name may wrap onto the next line of a comment: "... the riser's\n  // retry".
-QUOTED = r'"(?P<q>(?:[^"\n]|\n\s*(?:///?|#)?\s*){1,200}?)"'
+# A citation may wrap onto the next line of a comment: "... the riser's\n  // retry".
+WRAP = r"\n\s*(?:///?|#)?\s*"
+QUOTED = r'"(?P<q>(?:[^"\n]|' + WRAP + r'){1,200}?)"'
 CITATION = re.compile(
     r"(?P<path>(?<![\w/.])README(?:\.md)?|tests/(?:suite|timing)/README\.md|the record's|paragraph)"
-    r",?\s*(?:\n\s*(?:///?|#)?\s*)?" + QUOTED)
+    r",?\s*(?:" + WRAP + r")?" + QUOTED)
 
 
 def names(path):
@@ -55,7 +53,8 @@ def resolves(quoted, name):
 
 
 def main():
-    known = {k: names(v) for k, v in TARGETS.items()}
+    known = {t: names(t) for t in TARGETS}
+    every = [n for t in TARGETS for n in known[t]]
     try:
         files = subprocess.run(["git", "-C", ROOT, "ls-files", "--cached", "--others",
                                 "--exclude-standard"], capture_output=True, text=True,
@@ -79,12 +78,12 @@ def main():
                 # Inside the READMEs only: a paragraph of any of them (they cite each other).
                 if f not in TARGETS:
                     continue
-                path = "either"
+                path = "any README"
             elif path in ("README", "README.md"):
                 path = "README.md"
-            quoted = " ".join(re.sub(r"\n\s*(?:///?|#)?\s*", " ", m.group("q")).split())
+            quoted = " ".join(re.sub(WRAP, " ", m.group("q")).split())
             checked += 1
-            pool = [n for v in known.values() for n in v] if path == "either" else known[path]
+            pool = every if path == "any README" else known[path]
             if not any(resolves(quoted, n) for n in pool):
                 line = text.count("\n", 0, m.start()) + 1
                 print(f'{f}:{line}: {path} has no heading or paragraph "{quoted}"')
