@@ -170,12 +170,18 @@ class WbcSimController final : public SimController {
     // The postural reference q_a,d of eq. 9 (CLIK, §3.4), the joint angles the posture task
     // tracks; NaN outside the whole-body mode.
     if (i < 12) return active ? double(t.q_des[i]) : NAN;
+    i -= 12;
+    // The applied QP solution's joint accelerations, and which sit on their eq. 12 box
+    // (-1 / +1; wbc::qddAtBound): a swing that does not follow while the QP gives all it may.
+    if (i < 12) return active ? double(t.qdd_qp[i]) : NAN;
+    i -= 12;
+    if (i < 12) return active ? double(t.qdd_at_bound[leg(i)]) : NAN;
     return 0.0;
   }
 
  private:
   static constexpr int kCount =
-      2 + 2 + 4 + 4 + 4 + 4 + 3 + 2 + 12 + 3 + 8 + 3 + 4 + 4 + 8 + 4 + 3 + 12;
+      2 + 2 + 4 + 4 + 4 + 4 + 3 + 2 + 12 + 3 + 8 + 3 + 4 + 4 + 8 + 4 + 3 + 12 + 12 + 12;
   static constexpr std::array<const char*, kCount> kNames = {
       "wbc_mode",          "wbc_faults",        "wbc_gait",
       "wbc_phase",         "leg_state_LF",      "leg_state_RF",
@@ -205,7 +211,15 @@ class WbcSimController final : public SimController {
       "ref_q_LF_HFE",      "ref_q_LF_KFE",      "ref_q_RF_HAA",
       "ref_q_RF_HFE",      "ref_q_RF_KFE",      "ref_q_LH_HAA",
       "ref_q_LH_HFE",      "ref_q_LH_KFE",      "ref_q_RH_HAA",
-      "ref_q_RH_HFE",      "ref_q_RH_KFE"};
+      "ref_q_RH_HFE",      "ref_q_RH_KFE",      "qp_qdd_LF_HAA",
+      "qp_qdd_LF_HFE",     "qp_qdd_LF_KFE",     "qp_qdd_RF_HAA",
+      "qp_qdd_RF_HFE",     "qp_qdd_RF_KFE",     "qp_qdd_LH_HAA",
+      "qp_qdd_LH_HFE",     "qp_qdd_LH_KFE",     "qp_qdd_RH_HAA",
+      "qp_qdd_RH_HFE",     "qp_qdd_RH_KFE",     "qp_qdd_lim_LF_HAA",
+      "qp_qdd_lim_LF_HFE", "qp_qdd_lim_LF_KFE", "qp_qdd_lim_RF_HAA",
+      "qp_qdd_lim_RF_HFE", "qp_qdd_lim_RF_KFE", "qp_qdd_lim_LH_HAA",
+      "qp_qdd_lim_LH_HFE", "qp_qdd_lim_LH_KFE", "qp_qdd_lim_RH_HAA",
+      "qp_qdd_lim_RH_HFE", "qp_qdd_lim_RH_KFE"};
 
   ControllerParams params_{};
   Controller ctrl_{};

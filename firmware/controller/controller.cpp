@@ -413,6 +413,8 @@ void Controller::activeTick(const hal::SensorData& s, const OperatorCommand& cmd
     tel_.W_p_foot_des[i] = wpg_out_.W_p_foot_des[i];
     tel_.W_F_qp[i] = x_.template segment<3>(kNv + 3 * i);
   }
+  tel_.qdd_qp = x_.template segment<kNj>(6);
+  tel_.qdd_at_bound = qddAtBound(tasks_, x_);
   tel_.residuals = taskResiduals(tasks_, x_);
 }
 

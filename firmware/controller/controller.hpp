@@ -66,6 +66,9 @@ struct ControllerTelemetry {
   std::array<bool, kNFeet> contact{};                           ///< haptic estimate (eq. 18)
   std::array<Scalar, kNFeet> normal_force{};                    ///< estimated [N]
   std::array<Vec3, kNFeet> W_F_qp = zeroArray<Vec3, kNFeet>();  ///< QP contact forces [N]
+  VecJ qdd_qp = VecJ::Zero();  ///< the applied QP solution's joint accelerations [rad/s^2]
+  /// Each of qdd_qp on its eq. 12 box of this tick (wbc::qddAtBound): -1 lower, +1 upper, 0 inside.
+  std::array<std::int8_t, kNj> qdd_at_bound{};
   std::array<Vec3, kNFeet> W_p_foot_des =
       zeroArray<Vec3, kNFeet>();  ///< foot references rel. to the base, in W [m]
   std::array<Vec3, kNFeet> W_p_foot =

@@ -27,6 +27,17 @@ void jointQddBounds(Scalar q, Scalar qd, Scalar q_min, Scalar q_max, Scalar qdd_
   lb = clamp(k * (lo - drift));
 }
 
+std::array<std::int8_t, kNj> qddAtBound(const WbcTasks& t, const VecX& x) {
+  std::array<std::int8_t, kNj> at{};
+  for (int j = 0; j < kNj; ++j) {
+    const Scalar v = x[6 + j], lo = t.lb[6 + j], hi = t.ub[6 + j];
+    const Scalar tol_lo = Scalar(1e-6) * (1 + std::abs(lo));
+    const Scalar tol_hi = Scalar(1e-6) * (1 + std::abs(hi));
+    at[static_cast<std::size_t>(j)] = v >= hi - tol_hi ? 1 : (v <= lo + tol_lo ? -1 : 0);
+  }
+  return at;
+}
+
 namespace {
 
 void buildTorqueRows(const ModelDynamics& d, const VecJ& tau_max, Scalar fraction, WbcTasks& t) {

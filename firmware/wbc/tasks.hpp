@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <limits>
 
 #include "common/types.hpp"
@@ -90,6 +91,12 @@ struct WbcTasks {
 /// met by the base accelerations. T <= 0 leaves the plain box.
 void jointQddBounds(Scalar q, Scalar qd, Scalar q_min, Scalar q_max, Scalar qdd_max, Scalar margin,
                     Scalar T, Scalar& lb, Scalar& ub);
+
+/// Which joints' accelerations x[6 + j] sit on their eq. 12 box [t.lb, t.ub] (jointQddBounds):
+/// -1 on the lower bound, +1 on the upper, 0 inside (tolerance 1e-6 (1 + |bound|) rad/s^2;
+/// a box of zero width reads +1). Telemetry: a swing leg that does not follow its reference
+/// while the QP asks for all it may.
+std::array<std::int8_t, kNj> qddAtBound(const WbcTasks& t, const VecX& x);
 
 /// Fills `t` from the input (paper eq. 4, 7-12). `gains` selects the swing/stance
 /// postural gains per leg (§5); `M` leg blocks are used for the inertia scaling (App. A).

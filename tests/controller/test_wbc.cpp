@@ -297,6 +297,10 @@ TEST_P(WbcStatic, QddBoundsHoldAJointAtItsLimitAndChangeNothingElsewhere) {
       const Scalar q_T = integrateJoint(f.in.q[j], f.in.qd[j], qdd, f.params.qdd_limit_horizon);
       EXPECT_LE(sgn * (q_T - (lim - sgn * f.params.qdd_limit_margin)), kPosTol) << "joint " << j;
       if (!stance[0]) {
+        // The swing joint pulled past its limit sits on the tightened bound, and the
+        // telemetry's flag says which one.
+        EXPECT_EQ(qddAtBound(f.tasks, x)[static_cast<std::size_t>(j)], up ? 1 : -1)
+            << "joint " << j;
         // Without the limits the swing joint accelerates towards the reference (past it).
         ControllerParams off = f.params;
         off.qdd_limit_horizon = 0;
@@ -344,6 +348,26 @@ TEST_P(WbcStatic, QddBoundsHoldAJointAtItsLimitAndChangeNothingElsewhere) {
     EXPECT_LT((x_on - x_off).norm(), kRelTol * (1 + x_off.norm())) << "state " << k;
   }
   EXPECT_GT(plain, 10);  // the check above ran (knees, mostly)
+}
+
+TEST(QddAtBound, NamesTheBoundEachJointSitsOn) {
+  WbcTasks t;
+  VecX x = VecX::Zero();
+  for (int j = 0; j < kNj; ++j) {
+    t.lb[6 + j] = -500;
+    t.ub[6 + j] = 500;
+  }
+  x[6 + 0] = 499.9;               // inside
+  x[6 + 1] = 500;                 // on the upper bound
+  x[6 + 2] = -500 - 1e-9;         // on the lower bound, past it by round-off
+  x[6 + 3] = -499.99;             // 0.01 inside: not on it
+  t.lb[6 + 4] = t.ub[6 + 4] = 8;  // zero-width box (a range narrower than two margins)
+  x[6 + 4] = 8;
+  t.lb[6 + 5] = -80;  // tightened near a limit
+  x[6 + 5] = -80;
+  const auto at = qddAtBound(t, x);
+  const std::array<int, kNj> want = {0, 1, -1, 0, 1, -1, 0, 0, 0, 0, 0, 0};
+  for (std::size_t j = 0; j < at.size(); ++j) EXPECT_EQ(int(at[j]), want[j]) << "joint " << j;
 }
 
 // ---- torque rows (addition to eq. 4/10-12: the actuated rows of eq. 3 bounded inside the QP) ----
