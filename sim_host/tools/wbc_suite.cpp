@@ -10,7 +10,7 @@
 // completed without a fall or a controller fault, the base moved at least --pass-distance
 // (3 m) forward and the trunk tilt stayed below --pass-tilt (0.5 rad) throughout, from t = 0.
 //
-// Usage: wbc-suite [--out DIR] [--jobs N] [--seeds N] [--robots hyq,anymal]
+// Usage: wbc-suite [--out DIR] [--jobs N] [--seeds N] [--first-seed K] [--robots hyq,anymal]
 //                  [--gaits trot,crawl] [--crawl-vx M_S] [--only SUBSTR[,SUBSTR..]]
 //                  [--params ROBOT=FILE] [--urdf ROBOT=FILE] [--wbc-sim PATH]
 //                  [--require SCENARIO/ROBOT/GAIT>=K ...] [--list]
@@ -62,7 +62,8 @@ constexpr bool kHavePublished = true;
 constexpr bool kHavePublished = false;
 #endif
 
-/// One scenario of the suite: terrain and command; random ones run --seeds seeds.
+/// One scenario of the suite: terrain and command; random ones run --seeds seeds from
+/// --first-seed on.
 struct Scenario {
   std::string name;
   std::string group;  ///< target group (README table)
@@ -112,6 +113,9 @@ struct Options {
   std::string out = "out/suite";
   int jobs = 2;
   int seeds = 10;
+  /// First seed of the random scenarios (seeds first_seed .. first_seed + seeds - 1): the
+  /// rates over hundreds of seeds the README quotes run in pieces or all at once.
+  int first_seed = 1;
   /// hyq, anymal, and the published descriptions when wbc-sim has them (main()).
   std::vector<std::string> robots = {"hyq", "anymal"};
   std::vector<std::string> only;
@@ -279,11 +283,12 @@ bool knownRobot(const std::string& name) {
 }
 
 int usage(const std::string& msg) {
-  std::cerr << "wbc-suite: error: " << msg
-            << "\nusage: wbc-suite [--out DIR] [--jobs N] [--seeds N] [--robots A,B] "
-               "[--gaits trot,crawl] [--crawl-vx M_S] [--only SUBSTR,..] [--params ROBOT=FILE] "
-               "[--urdf ROBOT=FILE] [--wbc-sim PATH] "
-               "[--require SCENARIO/ROBOT/GAIT>=K] [--list]\n";
+  std::cerr
+      << "wbc-suite: error: " << msg
+      << "\nusage: wbc-suite [--out DIR] [--jobs N] [--seeds N] [--first-seed K] [--robots A,B] "
+         "[--gaits trot,crawl] [--crawl-vx M_S] [--only SUBSTR,..] [--params ROBOT=FILE] "
+         "[--urdf ROBOT=FILE] [--wbc-sim PATH] "
+         "[--require SCENARIO/ROBOT/GAIT>=K] [--list]\n";
   return 2;
 }
 
@@ -298,12 +303,15 @@ int main(int argc, char** argv) {
     auto val = [&]() -> std::string { return i + 1 < argc ? argv[++i] : std::string(); };
     if (a == "--out") {
       o.out = val();
-    } else if (a == "--jobs" || a == "--seeds") {
+    } else if (a == "--jobs" || a == "--seeds" || a == "--first-seed") {
       const std::string v = val();
       char* end = nullptr;
       const long n = std::strtol(v.c_str(), &end, 10);
-      if (v.empty() || *end != '\0' || n < 1 || n > 100) return usage(a + " needs 1..100");
-      (a == "--jobs" ? o.jobs : o.seeds) = static_cast<int>(n);
+      // Seeds: up to 1000 runs per cell (the over-seeds rates); a first seed up to 1e6.
+      const long n_max = a == "--jobs" ? 100 : (a == "--seeds" ? 1000 : 1000000);
+      if (v.empty() || *end != '\0' || n < 1 || n > n_max)
+        return usage(a + " needs 1.." + std::to_string(n_max) + ", got '" + v + "'");
+      (a == "--jobs" ? o.jobs : (a == "--seeds" ? o.seeds : o.first_seed)) = static_cast<int>(n);
     } else if (a == "--crawl-vx") {
       const std::string v = val();
       char* end = nullptr;
@@ -372,8 +380,9 @@ int main(int argc, char** argv) {
                                           [&](const RobotInfo& k) { return k.name == robot; });
       for (const std::string& gait : sc.gaits) {
         if (std::find(o.gaits.begin(), o.gaits.end(), gait) == o.gaits.end()) continue;
-        const int nseed = sc.random ? o.seeds : 1;
-        for (int seed = 1; seed <= nseed; ++seed) {
+        const int first = sc.random ? o.first_seed : 1;
+        const int last = sc.random ? o.first_seed + o.seeds - 1 : 1;
+        for (int seed = first; seed <= last; ++seed) {
           Run r;
           r.scenario = sc.name;
           r.robot = robot;
@@ -566,6 +575,7 @@ int main(int argc, char** argv) {
 
   std::ostringstream js;
   js << "{\n  \"pass_distance_m\": " << o.pass_distance << ",\n  \"pass_tilt_rad\": " << o.pass_tilt
+     << ",\n  \"first_seed\": " << o.first_seed << ",\n  \"seeds\": " << o.seeds
      << ",\n  \"cells\": [\n";
   for (std::size_t k = 0; k < cells.size(); ++k) {
     const Cell& c = cells[k];

@@ -207,5 +207,10 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
            COMMAND sh -c "out=$($<TARGET_FILE:wbc-suite> --robots hyq --urdf anymal=${urdf_} 2>&1); test $? -eq 2 && echo \"$out\" | grep -q \"robot 'anymal', which is not run\" && out=$($<TARGET_FILE:wbc-suite> --robots hyq --urdf hyq=/nonexistent.urdf 2>&1); test $? -eq 2 && echo \"$out\" | grep -q \"urdf: no file '/nonexistent.urdf'\" && out=$($<TARGET_FILE:wbc-suite> --params hqy=${urdf_} 2>&1); test $? -eq 2 && echo \"$out\" | grep -q \"unknown robot 'hqy'\"")
   add_test(NAME suite_urdf_passed_to_wbc_sim
            COMMAND sh -c "out=$($<TARGET_FILE:wbc-suite> --robots hyq,anymal --only flat --urdf hyq=${urdf_} --list) && test $(echo \"$out\" | grep -c -- '--robot hyq .*--urdf ${urdf_}') -eq 2 && test $(echo \"$out\" | grep -c -- '--urdf') -eq 2")
-  set_tests_properties(suite_bad_input_files suite_urdf_passed_to_wbc_sim PROPERTIES LABELS suite)
+  # --first-seed: the random scenarios run seeds K..K+N-1 (terrain and --seed), the others
+  # once; a first seed of 0 is refused by name.
+  add_test(NAME suite_first_seed
+           COMMAND sh -c "out=$($<TARGET_FILE:wbc-suite> --robots hyq --gaits trot --only rough_6cm,flat --seeds 3 --first-seed 598 --list) && test $(echo \"$out\" | grep -c -- '--robot hyq') -eq 4 && for k in 598 599 600; do echo \"$out\" | grep -q -- \"heightfield:0.12,0.1,$k --seed $k \" || exit 1; done && ! echo \"$out\" | grep -q -- 'heightfield:0.12,0.1,601' && out=$($<TARGET_FILE:wbc-suite> --first-seed 0 2>&1); test $? -eq 2 && echo \"$out\" | grep -q \"first-seed needs 1..1000000, got '0'\"")
+  set_tests_properties(suite_bad_input_files suite_urdf_passed_to_wbc_sim suite_first_seed
+                       PROPERTIES LABELS suite)
 endif()
