@@ -67,7 +67,9 @@ struct ControllerTelemetry {
   std::array<Scalar, kNFeet> normal_force{};                    ///< estimated [N]
   std::array<Vec3, kNFeet> W_F_qp = zeroArray<Vec3, kNFeet>();  ///< QP contact forces [N]
   VecJ qdd_qp = VecJ::Zero();  ///< the applied QP solution's joint accelerations [rad/s^2]
-  /// Each of qdd_qp on its eq. 12 box of this tick (wbc::qddAtBound): -1 lower, +1 upper, 0 inside.
+  /// Each of qdd_qp on its eq. 12 box of this tick (wbc::qddAtBound): -1 lower, +1 upper, 0
+  /// inside. On a tick whose QP result is not used (failed, partial) qdd_qp is the held
+  /// solution of an earlier tick, read against this tick's box.
   std::array<std::int8_t, kNj> qdd_at_bound{};
   std::array<Vec3, kNFeet> W_p_foot_des =
       zeroArray<Vec3, kNFeet>();  ///< foot references rel. to the base, in W [m]
