@@ -263,6 +263,7 @@ ControllerParams read(const Reader& r) {
   p.trot_hold_max = r.number("stability.trot_hold_max", 0, 1);
   p.foothold_workspace_radius = r.number("stability.foothold_workspace_radius", 0.01, 2);
   p.joint_reference_margin = r.number("stability.joint_reference_margin", 0, 0.5);
+  p.knee_straight_margin = r.number("stability.knee_straight_margin", 0, 1);
   p.trail_slow_start = r.number("stability.trail_slow_start", 0, 1);
   p.trail_slow_stop = r.number("stability.trail_slow_stop", 0, 1);
   // slope posture (issue 8 round 6, helper B)

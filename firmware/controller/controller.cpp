@@ -47,11 +47,12 @@ bool Controller::configure(const RobotModel& model, const ControllerParams& para
   shaper_.configure(params_);
   wpg_.configure(model, params_);
   terrain_.configure(params_.terrain);
-  // Joint ranges of the qdd bounds (eq. 12 addition) and effort limits of the torque rows
-  // (eq. 4/10-12 addition): constants.
+  // Joint ranges of the qdd bounds (eq. 12 addition: the URDF's, the knees kept off the
+  // straight leg, gait/joint_range.hpp) and effort limits of the torque rows (eq. 4/10-12
+  // addition): constants. The safety's joint-limit check keeps the URDF's.
   for (int j = 0; j < kNj; ++j) {
-    wbc_in_.q_min[j] = model.constants->q_min[j];
-    wbc_in_.q_max[j] = model.constants->q_max[j];
+    wbc_in_.q_min[j] = wpg_.jointRange().q_min[j];
+    wbc_in_.q_max[j] = wpg_.jointRange().q_max[j];
     wbc_in_.tau_max[j] = model.constants->tau_max[j];
   }
   stand::StandParams sp = standUpParams(params_);

@@ -293,6 +293,12 @@ struct ControllerParams {
   Scalar trail_slow_stop = 0.0;  ///< behind the plan where the scale reaches 0 [m]
   /// The postural reference stays this far inside the URDF joint limits [rad] (0 = at them).
   Scalar joint_reference_margin = 0.0;
+  /// Straight-knee guard (issue 8, tests/suite/README.md "The straight-knee guard"): where a
+  /// URDF's knee range includes the straight leg (det of the leg Jacobian changes sign), the
+  /// knee is kept this far on its nominal side of it, as a joint limit for the references
+  /// and the QP's eq. 12 box (the safety's check keeps the URDF's) [rad]; 0 = the URDF
+  /// range only. A URDF knee stop short of straight is left where it is, whatever the margin.
+  Scalar knee_straight_margin = 0.0;
 
   // ---- slope posture (issue 8 round 6, helper B; §7 "the posture may need to be tuned per
   // terrain"). Each acts on the estimated terrain pitch |theta| (terrain estimator, in H)

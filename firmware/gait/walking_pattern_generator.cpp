@@ -56,6 +56,8 @@ void WalkingPatternGenerator::configure(const RobotModel& model, const Controlle
   for (int i = 0; i < kNFeet; ++i) centre += k.B_p_foot[i].head<2>() / Scalar(kNFeet);
   for (int i = 0; i < kNFeet; ++i) H_p_vf_[i] = k.B_p_foot[i].head<2>() + (B_c - centre);
   B_c_ = B_c;
+  // The joint ranges the references stay inside (params.hpp knee_straight_margin).
+  range_ = controlJointRange(model, params.q_nominal, params.knee_straight_margin);
   // Time constant of the linear inverted pendulum at the nominal height, sqrt(h / g) [s].
   tau_lip_ = std::sqrt(params.nominal_height / model.constants->gravity);
   // The crawl's lateral sway: its shape and touch-down offsets depend on the crawl's timing
@@ -665,10 +667,12 @@ void WalkingPatternGenerator::update(const WpgInput& in, const BaseState& base,
     out.W_v_foot_des[i] = W_xd;
   }
   // q_a,d by integration (§3.4), kept inside the joint limits (by joint_reference_margin:
-  // a reference at the limit itself lets the tracking overshoot trip the joint-limit fault).
+  // a reference at the limit itself lets the tracking overshoot trip the joint-limit fault)
+  // and the knees off the straight leg (range_, joint_range.hpp).
   for (int j = 0; j < kNj; ++j) {
-    const Scalar m = std::fmin(p.joint_reference_margin, (rc.q_max[j] - rc.q_min[j]) / 4);
-    q_des_[j] = clamp(q_des_[j] + qd_des[j] * in.dt, rc.q_min[j] + m, rc.q_max[j] - m);
+    const Scalar lo = range_.q_min[j], hi = range_.q_max[j];
+    const Scalar m = std::fmin(p.joint_reference_margin, (hi - lo) / 4);
+    q_des_[j] = clamp(q_des_[j] + qd_des[j] * in.dt, lo + m, hi - m);
   }
 
   // ---- outputs, with the smooth loading/unloading of the F_z bound (§4.2, §6) ----

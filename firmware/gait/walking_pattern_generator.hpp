@@ -17,6 +17,7 @@
 #include "estimation/estimation.hpp"
 #include "gait/crawl_sway.hpp"
 #include "gait/gait_scheduler.hpp"
+#include "gait/joint_range.hpp"
 #include "gait/swing.hpp"
 #include "model/robot_model.hpp"
 
@@ -88,6 +89,9 @@ class WalkingPatternGenerator {
   void configure(const RobotModel& model, const ControllerParams& params);
   /// Starts from the measured posture with all feet in stance.
   void reset(const VecJ& q_measured);
+  /// The joint ranges the references stay inside: the URDF's, the knees kept off the
+  /// straight leg (joint_range.hpp); set by configure().
+  const JointRange& jointRange() const { return range_; }
   /// One tick. `base` and `kin` come from estimation at the measured state.
   void update(const WpgInput& in, const BaseState& base, const ModelKinematics& kin,
               const VecJ& q_measured, WpgOutput& out);
@@ -133,6 +137,7 @@ class WalkingPatternGenerator {
   CrawlSwayShape crawl_sway_shape_{};
   std::array<Scalar, kNFeet> crawl_sway_touchdown_{};
   Scalar roughness_ = 0;     ///< low-passed touch-down height error [m]
+  JointRange range_;         ///< joint ranges of the references (configure())
   Scalar rough_share_ = 0;   ///< 0..1 place of roughness_ in the roughness band
   Vec2 B_c_ = Vec2::Zero();  ///< CoM xy in B at the nominal posture (model constant) [m]
   std::array<Scalar, kNFeet> ttl_prev_{};  ///< last tick's time_to_liftoff (trot hold) [s]

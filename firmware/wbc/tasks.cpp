@@ -128,9 +128,10 @@ void buildTasks(const WbcInput& in, const ControllerParams& p, WbcTasks& t) {
   // ---- C_qdd (eq. 12) and C_Fc (eq. 11), with the loading ramp of §4.2 ----
   t.lb.template head<6>().setConstant(-p.base_acc_max);
   t.ub.template head<6>().setConstant(p.base_acc_max);
-  // Eq. 12 per joint, tightened near the URDF limits (jointQddBounds: an addition to the
+  // Eq. 12 per joint, tightened near the joint limits (jointQddBounds: an addition to the
   // paper, whose QP knows nothing of joint ranges, so a stance leg stretched by a late
-  // touch-down would run into its limit and trip the safety into damping).
+  // touch-down would run into its limit and trip the safety into damping). The limits are
+  // in.q_min / q_max: the URDF's, the knees kept off the straight leg (gait/joint_range.hpp).
   for (int j = 0; j < kNj; ++j)
     jointQddBounds(in.q[j], in.qd[j], in.q_min[j], in.q_max[j], p.qdd_max, p.qdd_limit_margin,
                    p.qdd_limit_horizon, t.lb[6 + j], t.ub[6 + j]);

@@ -42,8 +42,9 @@ struct WbcInput {
   std::array<Scalar, kNFeet> load_scale{};  ///< 0..1 scale of F_z bounds (§4.2)
   std::array<Scalar, kNFeet> min_load{};    ///< extra lower F_z bound (§6 stability margin) [N]
   Vec3 W_n_terrain = Vec3::UnitZ();         ///< terrain normal for the friction cones
-  /// URDF joint limits [rad] for the position-aware qdd bounds (addition to eq. 12);
-  /// +-inf = unbounded (the paper's plain eq. 12).
+  /// Joint limits [rad] for the position-aware qdd bounds (addition to eq. 12): the URDF's,
+  /// the knees kept off the straight leg (gait/joint_range.hpp); +-inf = unbounded (the
+  /// paper's plain eq. 12).
   VecJ q_min = VecJ::Constant(-std::numeric_limits<Scalar>::infinity());
   VecJ q_max = VecJ::Constant(std::numeric_limits<Scalar>::infinity());
   /// URDF effort limits [N m] for the torque rows (addition to the paper's QP); +inf = none.

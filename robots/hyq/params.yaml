@@ -150,6 +150,7 @@ stability:
   trot_hold_max: 0.1      # ... at most this long per lift-off [s]
   foothold_workspace_radius: 0.25 # planned foothold within this of x_f^0 in H (leg workspace) [m]
   joint_reference_margin: 0.1     # postural reference kept this far inside the joint limits [rad]
+  knee_straight_margin: 0.35    # knee kept this far from the straight leg where the URDF's knee range passes through it, as our ANYmal's stop is (tests/suite/README.md "The straight-knee guard"; a stop short of straight stays) [rad]
   # Trailing-leg governor (issue 8 session 14, tests/suite/README.md "The trailing-leg governor"): +-6 cm
   # 567 -> 622 of 660 seeds (85.9 -> 94.2 %), 168 -> 196/200 with the suite's noise; a
   # blocked front swing that touched down short no longer leaves its leg behind at the HFE

@@ -137,6 +137,13 @@ wbc_wpg_test(test_trail_governor)
 
 wbc_wpg_test(test_height_rise)
 
+# Straight-knee guard (issue 8 session 26): gait/joint_range.hpp, the published ANYmal B's
+# case only where it is registered.
+wbc_wpg_test(test_joint_range)
+if(WBC_PUBLISHED_MODELS)
+  target_compile_definitions(test_joint_range PRIVATE WBC_PUBLISHED_MODELS=1)
+endif()
+
 wbc_wpg_test(test_foothold_mean_velocity)
 
 wbc_wpg_test(test_speed_loop)

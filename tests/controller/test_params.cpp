@@ -92,6 +92,15 @@ TEST(Params, QddLimitKeysAreChecked) {
   expectError(replaceLine(readFile(kHyq), "  qdd_limit_margin:", ""), "wbc.qdd_limit_margin");
 }
 
+TEST(Params, KneeStraightMarginIsChecked) {
+  // The straight-knee guard (gait/joint_range.hpp): missing, negative and past 1 rad (the
+  // loader's bound: a knee kept further than that from straight has little range left) are
+  // named.
+  for (const char* bad : {"", "  knee_straight_margin: -0.1", "  knee_straight_margin: 1.5"})
+    expectError(replaceLine(readFile(kHyq), "  knee_straight_margin:", bad),
+                "stability.knee_straight_margin");
+}
+
 TEST(Params, RoughTrotTimingKeysAreChecked) {
   // The rough-terrain trot timing's duty (a trot past 0.7 would be taken for a crawl) and
   // tracking gain: out of range and missing keys are named.

@@ -196,6 +196,25 @@ if(TARGET wbc-suite AND TARGET wbc-sim)
                  --require step_down_10cm/hyq/trot>=1 --require step_down_10cm/anymal/trot>=1
                  --require step_down_10cm/anymal/crawl>=1)
 
+  # The published ANYmal B with the straight-knee guard (session 26, tests/suite/README.md "The
+  # straight-knee guard"): its URDF lets the knees through the straight leg, and before the
+  # guard its crawl down the 8 cm step read 0/1 and 3/10 at the riser positions (a touch-down
+  # read in the air on a straight front leg, the QP taking the load off the real support)
+  # and its 20 deg descent a tilt fault at 0.86 m; with it 1/1, 10/10 and 1/1 (margins 0.3-0.45
+  # rad pass all three). Asserted at 8 of 10 at the riser positions (P(<= 7) ~ 1 % at a rate
+  # of 0.95), while the 0.3 before the guard would pass it ~0.2 % of the time; the trot cells
+  # (10 cm down 1/1, 9/10 at the riser positions before and after) at the same floors.
+  if(WBC_PUBLISHED_MODELS)
+    wbc_suite_test(suite_knee_guard_pub_anymal_b suite_knee_guard 600
+                   --seeds 10 --jobs 2 --robots pub_anymal_b --gaits trot,crawl
+                   --only step_down_10cm,step_x_down_10cm,slope_down_20deg
+                   --require step_down_10cm/pub_anymal_b/crawl>=1
+                   --require step_x_down_10cm/pub_anymal_b/crawl>=8
+                   --require step_down_10cm/pub_anymal_b/trot>=1
+                   --require step_x_down_10cm/pub_anymal_b/trot>=8
+                   --require slope_down_20deg/pub_anymal_b/trot>=1)
+  endif()
+
   # Bad input of wbc-suite: a clear error, exit 2, nothing run.
   add_test(NAME suite_bad_input
            COMMAND sh -c "out=$($<TARGET_FILE:wbc-suite> --robots cheetah 2>&1); test $? -eq 2 && echo \"$out\" | grep -q \"unknown robot 'cheetah'\"")
