@@ -232,33 +232,20 @@ int referencesWhileReaching(const RobotModel& model, const ControllerParams& par
                             Scalar reach_depth, const JointRange& guarded, int& past) {
   ControllerParams p = params;
   p.max_reach_depth = reach_depth;
-  WalkingPatternGenerator wpg;
-  wpg.configure(model, p);
-  wpg.reset(p.q_nominal);
-  ModelInput in;
-  in.q = p.q_nominal;
-  ModelKinematics kin;
-  model.kinematics(in, kin);
-  BaseState base;
-  updateBaseState(Quat::Identity(), Vec3::Zero(), kin, {true, true, true, true}, base);
+  test::WalkingWpg w(model, p, Gait::kTrot, Scalar(0.25));
   const JointRange r = controlJointRange(model, p.q_nominal, p.knee_straight_margin);
   for (int j = 0; j < kNj; ++j) {
-    EXPECT_EQ(wpg.jointRange().q_min[j], r.q_min[j]) << j;
-    EXPECT_EQ(wpg.jointRange().q_max[j], r.q_max[j]) << j;
+    EXPECT_EQ(w.r.wpg.jointRange().q_min[j], r.q_min[j]) << j;
+    EXPECT_EQ(w.r.wpg.jointRange().q_max[j], r.q_max[j]) << j;
   }
-  WpgInput wi;
-  wi.dt = Scalar(0.001);
-  wi.gait = Gait::kTrot;
-  wi.H_v_des = Vec2(Scalar(0.25), 0);
-  wi.H_v_kin = wi.H_v_des;
-  wi.height_des = p.nominal_height;
-  WpgOutput out;
+  const WpgOutput& out = w.out;
   int at_guard = 0;
   past = 0;
   for (int k = 0; k < 3000; ++k) {
-    // No contact out of stance: each swing reaches down to its give-up.
-    for (int i = 0; i < kNFeet; ++i) wi.contact[i] = out.state[i] == LegState::kStance;
-    wpg.update(wi, base, kin, p.q_nominal, out);
+    // No contact out of stance: each swing reaches down to its give-up (the rig's tick()
+    // would count a reaching foot as down).
+    for (int i = 0; i < kNFeet; ++i) w.wi.contact[i] = out.state[i] == LegState::kStance;
+    w.r.wpg.update(w.wi, w.r.base, w.r.kin, p.q_nominal, w.out);
     for (int j = 0; j < kNj; ++j) {
       const double mj = std::fmin(p.joint_reference_margin, (r.q_max[j] - r.q_min[j]) / 4);
       EXPECT_GE(out.q_des[j], r.q_min[j] + mj - 1e-6) << "joint " << j << " tick " << k;

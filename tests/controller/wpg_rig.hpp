@@ -31,17 +31,22 @@ struct NominalWpg {
   BaseState base;       ///< level, four feet in stance (H_p_foot: the nominal feet in H [m])
 };
 
+/// Fills `r` for `model` with params `p`.
+inline void makeNominalWpg(const RobotModel& model, const ControllerParams& p, NominalWpg& r) {
+  r.wpg.configure(model, p);
+  r.wpg.reset(p.q_nominal);
+  ModelInput in;
+  in.q = p.q_nominal;
+  model.kinematics(in, r.kin);
+  updateBaseState(Quat::Identity(), Vec3::Zero(), r.kin, {true, true, true, true}, r.base);
+}
+
 /// Fills `r` for `robot` with params `p` (false, and a test failure, if the robot is unknown).
 inline bool makeNominalWpg(const char* robot, const ControllerParams& p, NominalWpg& r) {
   const RobotModel* model = findRobotModel(robot);
   EXPECT_NE(model, nullptr) << robot;
   if (model == nullptr) return false;
-  r.wpg.configure(*model, p);
-  r.wpg.reset(p.q_nominal);
-  ModelInput in;
-  in.q = p.q_nominal;
-  model->kinematics(in, r.kin);
-  updateBaseState(Quat::Identity(), Vec3::Zero(), r.kin, {true, true, true, true}, r.base);
+  makeNominalWpg(*model, p, r);
   return true;
 }
 
@@ -55,6 +60,15 @@ struct WalkingWpg {
   ControllerParams p;
   WalkingWpg(const char* robot, const ControllerParams& params, Gait g, Scalar vx) : p(params) {
     makeNominalWpg(robot, p, r);
+    start(g, vx);
+  }
+  /// The same for a model not in the registry (a test's variant of one).
+  WalkingWpg(const RobotModel& model, const ControllerParams& params, Gait g, Scalar vx)
+      : p(params) {
+    makeNominalWpg(model, p, r);
+    start(g, vx);
+  }
+  void start(Gait g, Scalar vx) {
     wi.dt = 0.001;
     wi.gait = g;
     wi.H_v_des = Vec2(vx, 0);
